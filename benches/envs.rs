@@ -1,0 +1,30 @@
+//! Environment steps per second (CartPole-v1, Acrobot-v1), random actions, resets included.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use perceptual_goals::envs::make;
+
+fn env_steps(c: &mut Criterion) {
+    let mut group = c.benchmark_group("env_steps");
+    const STEPS: u64 = 1_000;
+    group.throughput(Throughput::Elements(STEPS));
+    for name in ["cartpole", "acrobot"] {
+        let mut env = make(name).unwrap();
+        let actions = env.spec().num_actions();
+        let mut episode = 0;
+        env.reset(episode);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                for i in 0..STEPS as usize {
+                    if env.step(i % actions).done() {
+                        episode += 1;
+                        env.reset(episode);
+                    }
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, env_steps);
+criterion_main!(benches);

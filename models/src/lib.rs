@@ -1,0 +1,21 @@
+//! The neural networks of perceptual-goals, as burn Modules with their losses beside them.
+//!
+//! Every network has a `#[derive(Config)]` struct whose `init(&device)` builds it on any burn
+//! device (NdArray or Flex on the CPU, wgpu on a GPU): the backend is chosen at run time by the
+//! device, so the same code trains everywhere.
+
+mod bc_policy;
+mod mlp_q_network;
+mod nature_cnn;
+mod observation_batch;
+mod polyak;
+mod q_network;
+mod state_embedding;
+
+pub use bc_policy::{BcPolicy, BcPolicyConfig};
+pub use mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
+pub use nature_cnn::{NatureCnn, NatureCnnConfig};
+pub use observation_batch::ObservationBatch;
+pub use polyak::soft_update;
+pub use q_network::QNetwork;
+pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};

@@ -1,0 +1,28 @@
+//! The Q-network a DQN trains: an MLP for vector states, the Nature CNN for images.
+
+use crate::{MlpQNetwork, NatureCnn, ObservationBatch};
+use burn::prelude::*;
+
+/// Either Q-network, so one trainer serves vector and image environments.
+#[derive(Module, Debug)]
+pub enum QNetwork {
+    Mlp(MlpQNetwork),
+    Cnn(NatureCnn),
+}
+
+impl QNetwork {
+    /// Q-values `[batch, num_actions]`; panics if the batch kind does not match the network
+    /// (vector batch for the MLP, images for the CNN), which the trainer rules out up front.
+    pub fn forward(&self, observations: ObservationBatch) -> Tensor<2> {
+        match (self, observations) {
+            (QNetwork::Mlp(net), ObservationBatch::Vector(x)) => net.forward(x),
+            (QNetwork::Cnn(net), ObservationBatch::Image(x)) => net.forward(x),
+            (QNetwork::Mlp(_), ObservationBatch::Image(_)) => {
+                panic!("the MLP Q-network takes vector observations, got images")
+            }
+            (QNetwork::Cnn(_), ObservationBatch::Vector(_)) => {
+                panic!("the CNN Q-network takes images, got vector observations")
+            }
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! The state embedding E_p of the dissertation's appendix A.4.1, shared by BC, BCO and ILPO.
+
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use burn::prelude::*;
+
+/// Configuration of [`StateEmbedding`].
+#[derive(Config, Debug)]
+pub struct StateEmbeddingConfig {
+    /// Size of the state vector.
+    pub input_dim: usize,
+    /// Width of the first layer.
+    #[config(default = 128)]
+    pub hidden: usize,
+    /// Size of the embedding.
+    #[config(default = 256)]
+    pub output_dim: usize,
+    /// Leak of the leaky ReLU.
+    #[config(default = 0.2)]
+    pub negative_slope: f64,
+}
+
+/// `E_p(s) = FC_256(lrelu(FC_128(s)))`. No activation on the output: callers apply their own.
+#[derive(Module, Debug)]
+pub struct StateEmbedding {
+    fc1: Linear,
+    fc2: Linear,
+    activation: LeakyRelu,
+}
+
+impl StateEmbeddingConfig {
+    pub fn init(&self, device: &Device) -> StateEmbedding {
+        StateEmbedding {
+            fc1: LinearConfig::new(self.input_dim, self.hidden).init(device),
+            fc2: LinearConfig::new(self.hidden, self.output_dim).init(device),
+            activation: LeakyReluConfig::new()
+                .with_negative_slope(self.negative_slope)
+                .init(),
+        }
+    }
+}
+
+impl StateEmbedding {
+    /// `[batch, input_dim]` to `[batch, output_dim]`.
+    pub fn forward(&self, states: Tensor<2>) -> Tensor<2> {
+        self.fc2
+            .forward(self.activation.forward(self.fc1.forward(states)))
+    }
+}

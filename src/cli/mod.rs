@@ -1,0 +1,42 @@
+//! The command line: one module per subcommand, the flags they share in [`common`].
+
+mod bc;
+mod common;
+mod demos;
+mod dqn;
+mod eval;
+mod progress;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "pgs",
+    version,
+    about = "Agents that learn from what a goal looks like"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Train a DQN agent on an environment's reward (the experts of the imitation experiments).
+    Dqn(dqn::DqnArgs),
+    /// Record observation-only demonstrations from a trained policy or a random one.
+    Demos(demos::DemosArgs),
+    /// Behavioural cloning from demonstrations with actions.
+    Bc(bc::BcArgs),
+    /// Evaluate a saved policy greedily.
+    Eval(eval::EvalArgs),
+}
+
+pub fn run() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::Dqn(args) => dqn::run(args),
+        Command::Demos(args) => demos::run(args),
+        Command::Bc(args) => bc::run(args),
+        Command::Eval(args) => eval::run(args),
+    }
+}

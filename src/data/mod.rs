@@ -1,0 +1,58 @@
+//! Demonstrations: episodes of observations without actions (actions optional, for BC only),
+//! the formats they load from, and the datasets trainers draw from them.
+//!
+//! Formats:
+//! - the dataset directory `pgs demos` writes ([`dataset_dir`]): `demos.json`, one `.npy` array
+//!   of observations per episode, and actions in a separate folder that only BC reads;
+//! - a folder of per-episode `.npy` arrays of vector states ([`npy`]);
+//! - a folder of episodes, each a folder of PNG frames in name order ([`frames`]); any real video
+//!   split into frames works.
+
+pub mod dataset_dir;
+mod demonstrations;
+pub mod frames;
+pub mod npy;
+mod record;
+
+pub use demonstrations::{Demonstrations, Episode};
+pub use record::record_demonstrations;
+
+use crate::{Error, Result};
+use std::path::Path;
+
+/// Loads demonstrations from any supported layout, detected from what `path` holds.
+pub fn load(path: &Path) -> Result<Demonstrations> {
+    if path.join(dataset_dir::MANIFEST).is_file() {
+        return dataset_dir::load(path);
+    }
+    if !path.is_dir() {
+        return Err(Error::data(path, "not a directory of demonstrations"));
+    }
+    let entries = sorted_entries(path)?;
+    if entries
+        .iter()
+        .any(|p| p.extension().is_some_and(|e| e == "npy"))
+    {
+        npy::load_episodes(path)
+    } else if entries.iter().any(|p| p.is_dir()) {
+        frames::load_episodes(path)
+    } else {
+        Err(Error::data(
+            path,
+            format!(
+                "no demonstrations found: expected {}, .npy episodes or folders of PNG frames",
+                dataset_dir::MANIFEST
+            ),
+        ))
+    }
+}
+
+/// The entries of a directory in name order (frames and episodes are ordered by name).
+pub(crate) fn sorted_entries(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .map(|e| e.map(|e| e.path()).map_err(|e| Error::io(dir, e)))
+        .collect::<Result<_>>()?;
+    entries.sort();
+    Ok(entries)
+}

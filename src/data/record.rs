@@ -1,0 +1,63 @@
+//! Records demonstrations by running a policy in an environment.
+
+use super::{Demonstrations, Episode};
+use crate::policy::Policy;
+use crate::{Error, Result};
+use perceptual_goals_envs::Env;
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use std::path::PathBuf;
+
+/// Runs `policy` for `episodes` episodes (or until at least `min_transitions` transitions, if
+/// that comes later), taking a uniformly random action instead with probability
+/// `random_action_share` (0.25 reproduces the ILPO paper's noisy expert). The actions actually
+/// taken are kept beside the observations; the returns are the environment's.
+pub fn record_demonstrations(
+    env: &mut dyn Env,
+    policy: &mut dyn Policy,
+    episodes: usize,
+    min_transitions: usize,
+    random_action_share: f64,
+    seed: u64,
+) -> Result<Demonstrations> {
+    if !(0.0..=1.0).contains(&random_action_share) {
+        return Err(Error::Config(format!(
+            "the share of random actions must be in [0, 1], got {random_action_share}"
+        )));
+    }
+    let num_actions = env.spec().num_actions();
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut recorded = Vec::new();
+    let mut transitions = 0;
+    while recorded.len() < episodes || transitions < min_transitions {
+        let mut observation =
+            env.reset(seed.wrapping_add(recorded.len() as u64).wrapping_mul(7919));
+        let mut observations = vec![observation.clone()];
+        let mut actions = Vec::new();
+        let mut episode_return = 0.0;
+        loop {
+            let action = if rng.random_bool(random_action_share) {
+                rng.random_range(0..num_actions)
+            } else {
+                policy.act(&[&observation])[0]
+            };
+            let step = env.step(action);
+            episode_return += step.reward;
+            actions.push(action);
+            observations.push(step.observation.clone());
+            observation = step.observation;
+            if step.terminated || step.truncated {
+                break;
+            }
+        }
+        transitions += actions.len();
+        recorded.push(Episode {
+            observations,
+            actions: Some(actions),
+            episode_return: Some(episode_return),
+        });
+    }
+    Demonstrations::new(recorded, Some(env.spec().name), &|i| {
+        PathBuf::from(format!("episode {i}"))
+    })
+}

@@ -1,0 +1,156 @@
+//! DQN hyperparameters, with defaults per environment.
+
+use crate::schedule::LinearSchedule;
+use serde::{Deserialize, Serialize};
+
+/// How the target network follows the online one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum TargetUpdate {
+    /// Copy the online network every `every` gradient steps (the paper's C).
+    Hard { every: usize },
+    /// Polyak-average after every gradient step: `target <- (1 - tau) target + tau online`.
+    Polyak { tau: f64 },
+}
+
+/// Which Q-network to build.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum NetworkConfig {
+    /// Fully connected, for vector states.
+    Mlp { hidden: Vec<usize> },
+    /// The Nature CNN, for images.
+    NatureCnn,
+}
+
+/// Everything a DQN run needs besides the environment, the seed and the device.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DqnConfig {
+    /// Environment steps of training interaction (evaluation not counted).
+    pub total_env_steps: usize,
+    pub network: NetworkConfig,
+    /// Adam learning rate.
+    pub learning_rate: f64,
+    /// Clip the global gradient norm to this value (`None`: no clipping).
+    pub max_grad_norm: Option<f64>,
+    pub batch_size: usize,
+    pub buffer_capacity: usize,
+    /// Environment steps of pure exploration before the first update.
+    pub learning_starts: usize,
+    pub gamma: f64,
+    /// Run a training round every `train_freq` environment steps...
+    pub train_freq: usize,
+    /// ...of this many gradient steps.
+    pub gradient_steps: usize,
+    pub target_update: TargetUpdate,
+    /// Bootstrap with Double DQN instead of the max of the target network.
+    pub double_dqn: bool,
+    /// Huber loss threshold (1.0 is the smooth L1 loss of the DQN paper's error clipping).
+    pub huber_delta: f64,
+    /// epsilon of epsilon-greedy, annealed over the run.
+    pub exploration: LinearSchedule,
+    /// Greedy evaluation every this many environment steps.
+    pub eval_every: usize,
+    pub eval_episodes: usize,
+    /// Stop once a greedy evaluation reaches this mean return (`None`: run to the end).
+    pub stop_at_return: Option<f64>,
+}
+
+impl DqnConfig {
+    /// Defaults tuned for `env` (CartPole and Acrobot follow the rl-zoo settings); other envs get
+    /// the CartPole settings.
+    pub fn for_env(env: &str) -> Self {
+        match env {
+            "acrobot" => Self {
+                total_env_steps: 100_000,
+                network: NetworkConfig::Mlp {
+                    hidden: vec![256, 256],
+                },
+                learning_rate: 6.3e-4,
+                max_grad_norm: Some(10.0),
+                batch_size: 128,
+                buffer_capacity: 50_000,
+                learning_starts: 0,
+                gamma: 0.99,
+                train_freq: 4,
+                gradient_steps: 4,
+                target_update: TargetUpdate::Hard { every: 250 },
+                double_dqn: false,
+                huber_delta: 1.0,
+                exploration: LinearSchedule {
+                    start: 1.0,
+                    end: 0.1,
+                    fraction: 0.12,
+                },
+                eval_every: 2_000,
+                eval_episodes: 20,
+                stop_at_return: Some(-100.0),
+            },
+            _ => Self {
+                total_env_steps: 50_000,
+                network: NetworkConfig::Mlp {
+                    hidden: vec![256, 256],
+                },
+                learning_rate: 2.3e-3,
+                max_grad_norm: Some(10.0),
+                batch_size: 64,
+                buffer_capacity: 100_000,
+                learning_starts: 1_000,
+                gamma: 0.99,
+                train_freq: 256,
+                gradient_steps: 128,
+                target_update: TargetUpdate::Hard { every: 128 },
+                double_dqn: false,
+                huber_delta: 1.0,
+                exploration: LinearSchedule {
+                    start: 1.0,
+                    end: 0.04,
+                    fraction: 0.16,
+                },
+                eval_every: 1_000,
+                eval_episodes: 20,
+                stop_at_return: Some(475.0),
+            },
+        }
+    }
+
+    /// Checks the values a run cannot start with, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("total_env_steps", self.total_env_steps),
+            ("batch_size", self.batch_size),
+            ("buffer_capacity", self.buffer_capacity),
+            ("train_freq", self.train_freq),
+            ("eval_every", self.eval_every),
+            ("eval_episodes", self.eval_episodes),
+        ];
+        if let Some((name, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(format!("{name} must be at least 1"));
+        }
+        if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
+            return Err(format!(
+                "learning_rate must be positive, got {}",
+                self.learning_rate
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.gamma) {
+            return Err(format!("gamma must be in [0, 1], got {}", self.gamma));
+        }
+        if let TargetUpdate::Hard { every: 0 } = self.target_update {
+            return Err("target_update.hard.every must be at least 1".into());
+        }
+        if let TargetUpdate::Polyak { tau } = self.target_update
+            && !(0.0..=1.0).contains(&tau)
+        {
+            return Err(format!(
+                "target_update.polyak.tau must be in [0, 1], got {tau}"
+            ));
+        }
+        let e = self.exploration;
+        if ![e.start, e.end].iter().all(|p| (0.0..=1.0).contains(p)) {
+            return Err("exploration start and end must be probabilities in [0, 1]".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,23 @@
+//! Where the learner's reward comes from.
+
+use crate::replay::TransitionBatch;
+use burn::prelude::*;
+
+/// Computes the reward of each sampled transition, in batch, on the batch's device.
+///
+/// Rewards that are a function of `(s, s')` (CDPR, IFO, PVO shaping) implement this; rewards that
+/// need an episode's history (motion-template PRF) are added by an env wrapper at step time and
+/// arrive here through [`EnvReward`].
+pub trait RewardSource {
+    /// `[batch]` rewards, without autodiff.
+    fn rewards(&mut self, batch: &TransitionBatch) -> Tensor<1>;
+}
+
+/// The reward the environment returned when the transition was stored.
+pub struct EnvReward;
+
+impl RewardSource for EnvReward {
+    fn rewards(&mut self, batch: &TransitionBatch) -> Tensor<1> {
+        batch.rewards.clone()
+    }
+}

@@ -1,0 +1,373 @@
+//! The DQN interaction loop: act epsilon-greedily, store, sample, regress on TD targets.
+
+use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
+use crate::evaluation::{EvalStats, evaluate};
+use crate::policy::{Greedy, argmax_rows};
+use crate::replay::{ReplayBuffer, Transition};
+use crate::{Error, Result, observations};
+use burn::grad_clipping::GradientClippingConfig;
+use burn::nn::loss::{HuberLossConfig, Reduction};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::prelude::*;
+use perceptual_goals_envs::{Env, EnvSpec, Observation, ObservationSpace};
+use perceptual_goals_models::{MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// One row of the learning curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalPoint {
+    /// Training interaction so far (evaluation episodes excluded).
+    pub env_steps: usize,
+    pub gradient_steps: usize,
+    pub episodes: usize,
+    pub eval_return_mean: f64,
+    pub eval_return_std: f64,
+    pub epsilon: f64,
+    /// Loss of the last gradient step before this point, if any.
+    pub loss: Option<f64>,
+    /// Wall time since the run started (resumed runs add to it).
+    pub wall_seconds: f64,
+}
+
+/// Observes a run from the outside: progress, checkpoints, interruption. All methods default
+/// to doing nothing.
+pub trait DqnMonitor {
+    fn on_env_step(&mut self, _env_steps: usize) {}
+    /// Called after each evaluation with the trainer in a consistent state (e.g. to checkpoint).
+    fn on_eval(&mut self, _point: &EvalPoint, _trainer: &DqnTrainer) -> Result<()> {
+        Ok(())
+    }
+    /// Polled every step; `true` ends the run after the current step, like a finished one.
+    fn interrupted(&self) -> bool {
+        false
+    }
+}
+
+impl DqnMonitor for () {}
+
+/// What a finished (or stopped) run produced.
+#[derive(Debug, Clone)]
+pub struct DqnOutcome {
+    /// The greedy policy of the best evaluation, and that evaluation.
+    pub best: Option<(EvalPoint, QNetwork)>,
+    /// The online network at the end, for inference.
+    pub last: QNetwork,
+    pub evaluations: Vec<EvalPoint>,
+    pub env_steps: usize,
+    pub gradient_steps: usize,
+    /// The run ended because an evaluation reached `stop_at_return`.
+    pub reached_target: bool,
+}
+
+/// `y = r + gamma * (1 - terminated) * V(s')`: a time-limit truncation still bootstraps, a
+/// terminal state does not (eq. 23 with the terminal case made explicit).
+pub fn td_targets(
+    rewards: Tensor<1>,
+    terminated: Tensor<1>,
+    next_values: Tensor<1>,
+    gamma: f64,
+) -> Tensor<1> {
+    rewards + (terminated.neg() + 1.0) * next_values * gamma
+}
+
+/// A DQN run's whole state; [`super::DqnCheckpoint`] saves and restores it.
+pub struct DqnTrainer {
+    pub(super) config: DqnConfig,
+    pub(super) spec: EnvSpec,
+    pub(super) seed: u64,
+    /// The autodiff device the online network trains on.
+    pub(super) device: Device,
+    pub(super) online: QNetwork,
+    pub(super) target: QNetwork,
+    pub(super) optimizer: ModuleOptimizer,
+    pub(super) buffer: ReplayBuffer,
+    pub(super) rng: StdRng,
+    pub(super) env_steps: usize,
+    pub(super) gradient_steps: usize,
+    pub(super) episodes: usize,
+    pub(super) evaluations: Vec<EvalPoint>,
+    pub(super) best: Option<(EvalPoint, QNetwork)>,
+    pub(super) wall_seconds_before: f64,
+}
+
+/// Builds the Q-network the config names for an environment's observations.
+pub fn build_network(network: &NetworkConfig, spec: &EnvSpec, device: &Device) -> Result<QNetwork> {
+    let actions = spec.num_actions();
+    match (network, spec.observation) {
+        (NetworkConfig::Mlp { hidden }, ObservationSpace::Vector { dim }) => Ok(QNetwork::Mlp(
+            MlpQNetworkConfig::new(dim, actions)
+                .with_hidden(hidden.clone())
+                .init(device),
+        )),
+        (
+            NetworkConfig::NatureCnn,
+            ObservationSpace::Image {
+                height,
+                width,
+                channels,
+            },
+        ) => {
+            if height < 36 || width < 36 {
+                return Err(Error::Config(format!(
+                    "the Nature CNN needs images of at least 36x36, {} has {height}x{width}",
+                    spec.name
+                )));
+            }
+            Ok(QNetwork::Cnn(
+                NatureCnnConfig::new(actions)
+                    .with_channels(channels)
+                    .with_height(height)
+                    .with_width(width)
+                    .init(device),
+            ))
+        }
+        (network, space) => Err(Error::Config(format!(
+            "network {network:?} does not fit the observations of {} ({space:?})",
+            spec.name
+        ))),
+    }
+}
+
+/// Seed of training episode `episode` of a run seeded `seed`.
+fn episode_seed(seed: u64, episode: usize) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(episode as u64)
+}
+
+impl DqnTrainer {
+    /// A fresh run on `device` (autodiff is added here).
+    pub fn new(config: DqnConfig, spec: EnvSpec, seed: u64, device: &Device) -> Result<Self> {
+        config.validate().map_err(Error::Config)?;
+        let device = device.clone().autodiff();
+        device.seed(seed);
+        let online = build_network(&config.network, &spec, &device)?;
+        let target = online.valid();
+        let optimizer = adam(&config);
+        let buffer = ReplayBuffer::new(spec.observation, config.buffer_capacity)?;
+        Ok(Self {
+            rng: StdRng::seed_from_u64(seed),
+            config,
+            spec,
+            seed,
+            device,
+            online,
+            target,
+            optimizer,
+            buffer,
+            env_steps: 0,
+            gradient_steps: 0,
+            episodes: 0,
+            evaluations: Vec::new(),
+            best: None,
+            wall_seconds_before: 0.0,
+        })
+    }
+
+    pub fn config(&self) -> &DqnConfig {
+        &self.config
+    }
+
+    pub fn env_steps(&self) -> usize {
+        self.env_steps
+    }
+
+    pub fn evaluations(&self) -> &[EvalPoint] {
+        &self.evaluations
+    }
+
+    /// The greedy policy of the online network, for inference.
+    pub fn online(&self) -> QNetwork {
+        self.online.valid()
+    }
+
+    /// Trains on `env` until `total_env_steps` (or the target return, or an interruption).
+    /// `make_eval_env` builds the environments greedy evaluation runs on; their reward is the
+    /// task's own, whatever `rewards` the learner trains on.
+    pub fn run(
+        &mut self,
+        env: &mut dyn Env,
+        make_eval_env: &dyn Fn() -> Box<dyn Env>,
+        rewards: &mut dyn RewardSource,
+        bootstrap: &dyn BootstrapTarget,
+        monitor: &mut dyn DqnMonitor,
+    ) -> Result<DqnOutcome> {
+        let started = Instant::now();
+        let inner = self.device.clone().inner();
+        let total = self.config.total_env_steps;
+        let mut acting = self.online.valid();
+        let mut observation = env.reset(episode_seed(self.seed, self.episodes));
+        let mut last_loss = None;
+        let mut reached_target = false;
+        while self.env_steps < total && !monitor.interrupted() {
+            let epsilon = self.config.exploration.value(self.env_steps, total);
+            let action = if self.rng.random_bool(epsilon) {
+                self.rng.random_range(0..self.spec.num_actions())
+            } else {
+                greedy_action(&acting, &observation, self.spec.observation, &inner)
+            };
+            let step = env.step(action);
+            self.buffer.push(Transition {
+                observation: &observation,
+                action,
+                reward: step.reward as f32,
+                next_observation: &step.observation,
+                terminated: step.terminated,
+                truncated: step.truncated,
+            })?;
+            self.env_steps += 1;
+            monitor.on_env_step(self.env_steps);
+            observation = if step.done() {
+                self.episodes += 1;
+                env.reset(episode_seed(self.seed, self.episodes))
+            } else {
+                step.observation
+            };
+
+            // Counted on the buffer, not on env_steps, so a resumed run refills it first.
+            if self.buffer.len() >= self.config.learning_starts.max(1)
+                && self.env_steps % self.config.train_freq == 0
+            {
+                for _ in 0..self.config.gradient_steps {
+                    last_loss = Some(self.gradient_step(rewards, bootstrap)?);
+                }
+                acting = self.online.valid();
+            }
+
+            if self.env_steps % self.config.eval_every == 0 || self.env_steps == total {
+                let stats = self.evaluate(make_eval_env);
+                let point = EvalPoint {
+                    env_steps: self.env_steps,
+                    gradient_steps: self.gradient_steps,
+                    episodes: self.episodes,
+                    eval_return_mean: stats.mean(),
+                    eval_return_std: stats.std(),
+                    epsilon,
+                    loss: last_loss,
+                    wall_seconds: self.wall_seconds_before + started.elapsed().as_secs_f64(),
+                };
+                let improved = self
+                    .best
+                    .as_ref()
+                    .is_none_or(|(best, _)| point.eval_return_mean > best.eval_return_mean);
+                if improved {
+                    self.best = Some((point.clone(), self.online.valid()));
+                }
+                self.evaluations.push(point.clone());
+                monitor.on_eval(&point, self)?;
+                if self
+                    .config
+                    .stop_at_return
+                    .is_some_and(|goal| point.eval_return_mean >= goal)
+                {
+                    reached_target = true;
+                    break;
+                }
+            }
+        }
+        self.wall_seconds_before += started.elapsed().as_secs_f64();
+        Ok(DqnOutcome {
+            best: self.best.clone(),
+            last: self.online.valid(),
+            evaluations: self.evaluations.clone(),
+            env_steps: self.env_steps,
+            gradient_steps: self.gradient_steps,
+            reached_target,
+        })
+    }
+
+    /// Greedy returns of the current online network on fresh evaluation episodes.
+    pub fn evaluate(&self, make_eval_env: &dyn Fn() -> Box<dyn Env>) -> EvalStats {
+        let mut policy = Greedy::new(&self.online, self.spec.observation, &self.device);
+        evaluate(
+            make_eval_env,
+            &mut policy,
+            self.config.eval_episodes,
+            self.seed,
+        )
+    }
+
+    /// Stores a transition in the replay buffer (the loop does this at every step).
+    pub fn remember(&mut self, transition: Transition<'_>) -> Result<()> {
+        self.buffer.push(transition)
+    }
+
+    /// One Adam step on the Huber loss between `Q(s, a)` and the TD target, on a batch sampled
+    /// from the replay buffer (which must not be empty); returns the loss.
+    pub fn gradient_step(
+        &mut self,
+        rewards: &mut dyn RewardSource,
+        bootstrap: &dyn BootstrapTarget,
+    ) -> Result<f64> {
+        let inner = self.device.clone().inner();
+        let batch = self
+            .buffer
+            .sample(self.config.batch_size, &mut self.rng, &inner);
+        let online_inference = self.online.valid();
+        let next_values = bootstrap.next_state_values(&batch, &online_inference, &self.target);
+        let y = td_targets(
+            rewards.rewards(&batch),
+            batch.terminated.clone(),
+            next_values,
+            self.config.gamma,
+        );
+
+        let actions = batch.actions.autodiff().unsqueeze_dim(1);
+        let q_sa: Tensor<1> = self
+            .online
+            .forward(batch.observations.autodiff())
+            .gather(1, actions)
+            .squeeze_dim(1);
+        let loss = HuberLossConfig::new(self.config.huber_delta as f32)
+            .init()
+            .forward(q_sa, y.autodiff(), Reduction::Mean);
+        let loss_value = f64::from(loss.clone().into_scalar::<f32>());
+        if !loss_value.is_finite() {
+            return Err(Error::Diverged(format!(
+                "DQN loss is {loss_value} at env step {} (gradient step {}); lower the learning rate",
+                self.env_steps, self.gradient_steps
+            )));
+        }
+        let grads = GradientsParams::from_grads(loss.backward(), &self.online);
+        self.online = self
+            .optimizer
+            .step(self.config.learning_rate, self.online.clone(), grads);
+        self.gradient_steps += 1;
+        match self.config.target_update {
+            TargetUpdate::Hard { every } => {
+                if self.gradient_steps % every == 0 {
+                    self.target = self.online.valid();
+                }
+            }
+            TargetUpdate::Polyak { tau } => {
+                self.target = soft_update(self.target.clone(), &self.online, tau);
+            }
+        }
+        Ok(loss_value)
+    }
+}
+
+/// Adam with the configured gradient clipping.
+pub(super) fn adam(config: &DqnConfig) -> ModuleOptimizer {
+    AdamConfig::new()
+        .with_grad_clipping(
+            config
+                .max_grad_norm
+                .map(|n| GradientClippingConfig::Norm(n as f32)),
+        )
+        .init()
+}
+
+/// The action with the highest Q-value for one observation.
+fn greedy_action(
+    network: &QNetwork,
+    observation: &Observation,
+    space: ObservationSpace,
+    device: &Device,
+) -> usize {
+    let batch = observations::stack([observation], space, device)
+        .expect("observation matches the env's space");
+    argmax_rows(network.forward(batch))[0]
+}

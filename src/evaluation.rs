@@ -1,0 +1,110 @@
+//! Greedy evaluation: whole episodes on fresh environments, never counted as training interaction.
+
+use crate::policy::Policy;
+use perceptual_goals_envs::{Env, Observation};
+use serde::{Deserialize, Serialize};
+
+/// Returns of a set of evaluation episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalStats {
+    pub returns: Vec<f64>,
+    pub lengths: Vec<usize>,
+}
+
+impl EvalStats {
+    pub fn mean(&self) -> f64 {
+        mean(&self.returns)
+    }
+
+    /// Population standard deviation of the returns.
+    pub fn std(&self) -> f64 {
+        let m = self.mean();
+        let var = self.returns.iter().map(|r| (r - m).powi(2)).sum::<f64>()
+            / self.returns.len().max(1) as f64;
+        var.sqrt()
+    }
+
+    pub fn episodes(&self) -> usize {
+        self.returns.len()
+    }
+}
+
+pub fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len().max(1) as f64
+}
+
+/// Seed of evaluation episode `i`: far from training seeds, and the same at every evaluation
+/// point, so learning curves compare policies on the same starts.
+pub fn eval_seed(base: u64, episode: usize) -> u64 {
+    base.wrapping_mul(1_000_003)
+        .wrapping_add(10_000_000 + episode as u64)
+}
+
+/// Runs `episodes` episodes side by side (one batched policy call per step) until each ends by
+/// termination or truncation. `make_env` builds one environment per episode.
+pub fn evaluate(
+    make_env: &dyn Fn() -> Box<dyn Env>,
+    policy: &mut dyn Policy,
+    episodes: usize,
+    seed: u64,
+) -> EvalStats {
+    let mut envs: Vec<Box<dyn Env>> = (0..episodes).map(|_| make_env()).collect();
+    let mut observations: Vec<Observation> = envs
+        .iter_mut()
+        .enumerate()
+        .map(|(i, env)| env.reset(eval_seed(seed, i)))
+        .collect();
+    let mut returns = vec![0.0; episodes];
+    let mut lengths = vec![0; episodes];
+    let mut running: Vec<usize> = (0..episodes).collect();
+    while !running.is_empty() {
+        let batch: Vec<&Observation> = running.iter().map(|&i| &observations[i]).collect();
+        let actions = policy.act(&batch);
+        let mut still = Vec::with_capacity(running.len());
+        for (&i, action) in running.iter().zip(actions) {
+            let step = envs[i].step(action);
+            returns[i] += step.reward;
+            lengths[i] += 1;
+            let done = step.done();
+            observations[i] = step.observation;
+            if !done {
+                still.push(i);
+            }
+        }
+        running = still;
+    }
+    EvalStats { returns, lengths }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::RandomPolicy;
+    use rand::SeedableRng;
+
+    #[test]
+    fn random_cartpole_returns_are_short_and_reproducible() {
+        let make = || perceptual_goals_envs::make("cartpole").unwrap();
+        let run = |s| {
+            let mut policy = RandomPolicy {
+                num_actions: 2,
+                rng: rand::rngs::StdRng::seed_from_u64(s),
+            };
+            evaluate(&make, &mut policy, 10, 3)
+        };
+        let a = run(1);
+        assert_eq!(a, run(1));
+        assert_eq!(a.episodes(), 10);
+        assert!(
+            a.mean() > 8.0 && a.mean() < 60.0,
+            "random CartPole mean {}",
+            a.mean()
+        );
+        assert!(
+            a.lengths
+                .iter()
+                .zip(&a.returns)
+                .all(|(&l, &r)| l as f64 == r)
+        );
+    }
+}

@@ -1,0 +1,101 @@
+//! The one place that builds a burn-train `SupervisedTraining`: the TUI dashboard on a terminal,
+//! compact text lines otherwise, checkpoints every epoch, and resumption.
+
+mod text_renderer;
+
+pub use text_renderer::TextRenderer;
+
+use burn::data::dataloader::DataLoader;
+use burn::train::metric::{Adaptor, LossInput, LossMetric};
+use burn::train::renderer::MetricsRenderer;
+use burn::train::{InferenceStep, LearnerModel, SupervisedTraining, TrainStep};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// How a training shows its progress.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dashboard {
+    /// burn's full-screen terminal dashboard.
+    Tui,
+    /// One line per epoch and split (CI logs, pipes, tests).
+    Text,
+    /// Nothing.
+    Silent,
+}
+
+impl Dashboard {
+    /// The TUI when stdout is a terminal and `no_tui` is not set, text otherwise.
+    pub fn detect(no_tui: bool) -> Self {
+        if !no_tui && std::io::stdout().is_terminal() {
+            Dashboard::Tui
+        } else {
+            Dashboard::Text
+        }
+    }
+}
+
+/// Where a supervised training keeps its files, and how many epochs it runs.
+#[derive(Debug, Clone)]
+pub struct TrainingPlan {
+    /// The Learner's directory: `checkpoint/{model,optim,scheduler}-<epoch>.bpk` and metric logs.
+    pub dir: PathBuf,
+    pub epochs: usize,
+    pub dashboard: Dashboard,
+    /// Continue from the last epoch checkpointed in `dir`, if there is one.
+    pub resume: bool,
+}
+
+/// The last epoch with a complete Learner checkpoint in `dir`, if any.
+pub fn last_checkpoint_epoch(dir: &Path) -> Option<usize> {
+    let checkpoints = dir.join("checkpoint");
+    let epochs = |prefix: &str| -> Vec<usize> {
+        std::fs::read_dir(&checkpoints)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|e| {
+                let name = e.file_name().into_string().ok()?;
+                name.strip_prefix(prefix)?
+                    .strip_suffix(".bpk")?
+                    .parse()
+                    .ok()
+            })
+            .collect()
+    };
+    let optim = epochs("optim-");
+    epochs("model-")
+        .into_iter()
+        .filter(|e| optim.contains(e))
+        .max()
+}
+
+/// A `SupervisedTraining` with loss metrics, per-epoch checkpoints and the chosen dashboard.
+/// Callers add their own metrics, then `launch` it.
+pub fn supervised_training<M: LearnerModel>(
+    plan: &TrainingPlan,
+    train: Arc<dyn DataLoader<<M as TrainStep>::Input>>,
+    valid: Arc<dyn DataLoader<<M as InferenceStep>::Input>>,
+) -> SupervisedTraining<M>
+where
+    <M as TrainStep>::Output: Adaptor<LossInput>,
+    <M as InferenceStep>::Output: Adaptor<LossInput>,
+{
+    let mut training = SupervisedTraining::new(&plan.dir, train, valid)
+        .metric_train_numeric(LossMetric::new())
+        .metric_valid_numeric(LossMetric::new())
+        .with_default_checkpointers()
+        .num_epochs(plan.epochs)
+        .with_application_logger(None);
+    if plan.dashboard != Dashboard::Tui {
+        let renderer: Box<dyn MetricsRenderer> =
+            Box::new(TextRenderer::new(plan.dashboard == Dashboard::Text));
+        training = training.renderer(renderer);
+    }
+    if plan.resume
+        && let Some(epoch) = last_checkpoint_epoch(&plan.dir)
+    {
+        training = training.checkpoint(epoch);
+    }
+    training
+}

@@ -1,0 +1,104 @@
+//! Policies that act in an environment: greedy on a network's outputs, or uniformly random.
+
+use crate::observations::stack;
+use burn::prelude::*;
+use perceptual_goals_envs::{Observation, ObservationSpace};
+use perceptual_goals_models::{BcPolicy, ObservationBatch, QNetwork};
+use rand::RngExt;
+use rand::rngs::StdRng;
+
+/// Picks one action per observation; batched so vectorised evaluation runs one forward pass.
+pub trait Policy {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize>;
+}
+
+/// Index of the largest entry of each row.
+pub fn argmax_rows(values: Tensor<2>) -> Vec<usize> {
+    values
+        .argmax(1)
+        .into_data()
+        .iter::<i64>()
+        .map(|a| a as usize)
+        .collect()
+}
+
+/// A network mapping an observation batch to per-action scores (Q-values or logits).
+pub trait ActionScorer {
+    fn scores(&self, observations: ObservationBatch) -> Tensor<2>;
+}
+
+impl ActionScorer for QNetwork {
+    fn scores(&self, observations: ObservationBatch) -> Tensor<2> {
+        self.forward(observations)
+    }
+}
+
+impl ActionScorer for BcPolicy {
+    fn scores(&self, observations: ObservationBatch) -> Tensor<2> {
+        match observations {
+            ObservationBatch::Vector(x) => self.forward(x),
+            ObservationBatch::Image(_) => panic!("the BC policy takes vector observations"),
+        }
+    }
+}
+
+/// Acts greedily on a network's scores. Holds an inference copy (`valid()`): no autodiff.
+pub struct Greedy<N> {
+    network: N,
+    space: ObservationSpace,
+    device: Device,
+}
+
+impl<N: ActionScorer + Module> Greedy<N> {
+    pub fn new(network: &N, space: ObservationSpace, device: &Device) -> Self {
+        let device = device.clone().inner();
+        Self {
+            network: network.valid().to_device(&device),
+            space,
+            device,
+        }
+    }
+}
+
+impl<N: ActionScorer> Policy for Greedy<N> {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        let batch = stack(observations.iter().copied(), self.space, &self.device)
+            .expect("observations match the environment's space");
+        argmax_rows(self.network.scores(batch))
+    }
+}
+
+/// Uniformly random actions.
+pub struct RandomPolicy {
+    pub num_actions: usize,
+    pub rng: StdRng,
+}
+
+impl Policy for RandomPolicy {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        observations
+            .iter()
+            .map(|_| self.rng.random_range(0..self.num_actions))
+            .collect()
+    }
+}
+
+/// With probability `epsilon` a random action, otherwise the inner policy's.
+pub struct EpsilonGreedy<P> {
+    pub inner: P,
+    pub epsilon: f64,
+    pub num_actions: usize,
+    pub rng: StdRng,
+}
+
+impl<P: Policy> Policy for EpsilonGreedy<P> {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        let mut actions = self.inner.act(observations);
+        for a in &mut actions {
+            if self.rng.random_bool(self.epsilon.clamp(0.0, 1.0)) {
+                *a = self.rng.random_range(0..self.num_actions);
+            }
+        }
+        actions
+    }
+}

@@ -1,0 +1,226 @@
+//! The `pgs` program end to end: outputs of the contract, resumption, clear errors.
+
+use std::path::Path;
+use std::process::Command;
+
+fn pgs(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pgs"))
+        .args(args)
+        .output()
+        .expect("pgs runs")
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn dqn_writes_the_output_contract_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let out_s = out.to_str().unwrap();
+    let config = dir.path().join("small.toml");
+    std::fs::write(&config, "eval_every = 500\neval_episodes = 3\nlearning_starts = 200\ntrain_freq = 50\ngradient_steps = 5\n[network.mlp]\nhidden = [16]\n").unwrap();
+    let config_s = config.to_str().unwrap();
+    let base = [
+        "dqn", "--env", "cartpole", "--device", "ndarray", "--out", out_s, "--config", config_s,
+    ];
+
+    let run = pgs(&[&base[..], &["--steps", "1000"]].concat());
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for file in [
+        "config.json",
+        "metrics.csv",
+        "summary.json",
+        "learning_curve.png",
+        "model.bpk",
+        "model.json",
+        "checkpoint/state.json",
+    ] {
+        assert!(out.join(file).is_file(), "missing {file}");
+    }
+    let summary = json(&out.join("summary.json"));
+    for key in [
+        "method",
+        "env",
+        "seed",
+        "env_steps",
+        "demo_transitions",
+        "wall_seconds",
+        "eval_return_mean",
+        "eval_return_std",
+        "eval_episodes",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["env_steps_total"], 1000);
+    assert_eq!(
+        json(&out.join("config.json"))["dqn"]["network"]["mlp"]["hidden"][0],
+        16
+    );
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert!(metrics.starts_with("env_steps,eval_return_mean,eval_return_std"));
+    assert_eq!(
+        metrics.lines().count(),
+        3,
+        "header and two evaluations:\n{metrics}"
+    );
+
+    let resumed = pgs(&[&base[..], &["--steps", "1500", "--resume"]].concat());
+    let stdout = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert!(
+        stdout.contains("resuming from") && stdout.contains("at env step 1000"),
+        "{stdout}"
+    );
+    assert_eq!(json(&out.join("summary.json"))["env_steps_total"], 1500);
+    assert_eq!(
+        std::fs::read_to_string(out.join("metrics.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        4
+    );
+
+    let eval = pgs(&[
+        "eval",
+        "--policy",
+        out_s,
+        "--episodes",
+        "2",
+        "--device",
+        "ndarray",
+    ]);
+    assert!(
+        eval.status.success(),
+        "{}",
+        String::from_utf8_lossy(&eval.stderr)
+    );
+    assert!(String::from_utf8_lossy(&eval.stdout).contains("greedy return"));
+}
+
+#[test]
+fn demos_then_bc_from_a_random_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    let run = pgs(&[
+        "demos",
+        "--env",
+        "acrobot",
+        "--policy",
+        "random",
+        "--episodes",
+        "1",
+        "--out",
+        demos.to_str().unwrap(),
+        "--device",
+        "ndarray",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        demos.join("demos.json").is_file() && demos.join("actions/episode_00000.npy").is_file()
+    );
+    assert_eq!(json(&demos.join("summary.json"))["demo_transitions"], 500);
+
+    let bc = dir.path().join("bc");
+    let run = pgs(&[
+        "bc",
+        "--env",
+        "acrobot",
+        "--demos",
+        demos.to_str().unwrap(),
+        "--out",
+        bc.to_str().unwrap(),
+        "--epochs",
+        "1",
+        "--device",
+        "ndarray",
+        "--no-tui",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary = json(&bc.join("summary.json"));
+    assert_eq!(summary["method"], "bc");
+    assert_eq!(summary["demo_transitions"], 500);
+
+    // Demonstrations of one env do not fit another.
+    let run = pgs(&[
+        "bc",
+        "--env",
+        "cartpole",
+        "--demos",
+        demos.to_str().unwrap(),
+        "--out",
+        bc.to_str().unwrap(),
+        "--device",
+        "ndarray",
+    ]);
+    assert!(!run.status.success());
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("cartpole has"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+#[test]
+fn bad_input_gets_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let run = pgs(&["dqn", "--env", "pong", "--out", out]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success()
+            && stderr.contains("unknown environment 'pong'")
+            && stderr.contains("cartpole"),
+        "{stderr}"
+    );
+
+    let missing = dir.path().join("nothing-here");
+    let run = pgs(&[
+        "bc",
+        "--env",
+        "cartpole",
+        "--demos",
+        missing.to_str().unwrap(),
+        "--out",
+        out,
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && stderr.contains("nothing-here"),
+        "{stderr}"
+    );
+
+    let config = dir.path().join("bad.toml");
+    std::fs::write(&config, "gamma = 2.0\n").unwrap();
+    let run = pgs(&[
+        "dqn",
+        "--env",
+        "cartpole",
+        "--out",
+        out,
+        "--config",
+        config.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && stderr.contains("gamma"),
+        "{stderr}"
+    );
+}

@@ -1,0 +1,170 @@
+//! DQN on the NdArray CPU backend: TD targets by hand, and a short training that learns.
+
+use burn::prelude::*;
+use perceptual_goals::device::ndarray;
+use perceptual_goals::dqn::{
+    BootstrapTarget, DoubleQ, DqnConfig, DqnTrainer, EnvReward, MaxTargetQ, NetworkConfig,
+    td_targets,
+};
+use perceptual_goals::envs::{Observation, ObservationSpace, make};
+use perceptual_goals::evaluation::evaluate;
+use perceptual_goals::policy::RandomPolicy;
+use perceptual_goals::replay::{ReplayBuffer, Transition};
+use perceptual_goals_models::{MlpQNetworkConfig, ObservationBatch, QNetwork};
+use rand::SeedableRng;
+
+fn floats(t: Tensor<1>) -> Vec<f32> {
+    t.into_data().try_into_vec::<f32>().unwrap()
+}
+
+/// Two transitions with the same reward and next state: one ends in a terminal state, the
+/// other is cut by the time limit.
+fn terminal_and_truncated() -> ReplayBuffer {
+    let mut buffer = ReplayBuffer::new(ObservationSpace::Vector { dim: 2 }, 4).unwrap();
+    let s = Observation::Vector(vec![0.5, -1.0]);
+    let next = Observation::Vector(vec![1.0, 2.0]);
+    for (terminated, truncated) in [(true, false), (false, true)] {
+        buffer
+            .push(Transition {
+                observation: &s,
+                action: 1,
+                reward: 0.5,
+                next_observation: &next,
+                terminated,
+                truncated,
+            })
+            .unwrap();
+    }
+    buffer
+}
+
+#[test]
+fn td_target_bootstraps_through_truncation_but_not_termination() {
+    let device = ndarray();
+    let batch = terminal_and_truncated().batch(&[0, 1], &device);
+    let target = QNetwork::Mlp(
+        MlpQNetworkConfig::new(2, 3)
+            .with_hidden(vec![4])
+            .init(&device),
+    );
+    let online = QNetwork::Mlp(
+        MlpQNetworkConfig::new(2, 3)
+            .with_hidden(vec![4])
+            .init(&device),
+    );
+    let next_q = target.forward(ObservationBatch::Vector(Tensor::from_floats(
+        [[1.0, 2.0]],
+        &device,
+    )));
+    let q: Vec<f32> = next_q.clone().into_data().try_into_vec::<f32>().unwrap();
+    let max_q = q.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+
+    let next = MaxTargetQ.next_state_values(&batch, &online, &target);
+    let y = floats(td_targets(
+        batch.rewards.clone(),
+        batch.terminated.clone(),
+        next,
+        0.9,
+    ));
+    assert!((y[0] - 0.5).abs() < 1e-6, "terminal: y = r, got {}", y[0]);
+    assert!(
+        (y[1] - (0.5 + 0.9 * max_q)).abs() < 1e-5,
+        "truncated: y = r + gamma max Q, got {}",
+        y[1]
+    );
+
+    // Double DQN: the online network picks the action, the target network values it.
+    let online_q: Vec<f32> = online
+        .forward(ObservationBatch::Vector(Tensor::from_floats(
+            [[1.0, 2.0]],
+            &device,
+        )))
+        .into_data()
+        .try_into_vec::<f32>()
+        .unwrap();
+    let pick = (0..3)
+        .max_by(|&a, &b| online_q[a].total_cmp(&online_q[b]))
+        .unwrap();
+    let double = floats(DoubleQ.next_state_values(&batch, &online, &target));
+    assert!((double[1] - q[pick]).abs() < 1e-6);
+}
+
+#[test]
+fn short_cartpole_training_beats_random() {
+    let device = ndarray();
+    let make_env = || make("cartpole").unwrap();
+    let mut random = RandomPolicy {
+        num_actions: 2,
+        rng: rand::rngs::StdRng::seed_from_u64(0),
+    };
+    let random_mean = evaluate(&make_env, &mut random, 20, 0).mean();
+
+    let mut config = DqnConfig::for_env("cartpole");
+    config.total_env_steps = 12_000;
+    config.network = NetworkConfig::Mlp {
+        hidden: vec![64, 64],
+    };
+    config.eval_every = 2_000;
+    config.stop_at_return = None;
+    let mut env = make_env();
+    let mut trainer = DqnTrainer::new(config, env.spec(), 1, &device).unwrap();
+    let outcome = trainer
+        .run(&mut env, &make_env, &mut EnvReward, &MaxTargetQ, &mut ())
+        .unwrap();
+    let (best, _) = outcome.best.unwrap();
+    assert_eq!(outcome.env_steps, 12_000);
+    assert_eq!(outcome.evaluations.len(), 6);
+    assert!(
+        best.eval_return_mean > 3.0 * random_mean,
+        "best greedy return {} vs random {random_mean}",
+        best.eval_return_mean
+    );
+}
+
+#[test]
+fn gradient_step_lowers_the_loss_on_a_fixed_buffer() {
+    let device = ndarray();
+    let spec = make("cartpole").unwrap().spec();
+    let mut config = DqnConfig::for_env("cartpole");
+    config.network = NetworkConfig::Mlp { hidden: vec![32] };
+    config.learning_rate = 1e-3;
+    let mut trainer = DqnTrainer::new(config, spec, 0, &device).unwrap();
+    for i in 0..64 {
+        let s = Observation::Vector(vec![i as f32 / 64.0, 0.0, 0.0, 0.0]);
+        trainer
+            .remember(Transition {
+                observation: &s,
+                action: i % 2,
+                reward: 1.0,
+                next_observation: &s,
+                terminated: true,
+                truncated: false,
+            })
+            .unwrap();
+    }
+    let first = trainer.gradient_step(&mut EnvReward, &MaxTargetQ).unwrap();
+    let last = (0..200)
+        .map(|_| trainer.gradient_step(&mut EnvReward, &MaxTargetQ).unwrap())
+        .last()
+        .unwrap();
+    assert!(last < 0.1 * first, "loss {first} -> {last}");
+}
+
+#[test]
+fn bad_configs_are_refused_with_the_field_named() {
+    let spec = make("cartpole").unwrap().spec();
+    let mut config = DqnConfig::for_env("cartpole");
+    config.batch_size = 0;
+    let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("batch_size"), "{err}");
+    let mut config = DqnConfig::for_env("cartpole");
+    config.network = NetworkConfig::NatureCnn;
+    let err = DqnTrainer::new(config, spec, 0, &ndarray())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("does not fit"), "{err}");
+}
