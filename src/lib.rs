@@ -30,3 +30,8 @@ pub mod schedule;
 pub use error::{Error, Result};
 pub use perceptual_goals_envs as envs;
 pub use perceptual_goals_models as models;
+
+/// Compiles the README's Rust examples as doctests, so they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

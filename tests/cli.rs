@@ -157,6 +157,35 @@ fn demos_then_bc_from_a_random_policy() {
     let summary = json(&bc.join("summary.json"));
     assert_eq!(summary["method"], "bc");
     assert_eq!(summary["demo_transitions"], 500);
+    assert!(bc.join("learner/checkpoint/model-1.bpk").is_file());
+
+    // Resuming trains only the epochs after the last checkpoint.
+    let run = pgs(&[
+        "bc",
+        "--env",
+        "acrobot",
+        "--demos",
+        demos.to_str().unwrap(),
+        "--out",
+        bc.to_str().unwrap(),
+        "--epochs",
+        "2",
+        "--resume",
+        "--device",
+        "ndarray",
+        "--no-tui",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("epoch 2/2") && !stdout.contains("epoch 1/2"),
+        "{stdout}"
+    );
+    assert!(bc.join("learner/checkpoint/model-2.bpk").is_file());
 
     // Demonstrations of one env do not fit another.
     let run = pgs(&[

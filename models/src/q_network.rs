@@ -4,6 +4,8 @@ use crate::{MlpQNetwork, NatureCnn, ObservationBatch};
 use burn::prelude::*;
 
 /// Either Q-network, so one trainer serves vector and image environments.
+// A run holds three of these (online, target, acting): the variants' size difference is moot.
+#[allow(clippy::large_enum_variant)]
 #[derive(Module, Debug)]
 pub enum QNetwork {
     Mlp(MlpQNetwork),

@@ -33,7 +33,7 @@ pub struct BcArgs {
 pub fn run(args: BcArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = common.device.device()?;
+    let device = super::common::device(common.device)?;
     let env = make(&common.env)?;
     let spec = env.spec();
     let mut config = config_file::with_overrides(&BcConfig::default(), common.config.as_deref())?;

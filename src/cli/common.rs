@@ -1,8 +1,25 @@
 //! Flags every subcommand shares.
 
+use burn::prelude::Device;
 use clap::Args;
 use perceptual_goals::device::DeviceChoice;
 use std::path::PathBuf;
+
+/// The chosen device. Some burn internals (optimizer-state loading, data loaders without a
+/// device) fall back to `Device::default()`, which is wgpu whenever wgpu is compiled in; pinning
+/// `BURN_DEVICE` to the chosen backend keeps a CPU run from starting a GPU device.
+pub fn device(choice: DeviceChoice) -> perceptual_goals::Result<Device> {
+    if std::env::var_os("BURN_DEVICE").is_none() {
+        let name = match choice {
+            DeviceChoice::Ndarray => "ndarray",
+            DeviceChoice::Flex => "flex",
+            DeviceChoice::Wgpu => "wgpu",
+        };
+        // SAFETY: called before any thread of this process is started.
+        unsafe { std::env::set_var("BURN_DEVICE", name) };
+    }
+    choice.device()
+}
 
 #[derive(Args, Debug, Clone)]
 pub struct CommonArgs {

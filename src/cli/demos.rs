@@ -34,7 +34,7 @@ pub struct DemosArgs {
 pub fn run(args: DemosArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = common.device.device()?;
+    let device = super::common::device(common.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
     if args.episodes == 0 && args.transitions == 0 {

@@ -62,7 +62,7 @@ struct Monitor<'a> {
 
 impl DqnMonitor for Monitor<'_> {
     fn on_env_step(&mut self, env_steps: usize) {
-        if env_steps % 100 == 0 {
+        if env_steps.is_multiple_of(100) {
             self.progress.set(env_steps as u64);
         }
     }
@@ -85,7 +85,7 @@ impl DqnMonitor for Monitor<'_> {
 
 pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     let common = &args.common;
-    let device = common.device.device()?;
+    let device = super::common::device(common.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
     let out = RunDir::create(&common.out)?;

@@ -32,7 +32,7 @@ pub struct EvalArgs {
 
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = args.device.device()?;
+    let device = super::common::device(args.device)?;
     let (description, mut policy) = load_policy(&args.policy, &device)?;
     let env_name = args
         .env

@@ -32,17 +32,13 @@ pub struct EvalPoint {
     pub wall_seconds: f64,
 }
 
-/// Observes a run from the outside: progress, checkpoints, interruption. All methods default
-/// to doing nothing.
+/// Observes a run from the outside: progress and checkpoints. Both methods default to doing
+/// nothing.
 pub trait DqnMonitor {
     fn on_env_step(&mut self, _env_steps: usize) {}
     /// Called after each evaluation with the trainer in a consistent state (e.g. to checkpoint).
     fn on_eval(&mut self, _point: &EvalPoint, _trainer: &DqnTrainer) -> Result<()> {
         Ok(())
-    }
-    /// Polled every step; `true` ends the run after the current step, like a finished one.
-    fn interrupted(&self) -> bool {
-        false
     }
 }
 
@@ -58,7 +54,7 @@ pub struct DqnOutcome {
     pub evaluations: Vec<EvalPoint>,
     pub env_steps: usize,
     pub gradient_steps: usize,
-    /// The run ended because an evaluation reached `stop_at_return`.
+    /// The run ended early because an evaluation reached `stop_at_return`.
     pub reached_target: bool,
 }
 
@@ -201,7 +197,7 @@ impl DqnTrainer {
         let mut observation = env.reset(episode_seed(self.seed, self.episodes));
         let mut last_loss = None;
         let mut reached_target = false;
-        while self.env_steps < total && !monitor.interrupted() {
+        while self.env_steps < total {
             let epsilon = self.config.exploration.value(self.env_steps, total);
             let action = if self.rng.random_bool(epsilon) {
                 self.rng.random_range(0..self.spec.num_actions())
@@ -228,7 +224,7 @@ impl DqnTrainer {
 
             // Counted on the buffer, not on env_steps, so a resumed run refills it first.
             if self.buffer.len() >= self.config.learning_starts.max(1)
-                && self.env_steps % self.config.train_freq == 0
+                && self.env_steps.is_multiple_of(self.config.train_freq)
             {
                 for _ in 0..self.config.gradient_steps {
                     last_loss = Some(self.gradient_step(rewards, bootstrap)?);
@@ -236,7 +232,7 @@ impl DqnTrainer {
                 acting = self.online.valid();
             }
 
-            if self.env_steps % self.config.eval_every == 0 || self.env_steps == total {
+            if self.env_steps.is_multiple_of(self.config.eval_every) || self.env_steps == total {
                 let stats = self.evaluate(make_eval_env);
                 let point = EvalPoint {
                     env_steps: self.env_steps,
@@ -337,7 +333,7 @@ impl DqnTrainer {
         self.gradient_steps += 1;
         match self.config.target_update {
             TargetUpdate::Hard { every } => {
-                if self.gradient_steps % every == 0 {
+                if self.gradient_steps.is_multiple_of(every) {
                     self.target = self.online.valid();
                 }
             }

@@ -115,11 +115,8 @@ impl TrainingProgressLogger for TextRenderer {
 
     fn end(&mut self) {}
 
-    fn log_event_training(&mut self, event: String) {
-        if self.verbose {
-            println!("{}: {event}", self.label);
-        }
-    }
+    /// burn reports every iteration as an event: too fine for a log.
+    fn log_event_training(&mut self, _event: String) {}
 }
 
 impl EvaluationProgressLogger for TextRenderer {
