@@ -4,7 +4,9 @@
 //! device (NdArray or Flex on the CPU, wgpu on a GPU): the backend is chosen at run time by the
 //! device, so the same code trains everywhere.
 
+mod action_remap;
 mod bc_policy;
+mod latent_policy;
 mod mlp_q_network;
 mod nature_cnn;
 mod observation_batch;
@@ -12,7 +14,11 @@ mod polyak;
 mod q_network;
 mod state_embedding;
 
+pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
+pub use latent_policy::{
+    LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig, LatentPrediction,
+};
 pub use mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
 pub use nature_cnn::{NatureCnn, NatureCnnConfig};
 pub use observation_batch::ObservationBatch;

@@ -1,0 +1,98 @@
+//! ILPO's action remapping network (§7.2.3, appendix A.4.1.1): `pi_xi(a | z, E_a(s))`, which
+//! turns the latent policy's choice into an action of the real environment.
+
+use crate::{StateEmbedding, StateEmbeddingConfig};
+use burn::nn::loss::CrossEntropyLossConfig;
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use burn::prelude::*;
+
+/// Configuration of [`ActionRemapNetwork`].
+#[derive(Config, Debug)]
+pub struct ActionRemapNetworkConfig {
+    /// Size of the state vector.
+    pub state_dim: usize,
+    /// Number of latent actions |Z|.
+    pub num_latents: usize,
+    /// Number of real actions |A|.
+    pub num_actions: usize,
+    /// Width of the one-hot latent's encoding.
+    #[config(default = 256)]
+    pub latent_width: usize,
+    /// Widths of the two hidden layers.
+    #[config(default = "[64, 32]")]
+    pub hidden: [usize; 2],
+    /// Leak of every leaky ReLU.
+    #[config(default = 0.2)]
+    pub negative_slope: f64,
+}
+
+/// `pi_xi(a|z, s) = softmax(FC_|A|(FC_32(lrelu(FC_64(lrelu([FC_256(onehot z), E_a(s)]))))))`, with its
+/// own state embedding `E_a` shaped like `E_p`.
+#[derive(Module, Debug)]
+pub struct ActionRemapNetwork {
+    embedding: StateEmbedding,
+    latent_encoder: Linear,
+    fc1: Linear,
+    fc2: Linear,
+    output: Linear,
+    activation: LeakyRelu,
+    num_latents: usize,
+}
+
+impl ActionRemapNetworkConfig {
+    pub fn init(&self, device: &Device) -> ActionRemapNetwork {
+        let embedding = StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        ActionRemapNetwork {
+            latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
+            fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.hidden[0]).init(device),
+            fc2: LinearConfig::new(self.hidden[0], self.hidden[1]).init(device),
+            output: LinearConfig::new(self.hidden[1], self.num_actions).init(device),
+            embedding: embedding.init(device),
+            activation: LeakyReluConfig::new().with_negative_slope(self.negative_slope).init(),
+            num_latents: self.num_latents,
+        }
+    }
+}
+
+impl ActionRemapNetwork {
+    /// Action logits `[batch, |A|]` for states `[batch, dim]` and latents `[batch]`.
+    pub fn forward(&self, states: Tensor<2>, latents: Tensor<1, Int>) -> Tensor<2> {
+        let codes = self.latent_encoder.forward(latents.one_hot(self.num_latents).float());
+        let x = Tensor::cat(vec![codes, self.embedding.forward(states)], 1);
+        let x = self.activation.forward(x);
+        let x = self.activation.forward(self.fc1.forward(x));
+        self.output.forward(self.fc2.forward(x))
+    }
+
+    /// Eq. 45: cross-entropy of the actions taken, given the latent each transition looked like.
+    pub fn loss(&self, states: Tensor<2>, latents: Tensor<1, Int>, actions: Tensor<1, Int>) -> Tensor<1> {
+        let logits = self.forward(states, latents);
+        CrossEntropyLossConfig::new().init(&logits.device()).forward(logits, actions)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::optim::{AdamConfig, GradientsParams};
+
+    #[test]
+    #[allow(deprecated)]
+    fn learns_a_latent_to_action_mapping() {
+        let device = Device::ndarray().autodiff();
+        device.seed(1);
+        let mut net = ActionRemapNetworkConfig::new(2, 3, 3).init(&device);
+        let states = Tensor::<2>::from_floats([[0.1, 0.2], [0.3, -0.1], [-0.5, 0.5], [0.0, 0.0]], &device);
+        let latents = Tensor::<1, Int>::from_ints([0, 1, 2, 1], &device);
+        let actions = Tensor::<1, Int>::from_ints([2, 0, 1, 0], &device); // a = (z + 2) mod 3
+        let mut optim = AdamConfig::new().init();
+        for _ in 0..100 {
+            let loss = net.loss(states.clone(), latents.clone(), actions.clone());
+            let grads = GradientsParams::from_grads(loss.backward(), &net);
+            net = optim.step(2e-3, net, grads);
+        }
+        let logits = net.valid().forward(states.inner(), latents.inner());
+        let picked: Vec<i64> = logits.argmax(1).squeeze_dim::<1>(1).try_to_vec_as::<i64>().unwrap();
+        assert_eq!(picked, vec![2, 0, 1, 0]);
+    }
+}

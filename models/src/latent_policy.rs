@@ -1,0 +1,233 @@
+//! ILPO's latent policy network (dissertation §7.2.2, appendix A.4.1.1): a latent forward model
+//! `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
+
+use crate::{StateEmbedding, StateEmbeddingConfig};
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use burn::prelude::*;
+use burn::tensor::activation::softmax;
+
+/// Configuration of [`LatentPolicyNetwork`].
+#[derive(Config, Debug)]
+pub struct LatentPolicyNetworkConfig {
+    /// Size of the state vector.
+    pub state_dim: usize,
+    /// Number of latent actions |Z| (independent of the number of real actions).
+    pub num_latents: usize,
+    /// Width of the one-hot latent's encoding and of the generator's first layer.
+    #[config(default = 256)]
+    pub latent_width: usize,
+    /// Width of the generator's second layer.
+    #[config(default = 128)]
+    pub generator_hidden: usize,
+    /// Leak of every leaky ReLU.
+    #[config(default = 0.2)]
+    pub negative_slope: f64,
+}
+
+/// `G(s, z) = FC_dim(lrelu(FC_128(lrelu(FC_256([FC_256(onehot z), lrelu(E_p(s))])))))`, one
+/// generator shared by all latents. It predicts the state difference `s' - s`.
+#[derive(Module, Debug)]
+pub struct LatentGenerator {
+    latent_encoder: Linear,
+    fc1: Linear,
+    fc2: Linear,
+    output: Linear,
+    activation: LeakyRelu,
+}
+
+impl LatentGenerator {
+    /// Predicted differences `[batch, |Z|, dim]` for every latent, from `lrelu(E_p(s))`.
+    fn forward(&self, embedded: Tensor<2>, num_latents: usize) -> Tensor<3> {
+        let [batch, width] = embedded.dims();
+        let device = embedded.device();
+        let one_hot: Tensor<2> = Tensor::<1, Int>::arange(0..num_latents as i64, &device)
+            .one_hot(num_latents)
+            .float();
+        let codes = self.latent_encoder.forward(one_hot); // [Z, w]
+        let code_width = codes.dims()[1];
+        let codes = codes.unsqueeze_dim::<3>(0).expand([batch, num_latents, code_width]);
+        let states = embedded.unsqueeze_dim::<3>(1).expand([batch, num_latents, width]);
+        let x: Tensor<2> = Tensor::cat(vec![codes, states], 2).reshape([batch * num_latents, code_width + width]);
+        let x = self.activation.forward(self.fc1.forward(x));
+        let x = self.activation.forward(self.fc2.forward(x));
+        let out = self.output.forward(x);
+        let dim = out.dims()[1];
+        out.reshape([batch, num_latents, dim])
+    }
+}
+
+/// The latent policy network: embedding `E_p`, generator `G` and prior `pi(z|s)`.
+#[derive(Module, Debug)]
+pub struct LatentPolicyNetwork {
+    embedding: StateEmbedding,
+    generator: LatentGenerator,
+    prior: Linear,
+    activation: LeakyRelu,
+    num_latents: usize,
+}
+
+/// What the network predicts for a batch of states.
+#[derive(Debug, Clone)]
+pub struct LatentPrediction {
+    /// `G(s, z)`: predicted `s' - s`, `[batch, |Z|, dim]`.
+    pub deltas: Tensor<3>,
+    /// Logits of `pi(z|s)`, `[batch, |Z|]`.
+    pub prior_logits: Tensor<2>,
+}
+
+/// The two losses of eq. 42 (each `[1]`).
+#[derive(Debug, Clone)]
+pub struct LatentPolicyLosses {
+    /// Eq. 38: batch mean of `min_z ||Delta - G(s, z)||^2`; trains the generator and `E_p`.
+    pub min: Tensor<1>,
+    /// Eq. 41: batch mean of `||Delta - sum_z pi(z|s) stopgrad(G(s, z))||^2`; trains the prior
+    /// (and `E_p` through it), never the generator.
+    pub expectation: Tensor<1>,
+}
+
+impl LatentPolicyNetworkConfig {
+    pub fn init(&self, device: &Device) -> LatentPolicyNetwork {
+        assert!(self.num_latents > 0, "ILPO needs at least one latent action");
+        let embedding = StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let activation = LeakyReluConfig::new().with_negative_slope(self.negative_slope).init();
+        LatentPolicyNetwork {
+            generator: LatentGenerator {
+                latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
+                fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.latent_width).init(device),
+                fc2: LinearConfig::new(self.latent_width, self.generator_hidden).init(device),
+                output: LinearConfig::new(self.generator_hidden, self.state_dim).init(device),
+                activation: activation.clone(),
+            },
+            prior: LinearConfig::new(embedding.output_dim, self.num_latents).init(device),
+            embedding: embedding.init(device),
+            activation,
+            num_latents: self.num_latents,
+        }
+    }
+}
+
+impl LatentPolicyNetwork {
+    pub fn num_latents(&self) -> usize {
+        self.num_latents
+    }
+
+    /// Generator outputs and prior logits for `[batch, dim]` states.
+    pub fn forward(&self, states: Tensor<2>) -> LatentPrediction {
+        let embedded = self.activation.forward(self.embedding.forward(states));
+        LatentPrediction {
+            deltas: self.generator.forward(embedded.clone(), self.num_latents),
+            prior_logits: self.prior.forward(embedded),
+        }
+    }
+
+    /// `E_p(s)`, the embedding eq. 44 measures distances in.
+    pub fn embed(&self, states: Tensor<2>) -> Tensor<2> {
+        self.embedding.forward(states)
+    }
+
+    /// The losses of eq. 38 and 41 for `(s, s')` pairs.
+    pub fn losses(&self, states: Tensor<2>, next_states: Tensor<2>) -> LatentPolicyLosses {
+        let prediction = self.forward(states.clone());
+        let delta = (next_states - states).unsqueeze_dim::<3>(1); // [B, 1, D]
+        let errors: Tensor<2> = (delta.clone() - prediction.deltas.clone())
+            .powf_scalar(2.0)
+            .sum_dim(2)
+            .squeeze_dim(2); // [B, Z]
+        let min = errors.min_dim(1).mean();
+        let probs = softmax(prediction.prior_logits, 1).unsqueeze_dim::<3>(2); // [B, Z, 1]
+        let expected = (probs * prediction.deltas.detach()).sum_dim(1); // [B, 1, D]
+        let expectation = (delta - expected).powf_scalar(2.0).sum_dim(2).mean();
+        LatentPolicyLosses { min, expectation }
+    }
+
+    /// The latent whose predicted next state is closest to the observed one, per transition:
+    /// eq. 43 in state space, or eq. 44 in the embedding `E_p` when `in_embedding`.
+    pub fn closest_latent(&self, states: Tensor<2>, next_states: Tensor<2>, in_embedding: bool) -> Tensor<1, Int> {
+        let [batch, dim] = states.dims();
+        let z = self.num_latents;
+        let predicted = self.forward(states.clone()).deltas + states.unsqueeze_dim::<3>(1); // [B, Z, D]
+        let distances: Tensor<2> = if in_embedding {
+            let predicted = self.embed(predicted.reshape([batch * z, dim]));
+            let width = predicted.dims()[1];
+            let observed = self.embed(next_states).unsqueeze_dim::<3>(1);
+            (predicted.reshape([batch, z, width]) - observed).powf_scalar(2.0).sum_dim(2).squeeze_dim(2)
+        } else {
+            (predicted - next_states.unsqueeze_dim::<3>(1)).powf_scalar(2.0).sum_dim(2).squeeze_dim(2)
+        };
+        distances.argmin(1).squeeze_dim(1)
+    }
+
+    /// The most likely latent `argmax_z pi(z|s)` per state.
+    pub fn greedy_latent(&self, states: Tensor<2>) -> Tensor<1, Int> {
+        self.forward(states).prior_logits.argmax(1).squeeze_dim(1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::optim::{AdamConfig, GradientsParams};
+
+    #[allow(deprecated)]
+    fn device() -> Device {
+        Device::ndarray().autodiff()
+    }
+
+    #[test]
+    fn shapes_follow_the_latent_count() {
+        let device = device();
+        let net = LatentPolicyNetworkConfig::new(4, 3).init(&device);
+        let p = net.forward(Tensor::zeros([5, 4], &device));
+        assert_eq!(p.deltas.dims(), [5, 3, 4]);
+        assert_eq!(p.prior_logits.dims(), [5, 3]);
+        let z = net.closest_latent(Tensor::zeros([5, 4], &device), Tensor::ones([5, 4], &device), true);
+        assert_eq!(z.dims(), [5]);
+    }
+
+    #[test]
+    fn expectation_loss_gives_the_generator_no_gradient() {
+        let device = device();
+        let net = LatentPolicyNetworkConfig::new(3, 2).init(&device);
+        let s = Tensor::<2>::from_floats([[0.1, 0.2, 0.3], [1.0, -1.0, 0.5]], &device);
+        let next = s.clone() + 0.5;
+        let mut grads = net.losses(s.clone(), next.clone()).expectation.backward();
+        let generator = GradientsParams::from_module(&mut grads, &net.generator);
+        assert_eq!(generator.len(), 0, "L_exp reached the generator");
+        let prior = GradientsParams::from_module(&mut grads, &net.prior);
+        assert!(prior.len() > 0, "L_exp trains the prior");
+        let embedding = GradientsParams::from_module(&mut grads, &net.embedding);
+        assert!(embedding.len() > 0, "L_exp trains E_p through the prior");
+
+        let mut grads = net.losses(s, next).min.backward();
+        assert!(GradientsParams::from_module(&mut grads, &net.generator).len() > 0);
+        assert_eq!(GradientsParams::from_module(&mut grads, &net.prior).len(), 0);
+    }
+
+    #[test]
+    fn learns_two_transition_modes_and_which_one_each_state_takes() {
+        // States on a line; state x > 0 always moves +1, x < 0 always moves -1.
+        let device = device();
+        device.seed(0);
+        let xs: Vec<f32> = (0..32).map(|i| i as f32 / 16.0 - 1.0 + 1.0 / 32.0).collect();
+        let states = Tensor::<1>::from_floats(xs.as_slice(), &device).reshape([32, 1]);
+        let moves = states.clone().sign();
+        let next = states.clone() + moves.clone();
+        let mut net = LatentPolicyNetworkConfig::new(1, 2).init(&device);
+        let mut optim = AdamConfig::new().with_beta_1(0.5).init();
+        for _ in 0..400 {
+            let losses = net.losses(states.clone(), next.clone());
+            let grads = GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+            net = optim.step(1e-3, net, grads);
+        }
+        let net = net.valid();
+        let (s, next) = (states.inner(), next.inner());
+        let losses = net.losses(s.clone(), next.clone());
+        assert!(losses.min.into_scalar::<f32>() < 0.01);
+        assert!(losses.expectation.into_scalar::<f32>() < 0.05);
+        // The latent the prior picks is the one whose prediction matches the observed move.
+        let picked: Vec<i64> = net.greedy_latent(s.clone()).try_to_vec_as::<i64>().unwrap();
+        let closest: Vec<i64> = net.closest_latent(s, next, false).try_to_vec_as::<i64>().unwrap();
+        assert_eq!(picked, closest);
+        assert!(picked.contains(&0) && picked.contains(&1), "both latents in use: {picked:?}");
+    }
+}
