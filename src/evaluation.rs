@@ -29,6 +29,24 @@ impl EvalStats {
     }
 }
 
+/// One point of a learning curve: greedy returns after `env_steps` of training interaction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    pub env_steps: usize,
+    pub eval_return_mean: f64,
+    pub eval_return_std: f64,
+}
+
+impl CurvePoint {
+    pub fn new(env_steps: usize, stats: &EvalStats) -> Self {
+        Self {
+            env_steps,
+            eval_return_mean: stats.mean(),
+            eval_return_std: stats.std(),
+        }
+    }
+}
+
 pub fn mean(values: &[f64]) -> f64 {
     values.iter().sum::<f64>() / values.len().max(1) as f64
 }

@@ -11,12 +11,14 @@
 
 pub mod atomic;
 pub mod bc;
+pub mod bco;
 pub mod config_file;
 pub mod data;
 pub mod device;
 pub mod dqn;
 mod error;
 pub mod evaluation;
+pub mod ilpo;
 pub mod learner;
 pub mod module_file;
 pub mod observations;

@@ -67,6 +67,7 @@ fn behavioural_cloning_imitates_a_controller() {
         dir: dir.path().to_path_buf(),
         epochs: 4,
         dashboard: Dashboard::Silent,
+        checkpoints: true,
         resume: false,
     };
     let config = BcConfig {
@@ -97,6 +98,7 @@ fn behavioural_cloning_refuses_bad_demonstrations() {
         dir: tempfile::tempdir().unwrap().keep(),
         epochs: 1,
         dashboard: Dashboard::Silent,
+        checkpoints: true,
         resume: false,
     };
     let too_big = BcConfig {

@@ -41,14 +41,18 @@ pub struct ActionRemapNetwork {
 
 impl ActionRemapNetworkConfig {
     pub fn init(&self, device: &Device) -> ActionRemapNetwork {
-        let embedding = StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let embedding =
+            StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
         ActionRemapNetwork {
             latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
-            fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.hidden[0]).init(device),
+            fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.hidden[0])
+                .init(device),
             fc2: LinearConfig::new(self.hidden[0], self.hidden[1]).init(device),
             output: LinearConfig::new(self.hidden[1], self.num_actions).init(device),
             embedding: embedding.init(device),
-            activation: LeakyReluConfig::new().with_negative_slope(self.negative_slope).init(),
+            activation: LeakyReluConfig::new()
+                .with_negative_slope(self.negative_slope)
+                .init(),
             num_latents: self.num_latents,
         }
     }
@@ -57,7 +61,9 @@ impl ActionRemapNetworkConfig {
 impl ActionRemapNetwork {
     /// Action logits `[batch, |A|]` for states `[batch, dim]` and latents `[batch]`.
     pub fn forward(&self, states: Tensor<2>, latents: Tensor<1, Int>) -> Tensor<2> {
-        let codes = self.latent_encoder.forward(latents.one_hot(self.num_latents).float());
+        let codes = self
+            .latent_encoder
+            .forward(latents.one_hot(self.num_latents).float());
         let x = Tensor::cat(vec![codes, self.embedding.forward(states)], 1);
         let x = self.activation.forward(x);
         let x = self.activation.forward(self.fc1.forward(x));
@@ -65,9 +71,16 @@ impl ActionRemapNetwork {
     }
 
     /// Eq. 45: cross-entropy of the actions taken, given the latent each transition looked like.
-    pub fn loss(&self, states: Tensor<2>, latents: Tensor<1, Int>, actions: Tensor<1, Int>) -> Tensor<1> {
+    pub fn loss(
+        &self,
+        states: Tensor<2>,
+        latents: Tensor<1, Int>,
+        actions: Tensor<1, Int>,
+    ) -> Tensor<1> {
         let logits = self.forward(states, latents);
-        CrossEntropyLossConfig::new().init(&logits.device()).forward(logits, actions)
+        CrossEntropyLossConfig::new()
+            .init(&logits.device())
+            .forward(logits, actions)
     }
 }
 
@@ -82,7 +95,8 @@ mod tests {
         let device = Device::ndarray().autodiff();
         device.seed(1);
         let mut net = ActionRemapNetworkConfig::new(2, 3, 3).init(&device);
-        let states = Tensor::<2>::from_floats([[0.1, 0.2], [0.3, -0.1], [-0.5, 0.5], [0.0, 0.0]], &device);
+        let states =
+            Tensor::<2>::from_floats([[0.1, 0.2], [0.3, -0.1], [-0.5, 0.5], [0.0, 0.0]], &device);
         let latents = Tensor::<1, Int>::from_ints([0, 1, 2, 1], &device);
         let actions = Tensor::<1, Int>::from_ints([2, 0, 1, 0], &device); // a = (z + 2) mod 3
         let mut optim = AdamConfig::new().init();
@@ -92,7 +106,11 @@ mod tests {
             net = optim.step(2e-3, net, grads);
         }
         let logits = net.valid().forward(states.inner(), latents.inner());
-        let picked: Vec<i64> = logits.argmax(1).squeeze_dim::<1>(1).try_to_vec_as::<i64>().unwrap();
+        let picked: Vec<i64> = logits
+            .argmax(1)
+            .squeeze_dim::<1>(1)
+            .try_to_vec_as::<i64>()
+            .unwrap();
         assert_eq!(picked, vec![2, 0, 1, 0]);
     }
 }

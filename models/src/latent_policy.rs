@@ -45,9 +45,14 @@ impl LatentGenerator {
             .float();
         let codes = self.latent_encoder.forward(one_hot); // [Z, w]
         let code_width = codes.dims()[1];
-        let codes = codes.unsqueeze_dim::<3>(0).expand([batch, num_latents, code_width]);
-        let states = embedded.unsqueeze_dim::<3>(1).expand([batch, num_latents, width]);
-        let x: Tensor<2> = Tensor::cat(vec![codes, states], 2).reshape([batch * num_latents, code_width + width]);
+        let codes = codes
+            .unsqueeze_dim::<3>(0)
+            .expand([batch, num_latents, code_width]);
+        let states = embedded
+            .unsqueeze_dim::<3>(1)
+            .expand([batch, num_latents, width]);
+        let x: Tensor<2> =
+            Tensor::cat(vec![codes, states], 2).reshape([batch * num_latents, code_width + width]);
         let x = self.activation.forward(self.fc1.forward(x));
         let x = self.activation.forward(self.fc2.forward(x));
         let out = self.output.forward(x);
@@ -87,13 +92,20 @@ pub struct LatentPolicyLosses {
 
 impl LatentPolicyNetworkConfig {
     pub fn init(&self, device: &Device) -> LatentPolicyNetwork {
-        assert!(self.num_latents > 0, "ILPO needs at least one latent action");
-        let embedding = StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
-        let activation = LeakyReluConfig::new().with_negative_slope(self.negative_slope).init();
+        assert!(
+            self.num_latents > 0,
+            "ILPO needs at least one latent action"
+        );
+        let embedding =
+            StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let activation = LeakyReluConfig::new()
+            .with_negative_slope(self.negative_slope)
+            .init();
         LatentPolicyNetwork {
             generator: LatentGenerator {
                 latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
-                fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.latent_width).init(device),
+                fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.latent_width)
+                    .init(device),
                 fc2: LinearConfig::new(self.latent_width, self.generator_hidden).init(device),
                 output: LinearConfig::new(self.generator_hidden, self.state_dim).init(device),
                 activation: activation.clone(),
@@ -142,7 +154,12 @@ impl LatentPolicyNetwork {
 
     /// The latent whose predicted next state is closest to the observed one, per transition:
     /// eq. 43 in state space, or eq. 44 in the embedding `E_p` when `in_embedding`.
-    pub fn closest_latent(&self, states: Tensor<2>, next_states: Tensor<2>, in_embedding: bool) -> Tensor<1, Int> {
+    pub fn closest_latent(
+        &self,
+        states: Tensor<2>,
+        next_states: Tensor<2>,
+        in_embedding: bool,
+    ) -> Tensor<1, Int> {
         let [batch, dim] = states.dims();
         let z = self.num_latents;
         let predicted = self.forward(states.clone()).deltas + states.unsqueeze_dim::<3>(1); // [B, Z, D]
@@ -150,9 +167,15 @@ impl LatentPolicyNetwork {
             let predicted = self.embed(predicted.reshape([batch * z, dim]));
             let width = predicted.dims()[1];
             let observed = self.embed(next_states).unsqueeze_dim::<3>(1);
-            (predicted.reshape([batch, z, width]) - observed).powf_scalar(2.0).sum_dim(2).squeeze_dim(2)
+            (predicted.reshape([batch, z, width]) - observed)
+                .powf_scalar(2.0)
+                .sum_dim(2)
+                .squeeze_dim(2)
         } else {
-            (predicted - next_states.unsqueeze_dim::<3>(1)).powf_scalar(2.0).sum_dim(2).squeeze_dim(2)
+            (predicted - next_states.unsqueeze_dim::<3>(1))
+                .powf_scalar(2.0)
+                .sum_dim(2)
+                .squeeze_dim(2)
         };
         distances.argmin(1).squeeze_dim(1)
     }
@@ -180,7 +203,11 @@ mod tests {
         let p = net.forward(Tensor::zeros([5, 4], &device));
         assert_eq!(p.deltas.dims(), [5, 3, 4]);
         assert_eq!(p.prior_logits.dims(), [5, 3]);
-        let z = net.closest_latent(Tensor::zeros([5, 4], &device), Tensor::ones([5, 4], &device), true);
+        let z = net.closest_latent(
+            Tensor::zeros([5, 4], &device),
+            Tensor::ones([5, 4], &device),
+            true,
+        );
         assert_eq!(z.dims(), [5]);
     }
 
@@ -200,7 +227,10 @@ mod tests {
 
         let mut grads = net.losses(s, next).min.backward();
         assert!(GradientsParams::from_module(&mut grads, &net.generator).len() > 0);
-        assert_eq!(GradientsParams::from_module(&mut grads, &net.prior).len(), 0);
+        assert_eq!(
+            GradientsParams::from_module(&mut grads, &net.prior).len(),
+            0
+        );
     }
 
     #[test]
@@ -208,7 +238,9 @@ mod tests {
         // States on a line; state x > 0 always moves +1, x < 0 always moves -1.
         let device = device();
         device.seed(0);
-        let xs: Vec<f32> = (0..32).map(|i| i as f32 / 16.0 - 1.0 + 1.0 / 32.0).collect();
+        let xs: Vec<f32> = (0..32)
+            .map(|i| i as f32 / 16.0 - 1.0 + 1.0 / 32.0)
+            .collect();
         let states = Tensor::<1>::from_floats(xs.as_slice(), &device).reshape([32, 1]);
         let moves = states.clone().sign();
         let next = states.clone() + moves.clone();
@@ -216,7 +248,8 @@ mod tests {
         let mut optim = AdamConfig::new().with_beta_1(0.5).init();
         for _ in 0..400 {
             let losses = net.losses(states.clone(), next.clone());
-            let grads = GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+            let grads =
+                GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
             net = optim.step(1e-3, net, grads);
         }
         let net = net.valid();
@@ -226,8 +259,14 @@ mod tests {
         assert!(losses.expectation.into_scalar::<f32>() < 0.05);
         // The latent the prior picks is the one whose prediction matches the observed move.
         let picked: Vec<i64> = net.greedy_latent(s.clone()).try_to_vec_as::<i64>().unwrap();
-        let closest: Vec<i64> = net.closest_latent(s, next, false).try_to_vec_as::<i64>().unwrap();
+        let closest: Vec<i64> = net
+            .closest_latent(s, next, false)
+            .try_to_vec_as::<i64>()
+            .unwrap();
         assert_eq!(picked, closest);
-        assert!(picked.contains(&0) && picked.contains(&1), "both latents in use: {picked:?}");
+        assert!(
+            picked.contains(&0) && picked.contains(&1),
+            "both latents in use: {picked:?}"
+        );
     }
 }

@@ -6,6 +6,7 @@
 
 mod action_remap;
 mod bc_policy;
+mod bco_networks;
 mod latent_policy;
 mod mlp_q_network;
 mod nature_cnn;
@@ -16,8 +17,10 @@ mod state_embedding;
 
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
+pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
 pub use latent_policy::{
-    LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig, LatentPrediction,
+    LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig,
+    LatentPrediction,
 };
 pub use mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
 pub use nature_cnn::{NatureCnn, NatureCnnConfig};

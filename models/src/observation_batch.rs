@@ -38,6 +38,14 @@ impl ObservationBatch {
         }
     }
 
+    /// The `[batch, dim]` tensor of a vector batch; `None` for images.
+    pub fn into_vectors(self) -> Option<Tensor<2>> {
+        match self {
+            ObservationBatch::Vector(t) => Some(t),
+            ObservationBatch::Image(_) => None,
+        }
+    }
+
     /// Rows `indices` of the batch.
     pub fn select(self, indices: Tensor<1, Int>) -> Self {
         match self {

@@ -51,6 +51,7 @@ pub fn run(args: BcArgs) -> anyhow::Result<()> {
         dir: out.path("learner"),
         epochs: config.epochs,
         dashboard: Dashboard::detect(common.no_tui),
+        checkpoints: true,
         resume: args.resume,
     };
     let policy = train_bc(

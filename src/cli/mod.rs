@@ -5,6 +5,7 @@ mod common;
 mod demos;
 mod dqn;
 mod eval;
+mod ilpo;
 mod progress;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +31,8 @@ enum Command {
     Bc(bc::BcArgs),
     /// Evaluate a saved policy greedily.
     Eval(eval::EvalArgs),
+    /// Imitate observation-only demonstrations with ILPO (latent policy, then action remapping).
+    Ilpo(ilpo::IlpoArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -38,5 +41,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Demos(args) => demos::run(args),
         Command::Bc(args) => bc::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Ilpo(args) => ilpo::run(args),
     }
 }

@@ -42,6 +42,8 @@ pub struct TrainingPlan {
     pub dir: PathBuf,
     pub epochs: usize,
     pub dashboard: Dashboard,
+    /// Checkpoint model and optimizer every epoch (needed for `resume`).
+    pub checkpoints: bool,
     /// Continue from the last epoch checkpointed in `dir`, if there is one.
     pub resume: bool,
 }
@@ -84,15 +86,18 @@ where
     let mut training = SupervisedTraining::new(&plan.dir, train, valid)
         .metric_train_numeric(LossMetric::new())
         .metric_valid_numeric(LossMetric::new())
-        .with_default_checkpointers()
         .num_epochs(plan.epochs)
         .with_application_logger(None);
+    if plan.checkpoints {
+        training = training.with_default_checkpointers();
+    }
     if plan.dashboard != Dashboard::Tui {
         let renderer: Box<dyn MetricsRenderer> =
             Box::new(TextRenderer::new(plan.dashboard == Dashboard::Text));
         training = training.renderer(renderer);
     }
-    if plan.resume
+    if plan.checkpoints
+        && plan.resume
         && let Some(epoch) = last_checkpoint_epoch(&plan.dir)
     {
         training = training.checkpoint(epoch);

@@ -1,0 +1,154 @@
+//! BCO's two networks (appendix A.4.1.3): an inverse dynamics model that labels expert
+//! transitions with actions, and the policy cloned from those labels.
+
+use crate::{StateEmbedding, StateEmbeddingConfig};
+use burn::nn::loss::CrossEntropyLossConfig;
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use burn::prelude::*;
+
+/// Configuration of [`InverseDynamics`] and [`BcoPolicy`].
+#[derive(Config, Debug)]
+pub struct BcoNetworksConfig {
+    /// Size of the state vector.
+    pub state_dim: usize,
+    /// Number of discrete actions.
+    pub num_actions: usize,
+    /// The policy's hidden widths after `E_p`.
+    #[config(default = "[64, 32]")]
+    pub policy_hidden: [usize; 2],
+    /// Leak of every leaky ReLU.
+    #[config(default = 0.2)]
+    pub negative_slope: f64,
+}
+
+/// `f(a|s, s') = softmax(FC_|A|(lrelu([E_p(s), E_p(s')])))`: one embedding for both states.
+#[derive(Module, Debug)]
+pub struct InverseDynamics {
+    embedding: StateEmbedding,
+    output: Linear,
+    activation: LeakyRelu,
+}
+
+/// `pi(a|s) = softmax(FC_|A|(FC_32(lrelu(FC_64(E_p(s))))))`.
+#[derive(Module, Debug)]
+pub struct BcoPolicy {
+    embedding: StateEmbedding,
+    fc1: Linear,
+    fc2: Linear,
+    output: Linear,
+    activation: LeakyRelu,
+}
+
+impl BcoNetworksConfig {
+    fn embedding(&self) -> StateEmbeddingConfig {
+        StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope)
+    }
+
+    fn activation(&self) -> LeakyRelu {
+        LeakyReluConfig::new()
+            .with_negative_slope(self.negative_slope)
+            .init()
+    }
+
+    pub fn init_inverse(&self, device: &Device) -> InverseDynamics {
+        let embedding = self.embedding();
+        InverseDynamics {
+            output: LinearConfig::new(2 * embedding.output_dim, self.num_actions).init(device),
+            embedding: embedding.init(device),
+            activation: self.activation(),
+        }
+    }
+
+    pub fn init_policy(&self, device: &Device) -> BcoPolicy {
+        let embedding = self.embedding();
+        let [h1, h2] = self.policy_hidden;
+        BcoPolicy {
+            fc1: LinearConfig::new(embedding.output_dim, h1).init(device),
+            fc2: LinearConfig::new(h1, h2).init(device),
+            output: LinearConfig::new(h2, self.num_actions).init(device),
+            embedding: embedding.init(device),
+            activation: self.activation(),
+        }
+    }
+}
+
+/// Mean cross-entropy of `targets` under `logits`.
+fn cross_entropy(logits: Tensor<2>, targets: Tensor<1, Int>) -> Tensor<1> {
+    CrossEntropyLossConfig::new()
+        .init(&logits.device())
+        .forward(logits, targets)
+}
+
+impl InverseDynamics {
+    /// Action logits `[batch, |A|]` for the transitions `s -> s'`.
+    pub fn forward(&self, states: Tensor<2>, next_states: Tensor<2>) -> Tensor<2> {
+        let x = Tensor::cat(
+            vec![
+                self.embedding.forward(states),
+                self.embedding.forward(next_states),
+            ],
+            1,
+        );
+        self.output.forward(self.activation.forward(x))
+    }
+
+    pub fn loss(
+        &self,
+        states: Tensor<2>,
+        next_states: Tensor<2>,
+        actions: Tensor<1, Int>,
+    ) -> Tensor<1> {
+        cross_entropy(self.forward(states, next_states), actions)
+    }
+}
+
+impl BcoPolicy {
+    /// Action logits `[batch, |A|]`.
+    pub fn forward(&self, states: Tensor<2>) -> Tensor<2> {
+        let x = self.embedding.forward(states);
+        let x = self.activation.forward(self.fc1.forward(x));
+        self.output.forward(self.fc2.forward(x))
+    }
+
+    pub fn loss(&self, states: Tensor<2>, actions: Tensor<1, Int>) -> Tensor<1> {
+        cross_entropy(self.forward(states), actions)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::optim::{AdamConfig, GradientsParams};
+
+    #[test]
+    #[allow(deprecated)]
+    fn inverse_model_recovers_the_action_from_the_state_change() {
+        let device = Device::ndarray().autodiff();
+        device.seed(2);
+        let config = BcoNetworksConfig::new(1, 2);
+        let mut inverse = config.init_inverse(&device);
+        let s = Tensor::<2>::from_floats([[0.0], [0.5], [-0.5], [1.0]], &device);
+        let moves = Tensor::<2>::from_floats([[1.0], [-1.0], [1.0], [-1.0]], &device);
+        let actions = Tensor::<1, Int>::from_ints([1, 0, 1, 0], &device);
+        let mut optim = AdamConfig::new().init();
+        for _ in 0..100 {
+            let loss = inverse.loss(s.clone(), s.clone() + moves.clone(), actions.clone());
+            let grads = GradientsParams::from_grads(loss.backward(), &inverse);
+            inverse = optim.step(2e-3, inverse, grads);
+        }
+        let logits = inverse
+            .valid()
+            .forward(s.clone().inner(), (s + moves).inner());
+        let picked: Vec<i64> = logits
+            .argmax(1)
+            .squeeze_dim::<1>(1)
+            .try_to_vec_as::<i64>()
+            .unwrap();
+        assert_eq!(picked, vec![1, 0, 1, 0]);
+        let policy = config.init_policy(&device);
+        assert_eq!(
+            policy.forward(Tensor::zeros([3, 1], &device)).dims(),
+            [3, 2]
+        );
+    }
+}
