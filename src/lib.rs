@@ -18,6 +18,7 @@ pub mod device;
 pub mod dqn;
 mod error;
 pub mod evaluation;
+pub mod experiments;
 pub mod ilpo;
 pub mod learner;
 pub mod module_file;

@@ -180,9 +180,10 @@ impl LatentPolicyNetwork {
         distances.argmin(1).squeeze_dim(1)
     }
 
-    /// The most likely latent `argmax_z pi(z|s)` per state.
+    /// The most likely latent `argmax_z pi(z|s)` per state (the generator is not run).
     pub fn greedy_latent(&self, states: Tensor<2>) -> Tensor<1, Int> {
-        self.forward(states).prior_logits.argmax(1).squeeze_dim(1)
+        let embedded = self.activation.forward(self.embedding.forward(states));
+        self.prior.forward(embedded).argmax(1).squeeze_dim(1)
     }
 }
 

@@ -1,12 +1,14 @@
 //! The command line: one module per subcommand, the flags they share in [`common`].
 
 mod bc;
+mod bco;
 mod common;
 mod demos;
 mod dqn;
 mod eval;
 mod ilpo;
 mod progress;
+mod reproduce;
 
 use clap::{Parser, Subcommand};
 
@@ -29,10 +31,14 @@ enum Command {
     Demos(demos::DemosArgs),
     /// Behavioural cloning from demonstrations with actions.
     Bc(bc::BcArgs),
+    /// Behavioural cloning from observation (the ILPO baseline).
+    Bco(bco::BcoArgs),
     /// Evaluate a saved policy greedily.
     Eval(eval::EvalArgs),
     /// Imitate observation-only demonstrations with ILPO (latent policy, then action remapping).
     Ilpo(ilpo::IlpoArgs),
+    /// Regenerate the dissertation's experiments: figures, a report and summary.json.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -40,7 +46,9 @@ pub fn run() -> anyhow::Result<()> {
         Command::Dqn(args) => dqn::run(args),
         Command::Demos(args) => demos::run(args),
         Command::Bc(args) => bc::run(args),
+        Command::Bco(args) => bco::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Ilpo(args) => ilpo::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
     }
 }

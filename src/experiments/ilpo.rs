@@ -1,0 +1,238 @@
+//! Chapter 7's experiments: ILPO against BCO, BC, the demonstrations and a random policy on
+//! CartPole-v1 and Acrobot-v1, from a noisy (25% random actions) and a near-optimal expert
+//! (Fig. 26), and the |Z| sweep (Fig. 27).
+
+use super::report::cell;
+use super::{Report, mean_curve, parallel_map};
+use crate::bc::{BcConfig, train_bc};
+use crate::bco::{BcoConfig, train_bco};
+use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
+use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
+use crate::evaluation::{CurvePoint, evaluate};
+use crate::ilpo::{IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy};
+use crate::learner::{Dashboard, TrainingPlan};
+use crate::plot::{Curve, Reference, bars, learning_curves};
+use crate::policy::{Greedy, RandomPolicy};
+use crate::{Error, Result};
+use burn::prelude::*;
+use perceptual_goals_envs::{Env, make};
+use rand::SeedableRng;
+use serde::Serialize;
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// The scale of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct IlpoExperiment {
+    pub envs: Vec<String>,
+    /// `(name, share of random actions)` of each demonstration regime.
+    pub regimes: Vec<(String, f64)>,
+    /// Seeds of ILPO and BCO per environment and regime.
+    pub seeds: usize,
+    /// |Z| values of the sweep (noisy regime) and seeds per value.
+    pub sweep_latents: Vec<usize>,
+    pub sweep_seeds: usize,
+    /// Demonstration transitions recorded per regime.
+    pub demo_transitions: usize,
+    /// Episodes behind the BC and random reference lines.
+    pub reference_episodes: usize,
+    pub ilpo: IlpoConfig,
+    pub bco: BcoConfig,
+    pub bc: BcConfig,
+    /// Threads running seeds side by side.
+    pub workers: usize,
+}
+
+impl IlpoExperiment {
+    /// `--quick`: 5 seeds, 1 seed per |Z|, otherwise the full setting.
+    pub fn quick() -> Self {
+        Self {
+            seeds: 5,
+            sweep_seeds: 1,
+            ..Self::full()
+        }
+    }
+
+    /// The dissertation's scale: 50 seeds (5 per |Z|), 50,000 demonstration transitions.
+    pub fn full() -> Self {
+        Self {
+            envs: vec!["cartpole".into(), "acrobot".into()],
+            regimes: vec![("noisy".into(), 0.25), ("optimal".into(), 0.0)],
+            seeds: 50,
+            sweep_latents: vec![1, 2, 3, 4, 6],
+            sweep_seeds: 5,
+            demo_transitions: 50_000,
+            reference_episodes: 50,
+            ilpo: IlpoConfig::default(),
+            bco: BcoConfig::default(),
+            bc: BcConfig { epochs: 5, ..BcConfig::default() },
+            workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
+}
+
+/// One ILPO run: the curve over remapping steps and how the latents were used.
+struct IlpoRun {
+    curve: Vec<CurvePoint>,
+    usage: LatentUsage,
+}
+
+fn silent_plan(dir: &Path, epochs: usize) -> TrainingPlan {
+    TrainingPlan {
+        dir: dir.to_path_buf(),
+        epochs,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    }
+}
+
+fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
+    move || make(name).expect("the environment was made once already")
+}
+
+/// A DQN expert with the environment's default configuration, trained to its solved return.
+fn train_expert(env_name: &str, device: &Device) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
+    let make_env = env_factory(env_name);
+    let mut env = make_env();
+    let spec = env.spec();
+    let mut trainer = DqnTrainer::new(DqnConfig::for_env(env_name), spec.clone(), 0, device)?;
+    let outcome = trainer.run(env.as_mut(), &make_env, &mut EnvReward, &MaxTargetQ, &mut ())?;
+    let (point, network) = outcome.best.ok_or_else(|| Error::Model("the expert was never evaluated".into()))?;
+    println!("  expert for {env_name}: greedy return {:.1} after {} env steps", point.eval_return_mean, point.env_steps);
+    Ok(Greedy::new(&network, spec.observation, device))
+}
+
+fn run_ilpo(demos: &Demonstrations, env_name: &str, config: &IlpoConfig, seed: u64, scratch: &Path, device: &Device) -> Result<IlpoRun> {
+    let make_env = env_factory(env_name);
+    let mut env = make_env();
+    let actions = env.spec().num_actions();
+    let latent = train_latent_policy(demos, actions, config, &silent_plan(scratch, config.epochs), seed, device)?;
+    let usage = latent_usage(&latent, demos, device);
+    let outcome = remap_actions(&latent, env.as_mut(), &make_env, config, seed, device)?;
+    Ok(IlpoRun { curve: outcome.curve, usage })
+}
+
+/// Mean return of the last point of each run.
+fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
+    mean_curve(runs).last().map(|p| p.1)
+}
+
+fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {
+    Curve { label: label.into(), points: mean_curve(runs) }
+}
+
+/// Runs every part of the experiment under `out`; returns the `ilpo` summary object.
+pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mut Report) -> Result<Value> {
+    let mut summary = serde_json::Map::new();
+    report.heading(2, "ILPO: imitating latent policies from observation (chapter 7)");
+    report.paragraph(&format!(
+        "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
+         BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean.",
+        experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes
+    ));
+    for env_name in &experiment.envs {
+        let env_dir = out.join(env_name);
+        println!("ILPO experiment on {env_name}");
+        let mut expert = train_expert(env_name, device)?;
+        let make_env = env_factory(env_name);
+        let spec = make_env().spec();
+        let mut env_summary = serde_json::Map::new();
+        let mut rows = Vec::new();
+        for (regime, share) in &experiment.regimes {
+            let dir = env_dir.join(regime);
+            let mut env = make_env();
+            let demos = record_demonstrations(env.as_mut(), &mut expert, 1, experiment.demo_transitions, *share, 1)?;
+            dataset_dir::save(&demos, &dir.join("demos"), json!({"policy": "dqn expert", "random_action_share": share}))?;
+            let demo = demos.mean_return().expect("recorded episodes carry returns");
+
+            let bc_policy = train_bc(&demos, spec.num_actions(), &experiment.bc, &silent_plan(&dir.join("bc"), experiment.bc.epochs), 0, device)?;
+            let bc = evaluate(&make_env, &mut Greedy::new(&bc_policy, spec.observation, device), experiment.reference_episodes, 0).mean();
+            let mut random_policy = RandomPolicy { num_actions: spec.num_actions(), rng: rand::rngs::StdRng::seed_from_u64(0) };
+            let random = evaluate(&make_env, &mut random_policy, experiment.reference_episodes, 0).mean();
+
+            // Each job clears and uses its own scratch directory for the Learner's logs.
+            let seeds: Vec<u64> = (0..experiment.seeds as u64).collect();
+            let observed = Demonstrations { episodes: demos.episodes.iter().map(|e| crate::data::Episode { actions: None, ..e.clone() }).collect(), ..demos.clone() };
+            let ilpo_runs = parallel_map(&seeds, experiment.workers, |&seed| {
+                run_ilpo(&observed, env_name, &experiment.ilpo, seed, &dir.join(format!("scratch/ilpo_{seed}")), device)
+            })?;
+            let bco_runs = parallel_map(&seeds, experiment.workers, |&seed| {
+                let mut env = make_env();
+                Ok(train_bco(&observed, env.as_mut(), &make_env, &experiment.bco, seed, device)?.curve)
+            })?;
+            for (seed, run) in ilpo_runs.iter().enumerate() {
+                let path = dir.join(format!("latent_usage_seed{seed}.png"));
+                bars(&path, &format!("ILPO latent usage, {env_name} {regime}, seed {seed}"), "latent z", "share of demonstration transitions", &run.usage.closest)?;
+            }
+            let ilpo_curves: Vec<Vec<CurvePoint>> = ilpo_runs.iter().map(|r| r.curve.clone()).collect();
+            let ilpo_mean = mean_curve(&ilpo_curves);
+            let steps_to_demo = ilpo_mean.iter().find(|p| p.1 >= demo).map(|p| p.0 as usize);
+            let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(&bco_runs));
+            let figure = format!("{env_name}/{regime}/returns.png");
+            learning_curves(
+                &out.join(&figure),
+                &format!("{env_name}, {regime} demonstrations"),
+                "environment steps",
+                "greedy return",
+                &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", &bco_runs)],
+                &[
+                    Reference { label: "demonstrations".into(), value: demo },
+                    Reference { label: "BC".into(), value: bc },
+                    Reference { label: "random".into(), value: random },
+                ],
+            )?;
+            report.figure(&format!("{env_name}, {regime}"), &figure);
+            rows.push(vec![
+                format!("{env_name} {regime}"),
+                cell(ilpo),
+                cell(bco),
+                cell(Some(bc)),
+                cell(Some(demo)),
+                cell(Some(random)),
+                steps_to_demo.map_or("not reached".into(), |s| s.to_string()),
+            ]);
+            env_summary.insert(
+                regime.clone(),
+                json!({
+                    "ilpo": ilpo, "bco": bco, "bc": bc, "demo": demo, "random": random,
+                    "steps_to_demo": steps_to_demo,
+                    "remap_env_steps": experiment.ilpo.remap_env_steps,
+                    "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
+                }),
+            );
+
+            if regime == &experiment.regimes[0].0 {
+                let jobs: Vec<(usize, u64)> = experiment
+                    .sweep_latents
+                    .iter()
+                    .flat_map(|&z| (0..experiment.sweep_seeds as u64).map(move |s| (z, s)))
+                    .collect();
+                let sweep_runs = parallel_map(&jobs, experiment.workers, |&(z, seed)| {
+                    let config = IlpoConfig { num_latents: Some(z), ..experiment.ilpo.clone() };
+                    run_ilpo(&observed, env_name, &config, seed, &dir.join(format!("scratch/sweep_{z}_{seed}")), device)
+                })?;
+                let mut curves = Vec::new();
+                let mut sweep = serde_json::Map::new();
+                for &z in &experiment.sweep_latents {
+                    let runs: Vec<Vec<CurvePoint>> = jobs
+                        .iter()
+                        .zip(&sweep_runs)
+                        .filter(|((jz, _), _)| *jz == z)
+                        .map(|(_, r)| r.curve.clone())
+                        .collect();
+                    sweep.insert(z.to_string(), json!(final_mean(&runs)));
+                    curves.push(curve_of(&format!("|Z| = {z}"), &runs));
+                }
+                let figure = format!("{env_name}/latent_sweep.png");
+                learning_curves(&out.join(&figure), &format!("{env_name}: number of latent actions"), "environment steps", "greedy return", &curves, &[Reference { label: "demonstrations".into(), value: demo }])?;
+                report.figure(&format!("{env_name}: |Z| sweep"), &figure);
+                env_summary.insert("latent_sweep".into(), Value::Object(sweep));
+            }
+            let _ = std::fs::remove_dir_all(dir.join("scratch"));
+        }
+        report.table(&["setting", "ILPO", "BCO", "BC", "demonstrations", "random", "ILPO steps to demonstrations"], &rows);
+        summary.insert(env_name.clone(), Value::Object(env_summary));
+    }
+    Ok(Value::Object(summary))
+}
