@@ -13,7 +13,10 @@ fn batch(device: &Device, rows: usize) -> (Tensor<2>, Tensor<2>) {
 
 fn step_one(c: &mut Criterion) {
     let mut group = c.benchmark_group("ilpo_step1_gradient_step_batch32");
-    for (name, device) in [("ndarray", perceptual_goals::device::ndarray()), ("flex", Device::flex())] {
+    for (name, device) in [
+        ("ndarray", perceptual_goals::device::ndarray()),
+        ("flex", Device::flex()),
+    ] {
         let device = device.autodiff();
         let mut net = LatentPolicyNetworkConfig::new(6, 3).init(&device);
         let mut optim = AdamConfig::new().with_beta_1(0.5).init();
@@ -21,7 +24,8 @@ fn step_one(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let losses = net.losses(s.clone(), next.clone());
-                let grads = GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+                let grads =
+                    GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
                 net = optim.step(2e-4, net.clone(), grads);
             })
         });
@@ -40,7 +44,11 @@ fn remap_update(c: &mut Criterion) {
     c.bench_function("ilpo_remap_update_batch32_flex", |b| {
         b.iter(|| {
             let labels = latent.closest_latent(s.clone(), next.clone(), false);
-            let loss = remap.loss(s.clone().autodiff(), labels.autodiff(), actions.clone().autodiff());
+            let loss = remap.loss(
+                s.clone().autodiff(),
+                labels.autodiff(),
+                actions.clone().autodiff(),
+            );
             let grads = GradientsParams::from_grads(loss.backward(), &remap);
             remap = optim.step(2e-3, remap.clone(), grads);
         })

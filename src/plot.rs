@@ -42,18 +42,23 @@ const PALETTE: [RGBColor; 6] = [
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Draws an 800x500 figure with `draw` and writes it to `path` as PNG, atomically.
-fn draw_png(path: &Path, draw: impl FnOnce(&Area<'_>) -> std::result::Result<(), String>) -> Result<()> {
+fn draw_png(
+    path: &Path,
+    draw: impl FnOnce(&Area<'_>) -> std::result::Result<(), String>,
+) -> Result<()> {
     register_font();
     let (width, height) = (800u32, 500u32);
     let mut buffer = vec![0u8; (width * height * 3) as usize];
-    let fail = |e: &dyn std::fmt::Display| Error::data(path, format!("cannot draw the figure: {e}"));
+    let fail =
+        |e: &dyn std::fmt::Display| Error::data(path, format!("cannot draw the figure: {e}"));
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(&e))?;
         draw(&root).map_err(|e| fail(&e))?;
         root.present().map_err(|e| fail(&e))?;
     }
-    let image = image::RgbImage::from_raw(width, height, buffer).expect("buffer matches the figure size");
+    let image =
+        image::RgbImage::from_raw(width, height, buffer).expect("buffer matches the figure size");
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
@@ -106,10 +111,15 @@ pub fn learning_curves(
                 .draw_series(std::iter::once(Polygon::new(band, color.mix(0.2).filled())))
                 .map_err(|x| e(&x))?;
             chart
-                .draw_series(LineSeries::new(curve.points.iter().map(|p| (p.0, p.1)), color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    curve.points.iter().map(|p| (p.0, p.1)),
+                    color.stroke_width(2),
+                ))
                 .map_err(|x| e(&x))?
                 .label(curve.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
         for (i, reference) in references.iter().enumerate() {
             let color = PALETTE[(curves.len() + i) % PALETTE.len()];
@@ -118,7 +128,9 @@ pub fn learning_curves(
                 .draw_series(LineSeries::new(line, color.stroke_width(1)))
                 .map_err(|x| e(&x))?
                 .label(reference.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(1)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(1))
+                });
         }
         chart
             .configure_series_labels()
@@ -152,7 +164,13 @@ pub fn bars(path: &Path, title: &str, x_label: &str, y_label: &str, values: &[f6
             .map_err(|x| e(&x))?;
         chart
             .draw_series(values.iter().enumerate().map(|(i, &v)| {
-                Rectangle::new([(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), v)], PALETTE[0].filled())
+                Rectangle::new(
+                    [
+                        (SegmentValue::Exact(i), 0.0),
+                        (SegmentValue::Exact(i + 1), v),
+                    ],
+                    PALETTE[0].filled(),
+                )
             }))
             .map_err(|x| e(&x))?;
         Ok(())

@@ -42,8 +42,18 @@ pub fn run(args: BcoArgs) -> anyhow::Result<()> {
     }))?;
     let env_name = spec.name.clone();
     let make_env = move || make(&env_name).expect("the environment was made once already");
-    let outcome = train_bco(&demos, env.as_mut(), &make_env, &config, common.seed, &device)?;
-    out.write_metrics(&["env_steps", "eval_return_mean", "eval_return_std"], &curve_rows(&outcome.curve))?;
+    let outcome = train_bco(
+        &demos,
+        env.as_mut(),
+        &make_env,
+        &config,
+        common.seed,
+        &device,
+    )?;
+    out.write_metrics(
+        &["env_steps", "eval_return_mean", "eval_return_std"],
+        &curve_rows(&outcome.curve),
+    )?;
     perceptual_goals::module_file::save_module(&outcome.agent.policy, &out.path("bco_policy.bpk"))?;
     let last = outcome.curve.last().expect("at least one iteration");
     let demo_return = demos.mean_return();
@@ -61,13 +71,30 @@ pub fn run(args: BcoArgs) -> anyhow::Result<()> {
     })?;
     let curve = Curve {
         label: "BCO".into(),
-        points: outcome.curve.iter().map(|p| (p.env_steps as f64, p.eval_return_mean, p.eval_return_std)).collect(),
+        points: outcome
+            .curve
+            .iter()
+            .map(|p| (p.env_steps as f64, p.eval_return_mean, p.eval_return_std))
+            .collect(),
     };
     let references: Vec<Reference> = demo_return
-        .map(|value| Reference { label: "demonstrations".into(), value })
+        .map(|value| Reference {
+            label: "demonstrations".into(),
+            value,
+        })
         .into_iter()
         .collect();
-    learning_curves(&out.path("learning_curve.png"), &format!("BCO on {}", spec.name), "environment steps", "greedy return (mean ± std)", &[curve], &references)?;
-    println!("BCO greedy return {:.2} ± {:.2} after {} env steps", last.eval_return_mean, last.eval_return_std, last.env_steps);
+    learning_curves(
+        &out.path("learning_curve.png"),
+        &format!("BCO on {}", spec.name),
+        "environment steps",
+        "greedy return (mean ± std)",
+        &[curve],
+        &references,
+    )?;
+    println!(
+        "BCO greedy return {:.2} ± {:.2} after {} env steps",
+        last.eval_return_mean, last.eval_return_std, last.env_steps
+    );
     Ok(())
 }

@@ -34,21 +34,44 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let device = super::common::device(args.device)?;
     std::fs::create_dir_all(&args.out)?;
     let mut report = Report::default();
-    report.heading(1, &format!("perceptual-goals: reproduction{}", if args.quick { " (--quick)" } else { "" }));
+    report.heading(
+        1,
+        &format!(
+            "perceptual-goals: reproduction{}",
+            if args.quick { " (--quick)" } else { "" }
+        ),
+    );
     let mut summary = serde_json::Map::new();
     let mut config = serde_json::Map::new();
     if matches!(args.experiment, Experiment::Ilpo | Experiment::All) {
-        let experiment = if args.quick { ilpo::IlpoExperiment::quick() } else { ilpo::IlpoExperiment::full() };
+        let experiment = if args.quick {
+            ilpo::IlpoExperiment::quick()
+        } else {
+            ilpo::IlpoExperiment::full()
+        };
         config.insert("ilpo".into(), json!(experiment));
         write_json(&args.out.join("config.json"), &config)?;
-        summary.insert("ilpo".into(), ilpo::run(&experiment, &args.out.join("ilpo"), &device, &mut report)?);
+        summary.insert(
+            "ilpo".into(),
+            ilpo::run(&experiment, &args.out.join("ilpo"), &device, &mut report)?,
+        );
     }
     // The report's figures live under the experiment's folder.
     let report_path = args.out.join("report.md");
-    summary.insert("wall_seconds".into(), json!(started.elapsed().as_secs_f64()));
+    summary.insert(
+        "wall_seconds".into(),
+        json!(started.elapsed().as_secs_f64()),
+    );
     write_json(&args.out.join("summary.json"), &summary)?;
-    report.paragraph(&format!("Wall time: {:.0} s.", started.elapsed().as_secs_f64()));
+    report.paragraph(&format!(
+        "Wall time: {:.0} s.",
+        started.elapsed().as_secs_f64()
+    ));
     report.write(&report_path)?;
-    println!("wrote {} and {}", report_path.display(), args.out.join("summary.json").display());
+    println!(
+        "wrote {} and {}",
+        report_path.display(),
+        args.out.join("summary.json").display()
+    );
     Ok(())
 }

@@ -65,7 +65,10 @@ impl IlpoExperiment {
             reference_episodes: 50,
             ilpo: IlpoConfig::default(),
             bco: BcoConfig::default(),
-            bc: BcConfig { epochs: 5, ..BcConfig::default() },
+            bc: BcConfig {
+                epochs: 5,
+                ..BcConfig::default()
+            },
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
         }
     }
@@ -92,25 +95,56 @@ fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
 }
 
 /// A DQN expert with the environment's default configuration, trained to its solved return.
-fn train_expert(env_name: &str, device: &Device) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
+fn train_expert(
+    env_name: &str,
+    device: &Device,
+) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let spec = env.spec();
     let mut trainer = DqnTrainer::new(DqnConfig::for_env(env_name), spec.clone(), 0, device)?;
-    let outcome = trainer.run(env.as_mut(), &make_env, &mut EnvReward, &MaxTargetQ, &mut ())?;
-    let (point, network) = outcome.best.ok_or_else(|| Error::Model("the expert was never evaluated".into()))?;
-    println!("  expert for {env_name}: greedy return {:.1} after {} env steps", point.eval_return_mean, point.env_steps);
+    let outcome = trainer.run(
+        env.as_mut(),
+        &make_env,
+        &mut EnvReward,
+        &MaxTargetQ,
+        &mut (),
+    )?;
+    let (point, network) = outcome
+        .best
+        .ok_or_else(|| Error::Model("the expert was never evaluated".into()))?;
+    println!(
+        "  expert for {env_name}: greedy return {:.1} after {} env steps",
+        point.eval_return_mean, point.env_steps
+    );
     Ok(Greedy::new(&network, spec.observation, device))
 }
 
-fn run_ilpo(demos: &Demonstrations, env_name: &str, config: &IlpoConfig, seed: u64, scratch: &Path, device: &Device) -> Result<IlpoRun> {
+fn run_ilpo(
+    demos: &Demonstrations,
+    env_name: &str,
+    config: &IlpoConfig,
+    seed: u64,
+    scratch: &Path,
+    device: &Device,
+) -> Result<IlpoRun> {
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let actions = env.spec().num_actions();
-    let latent = train_latent_policy(demos, actions, config, &silent_plan(scratch, config.epochs), seed, device)?;
+    let latent = train_latent_policy(
+        demos,
+        actions,
+        config,
+        &silent_plan(scratch, config.epochs),
+        seed,
+        device,
+    )?;
     let usage = latent_usage(&latent, demos, device);
     let outcome = remap_actions(&latent, env.as_mut(), &make_env, config, seed, device)?;
-    Ok(IlpoRun { curve: outcome.curve, usage })
+    Ok(IlpoRun {
+        curve: outcome.curve,
+        usage,
+    })
 }
 
 /// Mean return of the last point of each run.
@@ -119,13 +153,24 @@ fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
 }
 
 fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {
-    Curve { label: label.into(), points: mean_curve(runs) }
+    Curve {
+        label: label.into(),
+        points: mean_curve(runs),
+    }
 }
 
 /// Runs every part of the experiment under `out`; returns the `ilpo` summary object.
-pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mut Report) -> Result<Value> {
+pub fn run(
+    experiment: &IlpoExperiment,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
     let mut summary = serde_json::Map::new();
-    report.heading(2, "ILPO: imitating latent policies from observation (chapter 7)");
+    report.heading(
+        2,
+        "ILPO: imitating latent policies from observation (chapter 7)",
+    );
     report.paragraph(&format!(
         "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
          BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean.",
@@ -142,30 +187,97 @@ pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mu
         for (regime, share) in &experiment.regimes {
             let dir = env_dir.join(regime);
             let mut env = make_env();
-            let demos = record_demonstrations(env.as_mut(), &mut expert, 1, experiment.demo_transitions, *share, 1)?;
-            dataset_dir::save(&demos, &dir.join("demos"), json!({"policy": "dqn expert", "random_action_share": share}))?;
-            let demo = demos.mean_return().expect("recorded episodes carry returns");
+            let demos = record_demonstrations(
+                env.as_mut(),
+                &mut expert,
+                1,
+                experiment.demo_transitions,
+                *share,
+                1,
+            )?;
+            dataset_dir::save(
+                &demos,
+                &dir.join("demos"),
+                json!({"policy": "dqn expert", "random_action_share": share}),
+            )?;
+            let demo = demos
+                .mean_return()
+                .expect("recorded episodes carry returns");
 
-            let bc_policy = train_bc(&demos, spec.num_actions(), &experiment.bc, &silent_plan(&dir.join("bc"), experiment.bc.epochs), 0, device)?;
-            let bc = evaluate(&make_env, &mut Greedy::new(&bc_policy, spec.observation, device), experiment.reference_episodes, 0).mean();
-            let mut random_policy = RandomPolicy { num_actions: spec.num_actions(), rng: rand::rngs::StdRng::seed_from_u64(0) };
-            let random = evaluate(&make_env, &mut random_policy, experiment.reference_episodes, 0).mean();
+            let bc_policy = train_bc(
+                &demos,
+                spec.num_actions(),
+                &experiment.bc,
+                &silent_plan(&dir.join("bc"), experiment.bc.epochs),
+                0,
+                device,
+            )?;
+            let bc = evaluate(
+                &make_env,
+                &mut Greedy::new(&bc_policy, spec.observation, device),
+                experiment.reference_episodes,
+                0,
+            )
+            .mean();
+            let mut random_policy = RandomPolicy {
+                num_actions: spec.num_actions(),
+                rng: rand::rngs::StdRng::seed_from_u64(0),
+            };
+            let random = evaluate(
+                &make_env,
+                &mut random_policy,
+                experiment.reference_episodes,
+                0,
+            )
+            .mean();
 
             // Each job clears and uses its own scratch directory for the Learner's logs.
             let seeds: Vec<u64> = (0..experiment.seeds as u64).collect();
-            let observed = Demonstrations { episodes: demos.episodes.iter().map(|e| crate::data::Episode { actions: None, ..e.clone() }).collect(), ..demos.clone() };
+            let observed = Demonstrations {
+                episodes: demos
+                    .episodes
+                    .iter()
+                    .map(|e| crate::data::Episode {
+                        actions: None,
+                        ..e.clone()
+                    })
+                    .collect(),
+                ..demos.clone()
+            };
             let ilpo_runs = parallel_map(&seeds, experiment.workers, |&seed| {
-                run_ilpo(&observed, env_name, &experiment.ilpo, seed, &dir.join(format!("scratch/ilpo_{seed}")), device)
+                run_ilpo(
+                    &observed,
+                    env_name,
+                    &experiment.ilpo,
+                    seed,
+                    &dir.join(format!("scratch/ilpo_{seed}")),
+                    device,
+                )
             })?;
             let bco_runs = parallel_map(&seeds, experiment.workers, |&seed| {
                 let mut env = make_env();
-                Ok(train_bco(&observed, env.as_mut(), &make_env, &experiment.bco, seed, device)?.curve)
+                Ok(train_bco(
+                    &observed,
+                    env.as_mut(),
+                    &make_env,
+                    &experiment.bco,
+                    seed,
+                    device,
+                )?
+                .curve)
             })?;
             for (seed, run) in ilpo_runs.iter().enumerate() {
                 let path = dir.join(format!("latent_usage_seed{seed}.png"));
-                bars(&path, &format!("ILPO latent usage, {env_name} {regime}, seed {seed}"), "latent z", "share of demonstration transitions", &run.usage.closest)?;
+                bars(
+                    &path,
+                    &format!("ILPO latent usage, {env_name} {regime}, seed {seed}"),
+                    "latent z",
+                    "share of demonstration transitions",
+                    &run.usage.closest,
+                )?;
             }
-            let ilpo_curves: Vec<Vec<CurvePoint>> = ilpo_runs.iter().map(|r| r.curve.clone()).collect();
+            let ilpo_curves: Vec<Vec<CurvePoint>> =
+                ilpo_runs.iter().map(|r| r.curve.clone()).collect();
             let ilpo_mean = mean_curve(&ilpo_curves);
             let steps_to_demo = ilpo_mean.iter().find(|p| p.1 >= demo).map(|p| p.0 as usize);
             let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(&bco_runs));
@@ -177,9 +289,18 @@ pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mu
                 "greedy return",
                 &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", &bco_runs)],
                 &[
-                    Reference { label: "demonstrations".into(), value: demo },
-                    Reference { label: "BC".into(), value: bc },
-                    Reference { label: "random".into(), value: random },
+                    Reference {
+                        label: "demonstrations".into(),
+                        value: demo,
+                    },
+                    Reference {
+                        label: "BC".into(),
+                        value: bc,
+                    },
+                    Reference {
+                        label: "random".into(),
+                        value: random,
+                    },
                 ],
             )?;
             report.figure(&format!("{env_name}, {regime}"), &figure);
@@ -209,8 +330,18 @@ pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mu
                     .flat_map(|&z| (0..experiment.sweep_seeds as u64).map(move |s| (z, s)))
                     .collect();
                 let sweep_runs = parallel_map(&jobs, experiment.workers, |&(z, seed)| {
-                    let config = IlpoConfig { num_latents: Some(z), ..experiment.ilpo.clone() };
-                    run_ilpo(&observed, env_name, &config, seed, &dir.join(format!("scratch/sweep_{z}_{seed}")), device)
+                    let config = IlpoConfig {
+                        num_latents: Some(z),
+                        ..experiment.ilpo.clone()
+                    };
+                    run_ilpo(
+                        &observed,
+                        env_name,
+                        &config,
+                        seed,
+                        &dir.join(format!("scratch/sweep_{z}_{seed}")),
+                        device,
+                    )
                 })?;
                 let mut curves = Vec::new();
                 let mut sweep = serde_json::Map::new();
@@ -225,13 +356,34 @@ pub fn run(experiment: &IlpoExperiment, out: &Path, device: &Device, report: &mu
                     curves.push(curve_of(&format!("|Z| = {z}"), &runs));
                 }
                 let figure = format!("{env_name}/latent_sweep.png");
-                learning_curves(&out.join(&figure), &format!("{env_name}: number of latent actions"), "environment steps", "greedy return", &curves, &[Reference { label: "demonstrations".into(), value: demo }])?;
+                learning_curves(
+                    &out.join(&figure),
+                    &format!("{env_name}: number of latent actions"),
+                    "environment steps",
+                    "greedy return",
+                    &curves,
+                    &[Reference {
+                        label: "demonstrations".into(),
+                        value: demo,
+                    }],
+                )?;
                 report.figure(&format!("{env_name}: |Z| sweep"), &figure);
                 env_summary.insert("latent_sweep".into(), Value::Object(sweep));
             }
             let _ = std::fs::remove_dir_all(dir.join("scratch"));
         }
-        report.table(&["setting", "ILPO", "BCO", "BC", "demonstrations", "random", "ILPO steps to demonstrations"], &rows);
+        report.table(
+            &[
+                "setting",
+                "ILPO",
+                "BCO",
+                "BC",
+                "demonstrations",
+                "random",
+                "ILPO steps to demonstrations",
+            ],
+            &rows,
+        );
         summary.insert(env_name.clone(), Value::Object(env_summary));
     }
     Ok(Value::Object(summary))

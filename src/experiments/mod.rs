@@ -13,10 +13,16 @@ use crate::evaluation::CurvePoint;
 /// Mean over runs at each evaluation point (runs share their evaluation steps), with the
 /// half-width of a normal 95% confidence band.
 pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
-    let Some(first) = runs.first() else { return Vec::new() };
+    let Some(first) = runs.first() else {
+        return Vec::new();
+    };
     (0..first.len())
         .map(|i| {
-            let values: Vec<f64> = runs.iter().filter_map(|r| r.get(i)).map(|p| p.eval_return_mean).collect();
+            let values: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| r.get(i))
+                .map(|p| p.eval_return_mean)
+                .collect();
             let n = values.len() as f64;
             let mean = values.iter().sum::<f64>() / n;
             let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
@@ -33,14 +39,25 @@ mod tests {
     fn mean_curve_averages_runs_pointwise() {
         let run = |a: f64, b: f64| {
             vec![
-                CurvePoint { env_steps: 0, eval_return_mean: a, eval_return_std: 0.0 },
-                CurvePoint { env_steps: 50, eval_return_mean: b, eval_return_std: 0.0 },
+                CurvePoint {
+                    env_steps: 0,
+                    eval_return_mean: a,
+                    eval_return_std: 0.0,
+                },
+                CurvePoint {
+                    env_steps: 50,
+                    eval_return_mean: b,
+                    eval_return_std: 0.0,
+                },
             ]
         };
         let curve = mean_curve(&[run(1.0, 10.0), run(3.0, 10.0)]);
         assert_eq!(curve[0].0, 0.0);
         assert!((curve[0].1 - 2.0).abs() < 1e-12);
-        assert!((curve[0].2 - 1.96).abs() < 1e-9, "std 1.414 / sqrt 2 = 1 -> 1.96");
+        assert!(
+            (curve[0].2 - 1.96).abs() < 1e-9,
+            "std 1.414 / sqrt 2 = 1 -> 1.96"
+        );
         assert_eq!((curve[1].1, curve[1].2), (10.0, 0.0));
     }
 }

@@ -5,9 +5,14 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// `f` over `items` on `workers` threads; results in the items' order, or the first error.
-pub fn parallel_map<T: Sync, R: Send>(items: &[T], workers: usize, f: impl Fn(&T) -> Result<R> + Sync) -> Result<Vec<R>> {
+pub fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    workers: usize,
+    f: impl Fn(&T) -> Result<R> + Sync,
+) -> Result<Vec<R>> {
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<R>>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Result<R>>>> =
+        Mutex::new((0..items.len()).map(|_| None).collect());
     std::thread::scope(|scope| {
         for _ in 0..workers.clamp(1, items.len().max(1)) {
             scope.spawn(|| {
@@ -37,7 +42,11 @@ mod tests {
         let squares = parallel_map(&[1, 2, 3, 4, 5], 2, |&x| Ok(x * x)).unwrap();
         assert_eq!(squares, vec![1, 4, 9, 16, 25]);
         let failed = parallel_map(&[1, 2, 3], 2, |&x| {
-            if x == 2 { Err(crate::Error::Config("two".into())) } else { Ok(x) }
+            if x == 2 {
+                Err(crate::Error::Config("two".into()))
+            } else {
+                Ok(x)
+            }
         });
         assert!(failed.is_err());
     }

@@ -12,7 +12,8 @@ pub struct Report {
 
 impl Report {
     pub fn heading(&mut self, level: usize, title: &str) {
-        self.text.push_str(&format!("{} {title}\n\n", "#".repeat(level)));
+        self.text
+            .push_str(&format!("{} {title}\n\n", "#".repeat(level)));
     }
 
     pub fn paragraph(&mut self, text: &str) {
@@ -23,7 +24,8 @@ impl Report {
     /// A table; `None` cells print as "not reached".
     pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) {
         self.text.push_str(&format!("| {} |\n", header.join(" | ")));
-        self.text.push_str(&format!("|{}\n", "---|".repeat(header.len())));
+        self.text
+            .push_str(&format!("|{}\n", "---|".repeat(header.len())));
         for row in rows {
             self.text.push_str(&format!("| {} |\n", row.join(" | ")));
         }
@@ -32,7 +34,8 @@ impl Report {
 
     /// An image, by its path relative to the report.
     pub fn figure(&mut self, caption: &str, relative_path: &str) {
-        self.text.push_str(&format!("![{caption}]({relative_path})\n\n"));
+        self.text
+            .push_str(&format!("![{caption}]({relative_path})\n\n"));
     }
 
     pub fn write(&self, path: &Path) -> Result<()> {

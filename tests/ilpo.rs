@@ -1,0 +1,149 @@
+//! ILPO and BCO on the NdArray CPU backend: short trainings that imitate, and bad input.
+
+use perceptual_goals::bco::{BcoConfig, train_bco};
+use perceptual_goals::data::{Demonstrations, record_demonstrations};
+use perceptual_goals::device::ndarray;
+use perceptual_goals::envs::{Observation, make};
+use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
+use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::policy::Policy;
+
+/// A hand-written CartPole controller: push towards where the pole is falling.
+struct Balancer;
+
+impl Policy for Balancer {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        observations
+            .iter()
+            .map(|o| {
+                let s = o.as_vector().unwrap();
+                usize::from(s[2] + 0.5 * s[3] > 0.0)
+            })
+            .collect()
+    }
+}
+
+/// Observation-only demonstrations of the controller with 25% random actions.
+fn demos() -> Demonstrations {
+    let mut env = make("cartpole").unwrap();
+    let mut demos = record_demonstrations(env.as_mut(), &mut Balancer, 1, 6_000, 0.25, 5).unwrap();
+    for episode in &mut demos.episodes {
+        episode.actions = None;
+    }
+    demos
+}
+
+fn plan(epochs: usize) -> TrainingPlan {
+    TrainingPlan {
+        dir: tempfile::tempdir().unwrap().keep(),
+        epochs,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    }
+}
+
+#[test]
+fn ilpo_imitates_from_observations_and_a_few_interactions() {
+    let device = ndarray();
+    let demos = demos();
+    let config = IlpoConfig {
+        epochs: 4,
+        learning_rate: 1e-3,
+        remap_env_steps: 300,
+        eval_every: 100,
+        eval_episodes: 5,
+        ..IlpoConfig::default()
+    };
+    let latent = train_latent_policy(&demos, 2, &config, &plan(config.epochs), 0, &device).unwrap();
+    let usage = latent_usage(&latent, &demos, &device);
+    assert!(
+        usage.closest.iter().all(|&u| u > 0.1),
+        "both latents explain transitions: {usage:?}"
+    );
+
+    let make_env = || make("cartpole").unwrap();
+    let mut env = make_env();
+    let outcome = remap_actions(&latent, env.as_mut(), &make_env, &config, 0, &device).unwrap();
+    assert_eq!(
+        outcome
+            .curve
+            .iter()
+            .map(|p| p.env_steps)
+            .collect::<Vec<_>>(),
+        vec![0, 100, 200, 300]
+    );
+    let last = outcome.curve.last().unwrap().eval_return_mean;
+    assert!(
+        last > 150.0,
+        "ILPO after 300 env steps: {:?}",
+        outcome.curve
+    );
+}
+
+#[test]
+fn bco_beats_random_within_its_budget() {
+    let device = ndarray();
+    let make_env = || make("cartpole").unwrap();
+    let mut env = make_env();
+    let config = BcoConfig {
+        env_steps: 200,
+        gradient_steps: 200,
+        learning_rate: 1e-3,
+        eval_episodes: 5,
+        ..BcoConfig::default()
+    };
+    let outcome = train_bco(&demos(), env.as_mut(), &make_env, &config, 0, &device).unwrap();
+    assert_eq!(
+        outcome.curve.len(),
+        4,
+        "one evaluation per 50-step iteration"
+    );
+    let best = outcome
+        .curve
+        .iter()
+        .map(|p| p.eval_return_mean)
+        .fold(0.0, f64::max);
+    assert!(best > 60.0, "BCO curve: {:?}", outcome.curve);
+}
+
+#[test]
+fn bad_input_is_refused_clearly() {
+    let device = ndarray();
+    let demos = demos();
+    let no_latents = IlpoConfig {
+        num_latents: Some(0),
+        ..IlpoConfig::default()
+    };
+    let err = train_latent_policy(&demos, 2, &no_latents, &plan(1), 0, &device)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("num_latents = 0"), "{err}");
+
+    let huge_batch = IlpoConfig {
+        batch_size: 1_000_000,
+        ..IlpoConfig::default()
+    };
+    let err = train_latent_policy(&demos, 2, &huge_batch, &plan(1), 0, &device)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("fewer than one batch"), "{err}");
+
+    let make_env = || make("acrobot").unwrap();
+    let mut env = make_env();
+    let err = train_bco(
+        &demos,
+        env.as_mut(),
+        &make_env,
+        &BcoConfig::default(),
+        0,
+        &device,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        err.contains("acrobot has"),
+        "CartPole demonstrations on Acrobot: {err}"
+    );
+}
