@@ -61,6 +61,16 @@ impl LatentGenerator {
     }
 }
 
+/// `[batch, n]` one-hot rows for `indices`; burn's `one_hot` refuses `n = 1`, which |Z| = 1 needs.
+pub(crate) fn one_hot(indices: Tensor<1, Int>, n: usize) -> Tensor<2> {
+    if n == 1 {
+        let batch = indices.dims()[0];
+        Tensor::ones([batch, 1], &indices.device())
+    } else {
+        indices.one_hot(n).float()
+    }
+}
+
 /// The latent policy network: embedding `E_p`, generator `G` and prior `pi(z|s)`.
 #[derive(Module, Debug)]
 pub struct LatentPolicyNetwork {

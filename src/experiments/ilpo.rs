@@ -333,22 +333,51 @@ pub fn run(
                     .flat_map(|&z| (0..experiment.sweep_seeds as u64).map(move |s| (z, s)))
                     .collect();
                 let sweep_runs = parallel_map(&jobs, experiment.workers, |&(z, seed)| {
-                    let config = IlpoConfig { num_latents: Some(z), ..experiment.ilpo.clone() };
-                    Ok(run_ilpo(&observed, env_name, &config, seed, &dir.join(format!("scratch/sweep_{z}_{seed}")), device)?.curve)
+                    let config = IlpoConfig {
+                        num_latents: Some(z),
+                        ..experiment.ilpo.clone()
+                    };
+                    Ok(run_ilpo(
+                        &observed,
+                        env_name,
+                        &config,
+                        seed,
+                        &dir.join(format!("scratch/sweep_{z}_{seed}")),
+                        device,
+                    )?
+                    .curve)
                 })?;
                 let mut curves = Vec::new();
                 let mut sweep = serde_json::Map::new();
                 for &z in &experiment.sweep_latents {
-                    let mut runs: Vec<Vec<CurvePoint>> =
-                        jobs.iter().zip(&sweep_runs).filter(|((jz, _), _)| *jz == z).map(|(_, r)| r.clone()).collect();
+                    let mut runs: Vec<Vec<CurvePoint>> = jobs
+                        .iter()
+                        .zip(&sweep_runs)
+                        .filter(|((jz, _), _)| *jz == z)
+                        .map(|(_, r)| r.clone())
+                        .collect();
                     if runs.is_empty() {
-                        runs = ilpo_curves.iter().take(experiment.sweep_seeds).cloned().collect();
+                        runs = ilpo_curves
+                            .iter()
+                            .take(experiment.sweep_seeds)
+                            .cloned()
+                            .collect();
                     }
                     sweep.insert(z.to_string(), json!(final_mean(&runs)));
                     curves.push(curve_of(&format!("|Z| = {z}"), &runs));
                 }
                 let figure = format!("{env_name}/latent_sweep.png");
-                learning_curves(&out.join(&figure), &format!("{env_name}: number of latent actions"), "environment steps", "greedy return", &curves, &[Reference { label: "demonstrations".into(), value: demo }])?;
+                learning_curves(
+                    &out.join(&figure),
+                    &format!("{env_name}: number of latent actions"),
+                    "environment steps",
+                    "greedy return",
+                    &curves,
+                    &[Reference {
+                        label: "demonstrations".into(),
+                        value: demo,
+                    }],
+                )?;
                 report.figure(&format!("{env_name}: |Z| sweep"), &figure);
                 env_summary.insert("latent_sweep".into(), Value::Object(sweep));
             }
