@@ -63,7 +63,7 @@ impl ActionRemapNetwork {
     pub fn forward(&self, states: Tensor<2>, latents: Tensor<1, Int>) -> Tensor<2> {
         let codes = self
             .latent_encoder
-            .forward(latents.one_hot(self.num_latents).float());
+            .forward(crate::latent_policy::one_hot(latents, self.num_latents));
         let x = Tensor::cat(vec![codes, self.embedding.forward(states)], 1);
         let x = self.activation.forward(x);
         let x = self.activation.forward(self.fc1.forward(x));
@@ -112,5 +112,9 @@ mod tests {
             .try_to_vec_as::<i64>()
             .unwrap();
         assert_eq!(picked, vec![2, 0, 1, 0]);
+        // A single latent (|Z| = 1) works too.
+        let single = ActionRemapNetworkConfig::new(2, 1, 3).init(&device);
+        let logits = single.forward(Tensor::zeros([4, 2], &device), Tensor::zeros([4], &device));
+        assert_eq!(logits.dims(), [4, 3]);
     }
 }

@@ -2,7 +2,7 @@
 //! `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
 
 use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
 
@@ -26,10 +26,15 @@ pub struct LatentPolicyNetworkConfig {
 
 /// `G(s, z) = FC_dim(lrelu(FC_128(lrelu(FC_256([FC_256(onehot z), lrelu(E_p(s))])))))`, one
 /// generator shared by all latents. It predicts the state difference `s' - s`.
+///
+/// The first layer on the concatenation is computed as `W_z c(z) + W_s e(s) + b`, the same
+/// function: each half is multiplied once per latent or once per state instead of once per
+/// (state, latent) pair.
 #[derive(Module, Debug)]
 pub struct LatentGenerator {
     latent_encoder: Linear,
-    fc1: Linear,
+    fc1_latent: Linear,
+    fc1_state: Linear,
     fc2: Linear,
     output: Linear,
     activation: LeakyRelu,
@@ -38,26 +43,30 @@ pub struct LatentGenerator {
 impl LatentGenerator {
     /// Predicted differences `[batch, |Z|, dim]` for every latent, from `lrelu(E_p(s))`.
     fn forward(&self, embedded: Tensor<2>, num_latents: usize) -> Tensor<3> {
-        let [batch, width] = embedded.dims();
-        let device = embedded.device();
-        let one_hot: Tensor<2> = Tensor::<1, Int>::arange(0..num_latents as i64, &device)
-            .one_hot(num_latents)
-            .float();
-        let codes = self.latent_encoder.forward(one_hot); // [Z, w]
-        let code_width = codes.dims()[1];
-        let codes = codes
-            .unsqueeze_dim::<3>(0)
-            .expand([batch, num_latents, code_width]);
-        let states = embedded
-            .unsqueeze_dim::<3>(1)
-            .expand([batch, num_latents, width]);
-        let x: Tensor<2> =
-            Tensor::cat(vec![codes, states], 2).reshape([batch * num_latents, code_width + width]);
-        let x = self.activation.forward(self.fc1.forward(x));
+        let batch = embedded.dims()[0];
+        let latents = Tensor::<1, Int>::arange(0..num_latents as i64, &embedded.device());
+        let codes = self.latent_encoder.forward(one_hot(latents, num_latents));
+        let codes = self.fc1_latent.forward(codes); // [Z, h]
+        let states = self.fc1_state.forward(embedded); // [B, h]
+        let x: Tensor<3> = states.unsqueeze_dim::<3>(1) + codes.unsqueeze_dim::<3>(0); // [B, Z, h]
+        let width = x.dims()[2];
+        let x = self
+            .activation
+            .forward(x.reshape([batch * num_latents, width]));
         let x = self.activation.forward(self.fc2.forward(x));
         let out = self.output.forward(x);
         let dim = out.dims()[1];
         out.reshape([batch, num_latents, dim])
+    }
+}
+
+/// The initializer that gives one half (`fan_in` inputs) of a layer split in two the
+/// distribution the whole layer (`fan_in + other` inputs) would have had.
+fn split_init(fan_in: usize, other: usize) -> Initializer {
+    let ratio = fan_in as f64 / (fan_in + other) as f64;
+    Initializer::KaimingUniform {
+        gain: (ratio / 3.0).sqrt(),
+        fan_out_only: false,
     }
 }
 
@@ -114,7 +123,12 @@ impl LatentPolicyNetworkConfig {
         LatentPolicyNetwork {
             generator: LatentGenerator {
                 latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
-                fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.latent_width)
+                fc1_latent: LinearConfig::new(self.latent_width, self.latent_width)
+                    .with_bias(false)
+                    .with_initializer(split_init(self.latent_width, embedding.output_dim))
+                    .init(device),
+                fc1_state: LinearConfig::new(embedding.output_dim, self.latent_width)
+                    .with_initializer(split_init(embedding.output_dim, self.latent_width))
                     .init(device),
                 fc2: LinearConfig::new(self.latent_width, self.generator_hidden).init(device),
                 output: LinearConfig::new(self.generator_hidden, self.state_dim).init(device),
@@ -210,16 +224,17 @@ mod tests {
     #[test]
     fn shapes_follow_the_latent_count() {
         let device = device();
-        let net = LatentPolicyNetworkConfig::new(4, 3).init(&device);
-        let p = net.forward(Tensor::zeros([5, 4], &device));
-        assert_eq!(p.deltas.dims(), [5, 3, 4]);
-        assert_eq!(p.prior_logits.dims(), [5, 3]);
-        let z = net.closest_latent(
-            Tensor::zeros([5, 4], &device),
-            Tensor::ones([5, 4], &device),
-            true,
-        );
-        assert_eq!(z.dims(), [5]);
+        for latents in [1, 3] {
+            let net = LatentPolicyNetworkConfig::new(4, latents).init(&device);
+            let p = net.forward(Tensor::zeros([5, 4], &device));
+            assert_eq!(p.deltas.dims(), [5, latents, 4]);
+            assert_eq!(p.prior_logits.dims(), [5, latents]);
+            let (s, next) = (
+                Tensor::zeros([5, 4], &device),
+                Tensor::ones([5, 4], &device),
+            );
+            assert_eq!(net.closest_latent(s, next, true).dims(), [5]);
+        }
     }
 
     #[test]
