@@ -51,17 +51,19 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         };
         config.insert("ilpo".into(), json!(experiment));
         write_json(&args.out.join("config.json"), &config)?;
-        summary.insert(
-            "ilpo".into(),
-            ilpo::run(&experiment, &args.out.join("ilpo"), &device, &mut report)?,
-        );
+        let summary_path = args.out.join("summary.json");
+        let mut partial = |so_far: &serde_json::Value| {
+            write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false }))
+        };
+        let result = ilpo::run(&experiment, &args.out, &device, &mut report, &mut partial)?;
+        summary.insert("ilpo".into(), result);
     }
-    // The report's figures live under the experiment's folder.
     let report_path = args.out.join("report.md");
     summary.insert(
         "wall_seconds".into(),
         json!(started.elapsed().as_secs_f64()),
     );
+    summary.insert("complete".into(), json!(true));
     write_json(&args.out.join("summary.json"), &summary)?;
     report.paragraph(&format!(
         "Wall time: {:.0} s.",

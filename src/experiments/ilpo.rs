@@ -41,6 +41,8 @@ pub struct IlpoExperiment {
     pub bc: BcConfig,
     /// Threads running seeds side by side.
     pub workers: usize,
+    /// Training budget of the DQN experts (`None`: each environment's default).
+    pub expert_env_steps: Option<usize>,
 }
 
 impl IlpoExperiment {
@@ -66,10 +68,11 @@ impl IlpoExperiment {
             ilpo: IlpoConfig::default(),
             bco: BcoConfig::default(),
             bc: BcConfig {
-                epochs: 5,
+                epochs: 10,
                 ..BcConfig::default()
             },
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            expert_env_steps: None,
         }
     }
 }
@@ -97,12 +100,18 @@ fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
 /// A DQN expert with the environment's default configuration, trained to its solved return.
 fn train_expert(
     env_name: &str,
+    env_steps: Option<usize>,
     device: &Device,
 ) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let spec = env.spec();
-    let mut trainer = DqnTrainer::new(DqnConfig::for_env(env_name), spec.clone(), 0, device)?;
+    let mut config = DqnConfig::for_env(env_name);
+    if let Some(steps) = env_steps {
+        config.total_env_steps = steps;
+        config.eval_every = config.eval_every.min(steps);
+    }
+    let mut trainer = DqnTrainer::new(config, spec.clone(), 0, device)?;
     let outcome = trainer.run(
         env.as_mut(),
         &make_env,
@@ -147,6 +156,22 @@ fn run_ilpo(
     })
 }
 
+/// Every run's curve as CSV rows `method,seed,env_steps,eval_return_mean,eval_return_std`.
+fn write_curves(path: &Path, methods: &[(&str, &[Vec<CurvePoint>])]) -> Result<()> {
+    let mut text = String::from("method,seed,env_steps,eval_return_mean,eval_return_std\n");
+    for (method, runs) in methods {
+        for (seed, run) in runs.iter().enumerate() {
+            for p in run {
+                text.push_str(&format!(
+                    "{method},{seed},{},{},{}\n",
+                    p.env_steps, p.eval_return_mean, p.eval_return_std
+                ));
+            }
+        }
+    }
+    crate::atomic::write_atomic(path, text.as_bytes())
+}
+
 /// Mean return of the last point of each run.
 fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
     mean_curve(runs).last().map(|p| p.1)
@@ -159,12 +184,16 @@ fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {
     }
 }
 
-/// Runs every part of the experiment under `out`; returns the `ilpo` summary object.
+/// Runs every part of the experiment under `root/ilpo` (figures linked from a report at
+/// `root`); returns the `ilpo` summary object.
+/// `finished` receives the summary so far after each environment and regime, so a crash or
+/// Ctrl-C loses no finished part.
 pub fn run(
     experiment: &IlpoExperiment,
-    out: &Path,
+    root: &Path,
     device: &Device,
     report: &mut Report,
+    finished: &mut dyn FnMut(&Value) -> Result<()>,
 ) -> Result<Value> {
     let mut summary = serde_json::Map::new();
     report.heading(
@@ -177,9 +206,9 @@ pub fn run(
         experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes
     ));
     for env_name in &experiment.envs {
-        let env_dir = out.join(env_name);
+        let env_dir = root.join("ilpo").join(env_name);
         println!("ILPO experiment on {env_name}");
-        let mut expert = train_expert(env_name, device)?;
+        let mut expert = train_expert(env_name, experiment.expert_env_steps, device)?;
         let make_env = env_factory(env_name);
         let spec = make_env().spec();
         let mut env_summary = serde_json::Map::new();
@@ -278,12 +307,16 @@ pub fn run(
             }
             let ilpo_curves: Vec<Vec<CurvePoint>> =
                 ilpo_runs.iter().map(|r| r.curve.clone()).collect();
+            write_curves(
+                &dir.join("curves.csv"),
+                &[("ilpo", &ilpo_curves), ("bco", &bco_runs)],
+            )?;
             let ilpo_mean = mean_curve(&ilpo_curves);
             let steps_to_demo = ilpo_mean.iter().find(|p| p.1 >= demo).map(|p| p.0 as usize);
             let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(&bco_runs));
-            let figure = format!("{env_name}/{regime}/returns.png");
+            let figure = format!("ilpo/{env_name}/{regime}/returns.png");
             learning_curves(
-                &out.join(&figure),
+                &root.join(&figure),
                 &format!("{env_name}, {regime} demonstrations"),
                 "environment steps",
                 "greedy return",
@@ -366,9 +399,9 @@ pub fn run(
                     sweep.insert(z.to_string(), json!(final_mean(&runs)));
                     curves.push(curve_of(&format!("|Z| = {z}"), &runs));
                 }
-                let figure = format!("{env_name}/latent_sweep.png");
+                let figure = format!("ilpo/{env_name}/latent_sweep.png");
                 learning_curves(
-                    &out.join(&figure),
+                    &root.join(&figure),
                     &format!("{env_name}: number of latent actions"),
                     "environment steps",
                     "greedy return",
@@ -382,6 +415,9 @@ pub fn run(
                 env_summary.insert("latent_sweep".into(), Value::Object(sweep));
             }
             let _ = std::fs::remove_dir_all(dir.join("scratch"));
+            let mut so_far = summary.clone();
+            so_far.insert(env_name.clone(), Value::Object(env_summary.clone()));
+            finished(&Value::Object(so_far))?;
         }
         report.table(
             &[
@@ -398,4 +434,92 @@ pub fn run(
         summary.insert(env_name.clone(), Value::Object(env_summary));
     }
     Ok(Value::Object(summary))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tiny_run_writes_every_summary_key_and_figure() {
+        let device = crate::device::ndarray();
+        let experiment = IlpoExperiment {
+            envs: vec!["cartpole".into()],
+            regimes: vec![("noisy".into(), 0.25)],
+            seeds: 2,
+            sweep_latents: vec![1, 2],
+            sweep_seeds: 1,
+            demo_transitions: 1_000,
+            reference_episodes: 2,
+            ilpo: IlpoConfig {
+                epochs: 1,
+                remap_env_steps: 100,
+                eval_episodes: 2,
+                ..IlpoConfig::default()
+            },
+            bco: BcoConfig {
+                env_steps: 100,
+                gradient_steps: 10,
+                eval_episodes: 2,
+                ..BcoConfig::default()
+            },
+            bc: BcConfig {
+                epochs: 1,
+                eval_episodes: 2,
+                ..BcConfig::default()
+            },
+            workers: 2,
+            expert_env_steps: Some(1_500),
+        };
+        let root = tempfile::tempdir().unwrap();
+        let mut report = Report::default();
+        let mut partial_calls = 0;
+        let summary = run(&experiment, root.path(), &device, &mut report, &mut |_| {
+            partial_calls += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(partial_calls, 1);
+        let noisy = &summary["cartpole"]["noisy"];
+        for key in [
+            "ilpo",
+            "bco",
+            "bc",
+            "demo",
+            "random",
+            "steps_to_demo",
+            "remap_env_steps",
+            "latent_usage",
+        ] {
+            assert!(
+                noisy.get(key).is_some(),
+                "summary lacks cartpole.noisy.{key}: {noisy}"
+            );
+        }
+        assert_eq!(
+            noisy["latent_usage"].as_array().unwrap().len(),
+            2,
+            "one usage per seed"
+        );
+        assert!(summary["cartpole"]["latent_sweep"]["1"].is_number());
+        for file in [
+            "noisy/returns.png",
+            "noisy/curves.csv",
+            "noisy/latent_usage_seed1.png",
+            "latent_sweep.png",
+            "noisy/demos/demos.json",
+        ] {
+            assert!(
+                root.path().join("ilpo/cartpole").join(file).is_file(),
+                "missing {file}"
+            );
+        }
+        let curves =
+            std::fs::read_to_string(root.path().join("ilpo/cartpole/noisy/curves.csv")).unwrap();
+        assert_eq!(
+            curves.lines().filter(|l| l.starts_with("ilpo,1,")).count(),
+            3,
+            "evaluations at 0, 50, 100"
+        );
+    }
 }
