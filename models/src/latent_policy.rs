@@ -247,12 +247,12 @@ mod tests {
         let generator = GradientsParams::from_module(&mut grads, &net.generator);
         assert_eq!(generator.len(), 0, "L_exp reached the generator");
         let prior = GradientsParams::from_module(&mut grads, &net.prior);
-        assert!(prior.len() > 0, "L_exp trains the prior");
+        assert!(!prior.is_empty(), "L_exp trains the prior");
         let embedding = GradientsParams::from_module(&mut grads, &net.embedding);
-        assert!(embedding.len() > 0, "L_exp trains E_p through the prior");
+        assert!(!embedding.is_empty(), "L_exp trains E_p through the prior");
 
         let mut grads = net.losses(s, next).min.backward();
-        assert!(GradientsParams::from_module(&mut grads, &net.generator).len() > 0);
+        assert!(!GradientsParams::from_module(&mut grads, &net.generator).is_empty());
         assert_eq!(
             GradientsParams::from_module(&mut grads, &net.prior).len(),
             0
