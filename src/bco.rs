@@ -4,9 +4,10 @@
 
 use crate::data::Demonstrations;
 use crate::evaluation::{CurvePoint, evaluate};
+use crate::interaction::Interaction;
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows};
-use crate::replay::{ReplayBuffer, Transition};
+use crate::replay::ReplayBuffer;
 use crate::{Error, Result};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
@@ -110,8 +111,7 @@ pub fn train_bco(
     let mut buffer = ReplayBuffer::new(spec.observation, config.env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
     let mut curve = Vec::new();
-    let mut observation = env.reset(seed.wrapping_mul(17).wrapping_add(1));
-    let mut episodes = 1;
+    let mut play = Interaction::start(env, seed, 0);
     let mut env_steps = 0;
     while env_steps < config.env_steps {
         // Collect: random actions in iteration 0 (the pre-demonstration policy), then the policy.
@@ -125,24 +125,10 @@ pub fn train_bco(
             let action = if env_steps < config.steps_per_iteration {
                 rng.random_range(0..spec.num_actions())
             } else {
-                agent.act(&[&observation])[0]
+                agent.act(&[play.observation()])[0]
             };
-            let outcome = env.step(action);
-            buffer.push(Transition {
-                observation: &observation,
-                action,
-                reward: outcome.reward as f32,
-                next_observation: &outcome.observation,
-                terminated: outcome.terminated,
-                truncated: outcome.truncated,
-            })?;
+            play.step(action, &mut buffer)?;
             env_steps += 1;
-            observation = if outcome.done() {
-                episodes += 1;
-                env.reset(seed.wrapping_mul(17).wrapping_add(episodes))
-            } else {
-                outcome.observation
-            };
         }
         // Inverse dynamics on all the agent's experience so far.
         for _ in 0..config.gradient_steps {

@@ -20,6 +20,7 @@ mod error;
 pub mod evaluation;
 pub mod experiments;
 pub mod ilpo;
+pub mod interaction;
 pub mod learner;
 pub mod module_file;
 pub mod observations;

@@ -2,6 +2,7 @@
 
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
 use crate::evaluation::{EvalStats, evaluate};
+use crate::interaction::Interaction;
 use crate::policy::{Greedy, argmax_rows};
 use crate::replay::{ReplayBuffer, Transition};
 use crate::{Error, Result, observations};
@@ -127,12 +128,6 @@ pub fn build_network(network: &NetworkConfig, spec: &EnvSpec, device: &Device) -
     }
 }
 
-/// Seed of training episode `episode` of a run seeded `seed`.
-fn episode_seed(seed: u64, episode: usize) -> u64 {
-    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        .wrapping_add(episode as u64)
-}
-
 impl DqnTrainer {
     /// A fresh run on `device` (autodiff is added here).
     pub fn new(config: DqnConfig, spec: EnvSpec, seed: u64, device: &Device) -> Result<Self> {
@@ -194,7 +189,7 @@ impl DqnTrainer {
         let inner = self.device.clone().inner();
         let total = self.config.total_env_steps;
         let mut acting = self.online.valid();
-        let mut observation = env.reset(episode_seed(self.seed, self.episodes));
+        let mut play = Interaction::start(env, self.seed, self.episodes);
         let mut last_loss = None;
         let mut reached_target = false;
         while self.env_steps < total {
@@ -202,25 +197,12 @@ impl DqnTrainer {
             let action = if self.rng.random_bool(epsilon) {
                 self.rng.random_range(0..self.spec.num_actions())
             } else {
-                greedy_action(&acting, &observation, self.spec.observation, &inner)
+                greedy_action(&acting, play.observation(), self.spec.observation, &inner)
             };
-            let step = env.step(action);
-            self.buffer.push(Transition {
-                observation: &observation,
-                action,
-                reward: step.reward as f32,
-                next_observation: &step.observation,
-                terminated: step.terminated,
-                truncated: step.truncated,
-            })?;
             self.env_steps += 1;
+            play.step(action, &mut self.buffer)?;
+            self.episodes = play.episodes();
             monitor.on_env_step(self.env_steps);
-            observation = if step.done() {
-                self.episodes += 1;
-                env.reset(episode_seed(self.seed, self.episodes))
-            } else {
-                step.observation
-            };
 
             // Counted on the buffer, not on env_steps, so a resumed run refills it first.
             if self.buffer.len() >= self.config.learning_starts.max(1)

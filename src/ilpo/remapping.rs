@@ -3,8 +3,9 @@
 
 use super::{IlpoConfig, IlpoPolicy, LatentDistance};
 use crate::evaluation::{CurvePoint, evaluate};
+use crate::interaction::Interaction;
 use crate::policy::Policy;
-use crate::replay::{ReplayBuffer, Transition};
+use crate::replay::ReplayBuffer;
 use crate::{Error, Result};
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
@@ -64,29 +65,14 @@ pub fn remap_actions(
         )
     };
     let mut curve = vec![evaluate_now(&remap, 0)];
-    let mut observation = env.reset(seed.wrapping_mul(31).wrapping_add(1));
-    let mut episodes = 1;
+    let mut play = Interaction::start(env, seed, 0);
     for step in 1..=config.remap_env_steps {
         let action = if rng.random_bool(config.exploration) {
             rng.random_range(0..spec.num_actions())
         } else {
-            IlpoPolicy::new(&latent, &remap, spec.observation, &inner).act(&[&observation])[0]
+            IlpoPolicy::new(&latent, &remap, spec.observation, &inner).act(&[play.observation()])[0]
         };
-        let outcome = env.step(action);
-        buffer.push(Transition {
-            observation: &observation,
-            action,
-            reward: outcome.reward as f32,
-            next_observation: &outcome.observation,
-            terminated: outcome.terminated,
-            truncated: outcome.truncated,
-        })?;
-        observation = if outcome.done() {
-            episodes += 1;
-            env.reset(seed.wrapping_mul(31).wrapping_add(episodes))
-        } else {
-            outcome.observation
-        };
+        play.step(action, &mut buffer)?;
 
         if buffer.len() >= config.remap_batch_size {
             let batch = buffer.sample(config.remap_batch_size, &mut rng, &inner);
