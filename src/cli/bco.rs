@@ -1,12 +1,11 @@
 //! `pgs bco`: behavioural cloning from observation, the ILPO baseline.
 
 use super::common::CommonArgs;
-use super::ilpo::curve_rows;
+use super::imitation_outputs::ImitationRun;
 use clap::Args;
 use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::envs::make;
-use perceptual_goals::plot::{Curve, Reference, learning_curves};
-use perceptual_goals::run_output::{RunDir, Summary};
+use perceptual_goals::run_output::RunDir;
 use perceptual_goals::{config_file, data};
 use serde_json::json;
 use std::path::PathBuf;
@@ -50,51 +49,18 @@ pub fn run(args: BcoArgs) -> anyhow::Result<()> {
         common.seed,
         &device,
     )?;
-    out.write_metrics(
-        &["env_steps", "eval_return_mean", "eval_return_std"],
-        &curve_rows(&outcome.curve),
-    )?;
     perceptual_goals::module_file::save_module(&outcome.agent.policy, &out.path("bco_policy.bpk"))?;
-    let last = outcome.curve.last().expect("at least one iteration");
-    let demo_return = demos.mean_return();
-    out.write_summary(&Summary {
-        method: "bco".into(),
-        env: spec.name.clone(),
+    ImitationRun {
+        method: "bco",
+        label: "BCO",
+        env: &spec.name,
         seed: common.seed,
-        env_steps: last.env_steps,
-        demo_transitions: demos.transitions(),
-        wall_seconds: started.elapsed().as_secs_f64(),
-        eval_return_mean: Some(last.eval_return_mean),
-        eval_return_std: Some(last.eval_return_std),
+        curve: &outcome.curve,
+        demos: &demos,
         eval_episodes: config.eval_episodes,
-        extra: serde_json::Map::from_iter([("demo_return_mean".to_string(), json!(demo_return))]),
-    })?;
-    let curve = Curve {
-        label: "BCO".into(),
-        points: outcome
-            .curve
-            .iter()
-            .map(|p| (p.env_steps as f64, p.eval_return_mean, p.eval_return_std))
-            .collect(),
-    };
-    let references: Vec<Reference> = demo_return
-        .map(|value| Reference {
-            label: "demonstrations".into(),
-            value,
-        })
-        .into_iter()
-        .collect();
-    learning_curves(
-        &out.path("learning_curve.png"),
-        &format!("BCO on {}", spec.name),
-        "environment steps",
-        "greedy return (mean ± std)",
-        &[curve],
-        &references,
-    )?;
-    println!(
-        "BCO greedy return {:.2} ± {:.2} after {} env steps",
-        last.eval_return_mean, last.eval_return_std, last.env_steps
-    );
+        started,
+        extra: serde_json::Map::new(),
+    }
+    .write(&out)?;
     Ok(())
 }

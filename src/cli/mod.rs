@@ -7,6 +7,7 @@ mod demos;
 mod dqn;
 mod eval;
 mod ilpo;
+mod imitation_outputs;
 mod progress;
 mod reproduce;
 
