@@ -2,11 +2,9 @@
 //! trained through burn's `Learner` (dashboard, checkpoints, resumption).
 
 use crate::data::{Demonstrations, Episode};
-use crate::learner::{TrainingPlan, supervised_training};
+use crate::learner::{TrainingPlan, loaders, supervised_training};
 use crate::{Error, Result};
-use burn::data::dataloader::DataLoaderBuilder;
 use burn::data::dataloader::batcher::Batcher;
-use burn::data::dataset::InMemDataset;
 use burn::optim::AdamConfig;
 use burn::prelude::*;
 use burn::train::metric::AccuracyMetric;
@@ -162,16 +160,14 @@ pub fn train_bc(
     }
     let device = device.clone().autodiff();
     device.seed(seed);
-    let batcher = StateActionBatcher { dim };
-    let train_loader = DataLoaderBuilder::new(batcher.clone())
-        .batch_size(config.batch_size)
-        .shuffle(seed)
-        .set_device(device.clone())
-        .build(InMemDataset::new(train));
-    let valid_loader = DataLoaderBuilder::new(batcher)
-        .batch_size(config.batch_size)
-        .set_device(device.clone().inner())
-        .build(InMemDataset::new(valid));
+    let (train_loader, valid_loader) = loaders(
+        StateActionBatcher { dim },
+        train,
+        valid,
+        config.batch_size,
+        seed,
+        &device,
+    );
     let model = BcModel {
         policy: BcPolicyConfig::new(dim, num_actions).init(&device),
     };

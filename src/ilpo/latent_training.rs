@@ -3,11 +3,9 @@
 
 use super::IlpoConfig;
 use crate::data::Demonstrations;
-use crate::learner::{TrainingPlan, supervised_training};
+use crate::learner::{TrainingPlan, loaders, supervised_training};
 use crate::{Error, Result};
-use burn::data::dataloader::DataLoaderBuilder;
 use burn::data::dataloader::batcher::Batcher;
-use burn::data::dataset::InMemDataset;
 use burn::optim::AdamConfig;
 use burn::prelude::*;
 use burn::tensor::ExecutionError;
@@ -159,16 +157,14 @@ pub fn train_latent_policy(
     };
     let device = device.clone().autodiff();
     device.seed(seed);
-    let batcher = PairBatcher { dim };
-    let train_loader = DataLoaderBuilder::new(batcher.clone())
-        .batch_size(config.batch_size)
-        .shuffle(seed)
-        .set_device(device.clone())
-        .build(InMemDataset::new(train));
-    let valid_loader = DataLoaderBuilder::new(batcher)
-        .batch_size(config.batch_size)
-        .set_device(device.clone().inner())
-        .build(InMemDataset::new(valid));
+    let (train_loader, valid_loader) = loaders(
+        PairBatcher { dim },
+        train,
+        valid,
+        config.batch_size,
+        seed,
+        &device,
+    );
     let model = LatentPolicyModel {
         network: LatentPolicyNetworkConfig::new(dim, num_latents).init(&device),
     };

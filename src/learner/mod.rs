@@ -5,7 +5,10 @@ mod text_renderer;
 
 pub use text_renderer::TextRenderer;
 
-use burn::data::dataloader::DataLoader;
+use burn::data::dataloader::batcher::Batcher;
+use burn::data::dataloader::{DataLoader, DataLoaderBuilder};
+use burn::data::dataset::InMemDataset;
+use burn::prelude::Device;
 use burn::train::metric::{Adaptor, LossInput, LossMetric};
 use burn::train::renderer::MetricsRenderer;
 use burn::train::{InferenceStep, LearnerModel, SupervisedTraining, TrainStep};
@@ -103,4 +106,31 @@ where
         training = training.checkpoint(epoch);
     }
     training
+}
+
+/// Loaders over in-memory items: `train` shuffled with `seed` on `device` (the autodiff device
+/// the Learner trains on), `valid` in order on its inner device.
+pub fn loaders<I, O, B>(
+    batcher: B,
+    train: Vec<I>,
+    valid: Vec<I>,
+    batch_size: usize,
+    seed: u64,
+    device: &Device,
+) -> (Arc<dyn DataLoader<O>>, Arc<dyn DataLoader<O>>)
+where
+    I: Clone + std::fmt::Debug + Send + Sync + 'static,
+    O: Clone + std::fmt::Debug + Send + 'static,
+    B: Batcher<I, O> + Clone + 'static,
+{
+    let train = DataLoaderBuilder::new(batcher.clone())
+        .batch_size(batch_size)
+        .shuffle(seed)
+        .set_device(device.clone())
+        .build(InMemDataset::new(train));
+    let valid = DataLoaderBuilder::new(batcher)
+        .batch_size(batch_size)
+        .set_device(device.clone().inner())
+        .build(InMemDataset::new(valid));
+    (train, valid)
 }
