@@ -11,9 +11,10 @@ use perceptual_goals::device::{DeviceChoice, ndarray};
 use perceptual_goals_models::{MlpQNetwork, MlpQNetworkConfig};
 
 /// Q-values before and after one SGD step on `sum(Q)`, on `device`, from `initial` weights.
-fn forward_backward(initial: &MlpQNetwork, device: &Device) -> (Vec<f32>, Vec<f32>) {
+fn forward_backward(config: &MlpQNetworkConfig, initial: &MlpQNetwork, device: &Device) -> (Vec<f32>, Vec<f32>) {
     let device = device.clone().autodiff();
-    let net = initial.valid().fork(&device);
+    // A fresh network on the device, loaded with the initial weights (records keep the device).
+    let net = config.init(&device).load_record(initial.clone().into_record());
     let x = Tensor::<2>::from_floats([[0.1, -0.2, 0.3, 0.05], [1.0, 0.5, -0.5, 2.0]], &device);
     let q = net.forward(x.clone());
     let before = q.clone().try_to_vec_as::<f32>().unwrap();
@@ -33,12 +34,11 @@ fn q_network_agrees_on_ndarray_and_wgpu() {
     }
     let cpu = ndarray();
     cpu.seed(3);
-    let initial = MlpQNetworkConfig::new(4, 3)
-        .with_hidden(vec![32, 32])
-        .init(&cpu);
+    let config = MlpQNetworkConfig::new(4, 3).with_hidden(vec![32, 32]);
+    let initial = config.init(&cpu);
     let wgpu = DeviceChoice::Wgpu.device().unwrap();
-    let (cpu_before, cpu_after) = forward_backward(&initial, &cpu);
-    let (gpu_before, gpu_after) = forward_backward(&initial, &wgpu);
+    let (cpu_before, cpu_after) = forward_backward(&config, &initial, &cpu);
+    let (gpu_before, gpu_after) = forward_backward(&config, &initial, &wgpu);
     let max_diff = |a: &[f32], b: &[f32]| {
         a.iter()
             .zip(b)
