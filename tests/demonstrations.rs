@@ -1,27 +1,15 @@
 //! Recording demonstrations, the dataset round trip, and behavioural cloning that learns.
 
+mod common;
+
+use common::Balancer;
 use perceptual_goals::bc::{BcConfig, train_bc};
 use perceptual_goals::data::{self, dataset_dir, record_demonstrations};
 use perceptual_goals::device::ndarray;
-use perceptual_goals::envs::{Observation, make};
+use perceptual_goals::envs::make;
 use perceptual_goals::evaluation::evaluate;
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::{Greedy, Policy};
-
-/// A hand-written CartPole controller: push towards where the pole is falling.
-struct Balancer;
-
-impl Policy for Balancer {
-    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
-        observations
-            .iter()
-            .map(|o| {
-                let s = o.as_vector().unwrap();
-                usize::from(s[2] + 0.5 * s[3] > 0.0)
-            })
-            .collect()
-    }
-}
+use perceptual_goals::policy::Greedy;
 
 #[test]
 fn recorded_demonstrations_round_trip_and_keep_actions_apart() {

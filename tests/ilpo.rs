@@ -1,27 +1,14 @@
 //! ILPO and BCO on the NdArray CPU backend: short trainings that imitate, and bad input.
 
+mod common;
+
+use common::Balancer;
 use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::data::{Demonstrations, record_demonstrations};
 use perceptual_goals::device::ndarray;
-use perceptual_goals::envs::{Observation, make};
+use perceptual_goals::envs::make;
 use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::Policy;
-
-/// A hand-written CartPole controller: push towards where the pole is falling.
-struct Balancer;
-
-impl Policy for Balancer {
-    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
-        observations
-            .iter()
-            .map(|o| {
-                let s = o.as_vector().unwrap();
-                usize::from(s[2] + 0.5 * s[3] > 0.0)
-            })
-            .collect()
-    }
-}
 
 /// Observation-only demonstrations of the controller with 25% random actions.
 fn demos() -> Demonstrations {

@@ -11,10 +11,16 @@ use perceptual_goals::device::{DeviceChoice, ndarray};
 use perceptual_goals_models::{MlpQNetwork, MlpQNetworkConfig};
 
 /// Q-values before and after one SGD step on `sum(Q)`, on `device`, from `initial` weights.
-fn forward_backward(config: &MlpQNetworkConfig, initial: &MlpQNetwork, device: &Device) -> (Vec<f32>, Vec<f32>) {
+fn forward_backward(
+    config: &MlpQNetworkConfig,
+    initial: &MlpQNetwork,
+    device: &Device,
+) -> (Vec<f32>, Vec<f32>) {
     let device = device.clone().autodiff();
     // A fresh network on the device, loaded with the initial weights (records keep the device).
-    let net = config.init(&device).load_record(initial.clone().into_record());
+    let net = config
+        .init(&device)
+        .load_record(initial.clone().into_record());
     let x = Tensor::<2>::from_floats([[0.1, -0.2, 0.3, 0.05], [1.0, 0.5, -0.5, 2.0]], &device);
     let q = net.forward(x.clone());
     let before = q.clone().try_to_vec_as::<f32>().unwrap();
