@@ -3,14 +3,14 @@
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
 use crate::evaluation::{EvalStats, evaluate};
 use crate::interaction::Interaction;
-use crate::policy::{Greedy, argmax_rows};
+use crate::policy::{Greedy, Policy};
 use crate::replay::{ReplayBuffer, Transition};
-use crate::{Error, Result, observations};
+use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::nn::loss::{HuberLossConfig, Reduction};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
-use perceptual_goals_envs::{Env, EnvSpec, Observation, ObservationSpace};
+use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
 use perceptual_goals_models::{MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -186,9 +186,8 @@ impl DqnTrainer {
         monitor: &mut dyn DqnMonitor,
     ) -> Result<DqnOutcome> {
         let started = Instant::now();
-        let inner = self.device.clone().inner();
         let total = self.config.total_env_steps;
-        let mut acting = self.online.valid();
+        let mut acting = Greedy::new(&self.online, self.spec.observation, &self.device);
         let mut play = Interaction::start(env, self.seed, self.episodes);
         let mut last_loss = None;
         let mut reached_target = false;
@@ -197,7 +196,7 @@ impl DqnTrainer {
             let action = if self.rng.random_bool(epsilon) {
                 self.rng.random_range(0..self.spec.num_actions())
             } else {
-                greedy_action(&acting, play.observation(), self.spec.observation, &inner)
+                acting.act(&[play.observation()])[0]
             };
             self.env_steps += 1;
             play.step(action, &mut self.buffer)?;
@@ -211,7 +210,7 @@ impl DqnTrainer {
                 for _ in 0..self.config.gradient_steps {
                     last_loss = Some(self.gradient_step(rewards, bootstrap)?);
                 }
-                acting = self.online.valid();
+                acting = Greedy::new(&self.online, self.spec.observation, &self.device);
             }
 
             if self.env_steps.is_multiple_of(self.config.eval_every) || self.env_steps == total {
@@ -336,16 +335,4 @@ pub(super) fn adam(config: &DqnConfig) -> ModuleOptimizer {
                 .map(|n| GradientClippingConfig::Norm(n as f32)),
         )
         .init()
-}
-
-/// The action with the highest Q-value for one observation.
-fn greedy_action(
-    network: &QNetwork,
-    observation: &Observation,
-    space: ObservationSpace,
-    device: &Device,
-) -> usize {
-    let batch = observations::stack([observation], space, device)
-        .expect("observation matches the env's space");
-    argmax_rows(network.forward(batch))[0]
 }
