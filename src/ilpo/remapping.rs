@@ -57,20 +57,21 @@ pub fn remap_actions(
     let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
 
-    let evaluate_now = |remap: &perceptual_goals_models::ActionRemapNetwork, steps: usize| {
-        let mut policy = IlpoPolicy::new(&latent, remap, spec.observation, &inner);
+    // The acting copy (no autodiff) is refreshed after each update, not rebuilt every step.
+    let mut agent = IlpoPolicy::new(&latent, &remap, spec.observation, &inner);
+    let evaluate_now = |agent: &mut IlpoPolicy, steps: usize| {
         CurvePoint::new(
             steps,
-            &evaluate(make_eval_env, &mut policy, config.eval_episodes, seed),
+            &evaluate(make_eval_env, agent, config.eval_episodes, seed),
         )
     };
-    let mut curve = vec![evaluate_now(&remap, 0)];
+    let mut curve = vec![evaluate_now(&mut agent, 0)];
     let mut play = Interaction::start(env, seed, 0);
     for step in 1..=config.remap_env_steps {
         let action = if rng.random_bool(config.exploration) {
             rng.random_range(0..spec.num_actions())
         } else {
-            IlpoPolicy::new(&latent, &remap, spec.observation, &inner).act(&[play.observation()])[0]
+            agent.act(&[play.observation()])[0]
         };
         play.step(action, &mut buffer)?;
 
@@ -93,13 +94,14 @@ pub fn remap_actions(
             );
             let grads = GradientsParams::from_grads(loss.backward(), &remap);
             remap = optimizer.step(config.remap_learning_rate, remap, grads);
+            agent.remap = remap.valid();
         }
         if step % config.eval_every == 0 || step == config.remap_env_steps {
-            curve.push(evaluate_now(&remap, step));
+            curve.push(evaluate_now(&mut agent, step));
         }
     }
     Ok(RemapOutcome {
-        policy: IlpoPolicy::new(&latent, &remap, spec.observation, &inner),
+        policy: agent,
         curve,
         env_steps: config.remap_env_steps,
     })
