@@ -82,23 +82,3 @@ impl Policy for RandomPolicy {
             .collect()
     }
 }
-
-/// With probability `epsilon` a random action, otherwise the inner policy's.
-pub struct EpsilonGreedy<P> {
-    pub inner: P,
-    pub epsilon: f64,
-    pub num_actions: usize,
-    pub rng: StdRng,
-}
-
-impl<P: Policy> Policy for EpsilonGreedy<P> {
-    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
-        let mut actions = self.inner.act(observations);
-        for a in &mut actions {
-            if self.rng.random_bool(self.epsilon.clamp(0.0, 1.0)) {
-                *a = self.rng.random_range(0..self.num_actions);
-            }
-        }
-        actions
-    }
-}

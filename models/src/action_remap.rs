@@ -1,8 +1,8 @@
 //! ILPO's action remapping network (§7.2.3, appendix A.4.1.1): `pi_xi(a | z, E_a(s))`, which
 //! turns the latent policy's choice into an action of the real environment.
 
+use crate::cross_entropy::cross_entropy;
 use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::loss::CrossEntropyLossConfig;
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
 use burn::prelude::*;
 
@@ -77,10 +77,7 @@ impl ActionRemapNetwork {
         latents: Tensor<1, Int>,
         actions: Tensor<1, Int>,
     ) -> Tensor<1> {
-        let logits = self.forward(states, latents);
-        CrossEntropyLossConfig::new()
-            .init(&logits.device())
-            .forward(logits, actions)
+        cross_entropy(self.forward(states, latents), actions)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Behavioural cloning's policy network (appendix A.4.1.2) and its loss.
 
+use crate::cross_entropy::cross_entropy;
 use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::loss::CrossEntropyLossConfig;
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
 use burn::prelude::*;
 
@@ -51,9 +51,7 @@ impl BcPolicy {
 
     /// Mean cross-entropy between the logits and the demonstrated actions.
     pub fn loss(&self, logits: Tensor<2>, actions: Tensor<1, Int>) -> Tensor<1> {
-        CrossEntropyLossConfig::new()
-            .init(&logits.device())
-            .forward(logits, actions)
+        cross_entropy(logits, actions)
     }
 }
 

@@ -1,8 +1,8 @@
 //! BCO's two networks (appendix A.4.1.3): an inverse dynamics model that labels expert
 //! transitions with actions, and the policy cloned from those labels.
 
+use crate::cross_entropy::cross_entropy;
 use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::loss::CrossEntropyLossConfig;
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
 use burn::prelude::*;
 
@@ -70,13 +70,6 @@ impl BcoNetworksConfig {
             activation: self.activation(),
         }
     }
-}
-
-/// Mean cross-entropy of `targets` under `logits`.
-fn cross_entropy(logits: Tensor<2>, targets: Tensor<1, Int>) -> Tensor<1> {
-    CrossEntropyLossConfig::new()
-        .init(&logits.device())
-        .forward(logits, targets)
 }
 
 impl InverseDynamics {

@@ -7,6 +7,7 @@
 mod action_remap;
 mod bc_policy;
 mod bco_networks;
+mod cross_entropy;
 mod latent_policy;
 mod mlp_q_network;
 mod nature_cnn;

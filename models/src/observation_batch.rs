@@ -30,27 +30,11 @@ impl ObservationBatch {
         }
     }
 
-    /// The same values without gradient tracking (a constant in any graph).
-    pub fn inner(self) -> Self {
-        match self {
-            ObservationBatch::Vector(t) => ObservationBatch::Vector(t.inner()),
-            ObservationBatch::Image(t) => ObservationBatch::Image(t.inner()),
-        }
-    }
-
     /// The `[batch, dim]` tensor of a vector batch; `None` for images.
     pub fn into_vectors(self) -> Option<Tensor<2>> {
         match self {
             ObservationBatch::Vector(t) => Some(t),
             ObservationBatch::Image(_) => None,
-        }
-    }
-
-    /// Rows `indices` of the batch.
-    pub fn select(self, indices: Tensor<1, Int>) -> Self {
-        match self {
-            ObservationBatch::Vector(t) => ObservationBatch::Vector(t.select(0, indices)),
-            ObservationBatch::Image(t) => ObservationBatch::Image(t.select(0, indices)),
         }
     }
 }
