@@ -18,10 +18,7 @@ impl EvalStats {
 
     /// Population standard deviation of the returns.
     pub fn std(&self) -> f64 {
-        let m = self.mean();
-        let var = self.returns.iter().map(|r| (r - m).powi(2)).sum::<f64>()
-            / self.returns.len().max(1) as f64;
-        var.sqrt()
+        std(&self.returns)
     }
 
     pub fn episodes(&self) -> usize {
@@ -49,6 +46,13 @@ impl CurvePoint {
 
 pub fn mean(values: &[f64]) -> f64 {
     values.iter().sum::<f64>() / values.len().max(1) as f64
+}
+
+/// Population standard deviation.
+pub fn std(values: &[f64]) -> f64 {
+    let m = mean(values);
+    let var = values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / values.len().max(1) as f64;
+    var.sqrt()
 }
 
 /// Seed of evaluation episode `i`: far from training seeds, and the same at every evaluation

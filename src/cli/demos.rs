@@ -80,8 +80,7 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
         .filter_map(|e| e.episode_return)
         .collect();
     let mean = perceptual_goals::evaluation::mean(&returns);
-    let std =
-        (returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / returns.len() as f64).sqrt();
+    let std = perceptual_goals::evaluation::std(&returns);
     out.write_summary(&Summary {
         method: "demos".into(),
         env: spec.name.clone(),
