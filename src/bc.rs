@@ -1,11 +1,12 @@
 //! Behavioural cloning: supervised learning of `pi(a|s)` from demonstrated state-action pairs,
 //! trained through burn's `Learner` (dashboard, checkpoints, resumption).
 
+use crate::adam::tensorflow_adam;
 use crate::data::{Demonstrations, Episode};
 use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::seeding::seeded_init;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
-use burn::optim::AdamConfig;
 use burn::prelude::*;
 use burn::train::metric::AccuracyMetric;
 use burn::train::{ClassificationOutput, InferenceStep, Learner, TrainOutput, TrainStep};
@@ -159,7 +160,6 @@ pub fn train_bc(
         )));
     }
     let device = device.clone().autodiff();
-    device.seed(seed);
     let (train_loader, valid_loader) = loaders(
         StateActionBatcher { dim },
         train,
@@ -168,13 +168,13 @@ pub fn train_bc(
         seed,
         &device,
     );
-    let model = BcModel {
+    let model = seeded_init(&device, seed, || BcModel {
         policy: BcPolicyConfig::new(dim, num_actions).init(&device),
-    };
+    });
     let training = supervised_training::<BcModel>(plan, train_loader, valid_loader)
         .metric_train_numeric(AccuracyMetric::new())
         .metric_valid_numeric(AccuracyMetric::new());
-    let optimizer = AdamConfig::new().init();
+    let optimizer = tensorflow_adam().init();
     let result = training.launch(Learner::new(model, optimizer, config.learning_rate));
     if let Some(error) = result.error {
         return Err(Error::Model(format!("BC training failed: {error:?}")));

@@ -2,14 +2,16 @@
 //! ch. 7: learn an inverse dynamics model from the agent's own transitions, label the expert's
 //! transitions with it, clone the labels; repeat, collecting more experience with the policy.
 
+use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
 use crate::evaluation::{CurvePoint, evaluate};
 use crate::interaction::Interaction;
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows};
 use crate::replay::ReplayBuffer;
+use crate::seeding::seeded_init;
 use crate::{Error, Result};
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::GradientsParams;
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, Observation, ObservationSpace};
 use perceptual_goals_models::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
@@ -100,12 +102,16 @@ pub fn train_bco(
     }
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
-    train_device.seed(seed);
     let networks = BcoNetworksConfig::new(dim, spec.num_actions());
-    let mut inverse: InverseDynamics = networks.init_inverse(&train_device);
-    let mut policy: BcoPolicy = networks.init_policy(&train_device);
+    let (mut inverse, mut policy): (InverseDynamics, BcoPolicy) =
+        seeded_init(&train_device, seed, || {
+            (
+                networks.init_inverse(&train_device),
+                networks.init_policy(&train_device),
+            )
+        });
     let (mut inverse_optim, mut policy_optim) =
-        (AdamConfig::new().init(), AdamConfig::new().init());
+        (tensorflow_adam().init(), tensorflow_adam().init());
     let (expert_states, expert_next) = expert_pairs(demos, &inner)?;
     let n_expert = expert_states.dims()[0];
     let mut buffer = ReplayBuffer::new(spec.observation, config.env_steps.max(1))?;

@@ -9,6 +9,7 @@
 //! Everything takes an explicit burn [`Device`](burn::prelude::Device): NdArray or Flex on the
 //! CPU, wgpu (feature `wgpu`) on a GPU.
 
+pub mod adam;
 pub mod atomic;
 pub mod bc;
 pub mod bco;
@@ -30,6 +31,7 @@ pub mod replay;
 pub mod run_output;
 pub mod saved_policy;
 pub mod schedule;
+pub mod seeding;
 
 pub use error::{Error, Result};
 pub use perceptual_goals_envs as envs;

@@ -2,8 +2,8 @@
 //! turns the latent policy's choice into an action of the real environment.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`ActionRemapNetwork`].
@@ -44,11 +44,14 @@ impl ActionRemapNetworkConfig {
         let embedding =
             StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
         ActionRemapNetwork {
-            latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
-            fc1: LinearConfig::new(self.latent_width + embedding.output_dim, self.hidden[0])
-                .init(device),
-            fc2: LinearConfig::new(self.hidden[0], self.hidden[1]).init(device),
-            output: LinearConfig::new(self.hidden[1], self.num_actions).init(device),
+            latent_encoder: glorot_linear(self.num_latents, self.latent_width, device),
+            fc1: glorot_linear(
+                self.latent_width + embedding.output_dim,
+                self.hidden[0],
+                device,
+            ),
+            fc2: glorot_linear(self.hidden[0], self.hidden[1], device),
+            output: glorot_linear(self.hidden[1], self.num_actions, device),
             embedding: embedding.init(device),
             activation: LeakyReluConfig::new()
                 .with_negative_slope(self.negative_slope)

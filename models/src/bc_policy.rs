@@ -1,8 +1,8 @@
 //! Behavioural cloning's policy network (appendix A.4.1.2) and its loss.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`BcPolicy`].
@@ -33,7 +33,7 @@ impl BcPolicyConfig {
             .clone()
             .unwrap_or_else(|| StateEmbeddingConfig::new(self.input_dim));
         BcPolicy {
-            head: LinearConfig::new(embedding.output_dim, self.num_actions).init(device),
+            head: glorot_linear(embedding.output_dim, self.num_actions, device),
             activation: LeakyReluConfig::new()
                 .with_negative_slope(embedding.negative_slope)
                 .init(),

@@ -2,8 +2,8 @@
 //! transitions with actions, and the policy cloned from those labels.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`InverseDynamics`] and [`BcoPolicy`].
@@ -53,7 +53,7 @@ impl BcoNetworksConfig {
     pub fn init_inverse(&self, device: &Device) -> InverseDynamics {
         let embedding = self.embedding();
         InverseDynamics {
-            output: LinearConfig::new(2 * embedding.output_dim, self.num_actions).init(device),
+            output: glorot_linear(2 * embedding.output_dim, self.num_actions, device),
             embedding: embedding.init(device),
             activation: self.activation(),
         }
@@ -63,9 +63,9 @@ impl BcoNetworksConfig {
         let embedding = self.embedding();
         let [h1, h2] = self.policy_hidden;
         BcoPolicy {
-            fc1: LinearConfig::new(embedding.output_dim, h1).init(device),
-            fc2: LinearConfig::new(h1, h2).init(device),
-            output: LinearConfig::new(h2, self.num_actions).init(device),
+            fc1: glorot_linear(embedding.output_dim, h1, device),
+            fc2: glorot_linear(h1, h2, device),
+            output: glorot_linear(h2, self.num_actions, device),
             embedding: embedding.init(device),
             activation: self.activation(),
         }

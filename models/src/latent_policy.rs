@@ -1,8 +1,8 @@
 //! ILPO's latent policy network (dissertation §7.2.2, appendix A.4.1.1): a latent forward model
 //! `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
 
-use crate::{StateEmbedding, StateEmbeddingConfig};
-use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear, glorot_part};
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
 
@@ -24,8 +24,9 @@ pub struct LatentPolicyNetworkConfig {
     pub negative_slope: f64,
 }
 
-/// `G(s, z) = FC_dim(lrelu(FC_128(lrelu(FC_256([FC_256(onehot z), lrelu(E_p(s))])))))`, one
-/// generator shared by all latents. It predicts the state difference `s' - s`.
+/// `G(s, z) = FC_dim(lrelu(FC_128(lrelu(FC_256([lrelu(FC_256(onehot z)), lrelu(E_p(s))])))))`,
+/// one generator shared by all latents, as the dissertation's code builds it (every layer
+/// initialised as TF-slim's). It predicts the state difference `s' - s`.
 ///
 /// The first layer on the concatenation is computed as `W_z c(z) + W_s e(s) + b`, the same
 /// function: each half is multiplied once per latent or once per state instead of once per
@@ -45,7 +46,9 @@ impl LatentGenerator {
     fn forward(&self, embedded: Tensor<2>, num_latents: usize) -> Tensor<3> {
         let batch = embedded.dims()[0];
         let latents = Tensor::<1, Int>::arange(0..num_latents as i64, &embedded.device());
-        let codes = self.latent_encoder.forward(one_hot(latents, num_latents));
+        let codes = self
+            .activation
+            .forward(self.latent_encoder.forward(one_hot(latents, num_latents)));
         let codes = self.fc1_latent.forward(codes); // [Z, h]
         let states = self.fc1_state.forward(embedded); // [B, h]
         let x: Tensor<3> = states.unsqueeze_dim::<3>(1) + codes.unsqueeze_dim::<3>(0); // [B, Z, h]
@@ -57,16 +60,6 @@ impl LatentGenerator {
         let out = self.output.forward(x);
         let dim = out.dims()[1];
         out.reshape([batch, num_latents, dim])
-    }
-}
-
-/// The initializer that gives one half (`fan_in` inputs) of a layer split in two the
-/// distribution the whole layer (`fan_in + other` inputs) would have had.
-fn split_init(fan_in: usize, other: usize) -> Initializer {
-    let ratio = fan_in as f64 / (fan_in + other) as f64;
-    Initializer::KaimingUniform {
-        gain: (ratio / 3.0).sqrt(),
-        fan_out_only: false,
     }
 }
 
@@ -117,24 +110,32 @@ impl LatentPolicyNetworkConfig {
         );
         let embedding =
             StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let concatenated = self.latent_width + embedding.output_dim;
         let activation = LeakyReluConfig::new()
             .with_negative_slope(self.negative_slope)
             .init();
         LatentPolicyNetwork {
             generator: LatentGenerator {
-                latent_encoder: LinearConfig::new(self.num_latents, self.latent_width).init(device),
-                fc1_latent: LinearConfig::new(self.latent_width, self.latent_width)
-                    .with_bias(false)
-                    .with_initializer(split_init(self.latent_width, embedding.output_dim))
-                    .init(device),
-                fc1_state: LinearConfig::new(embedding.output_dim, self.latent_width)
-                    .with_initializer(split_init(embedding.output_dim, self.latent_width))
-                    .init(device),
-                fc2: LinearConfig::new(self.latent_width, self.generator_hidden).init(device),
-                output: LinearConfig::new(self.generator_hidden, self.state_dim).init(device),
+                latent_encoder: glorot_linear(self.num_latents, self.latent_width, device),
+                fc1_latent: glorot_part(
+                    self.latent_width,
+                    concatenated,
+                    self.latent_width,
+                    false,
+                    device,
+                ),
+                fc1_state: glorot_part(
+                    embedding.output_dim,
+                    concatenated,
+                    self.latent_width,
+                    true,
+                    device,
+                ),
+                fc2: glorot_linear(self.latent_width, self.generator_hidden, device),
+                output: glorot_linear(self.generator_hidden, self.state_dim, device),
                 activation: activation.clone(),
             },
-            prior: LinearConfig::new(embedding.output_dim, self.num_latents).init(device),
+            prior: glorot_linear(embedding.output_dim, self.num_latents, device),
             embedding: embedding.init(device),
             activation,
             num_latents: self.num_latents,

@@ -8,6 +8,7 @@ mod action_remap;
 mod bc_policy;
 mod bco_networks;
 mod cross_entropy;
+mod glorot;
 mod latent_policy;
 mod mlp_q_network;
 mod nature_cnn;
@@ -19,6 +20,7 @@ mod state_embedding;
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
 pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+pub use glorot::{glorot_linear, glorot_part};
 pub use latent_policy::{
     LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig,
     LatentPrediction,

@@ -1,6 +1,7 @@
 //! The state embedding E_p of the dissertation's appendix A.4.1, shared by BC, BCO and ILPO.
 
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig};
+use crate::glorot_linear;
+use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`StateEmbedding`].
@@ -30,8 +31,8 @@ pub struct StateEmbedding {
 impl StateEmbeddingConfig {
     pub fn init(&self, device: &Device) -> StateEmbedding {
         StateEmbedding {
-            fc1: LinearConfig::new(self.input_dim, self.hidden).init(device),
-            fc2: LinearConfig::new(self.hidden, self.output_dim).init(device),
+            fc1: glorot_linear(self.input_dim, self.hidden, device),
+            fc2: glorot_linear(self.hidden, self.output_dim, device),
             activation: LeakyReluConfig::new()
                 .with_negative_slope(self.negative_slope)
                 .init(),

@@ -5,6 +5,7 @@ use crate::evaluation::{EvalStats, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::{Greedy, Policy};
 use crate::replay::{ReplayBuffer, Transition};
+use crate::seeding::seeded_init;
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::nn::loss::{HuberLossConfig, Reduction};
@@ -133,8 +134,9 @@ impl DqnTrainer {
     pub fn new(config: DqnConfig, spec: EnvSpec, seed: u64, device: &Device) -> Result<Self> {
         config.validate().map_err(Error::Config)?;
         let device = device.clone().autodiff();
-        device.seed(seed);
-        let online = build_network(&config.network, &spec, &device)?;
+        let online = seeded_init(&device, seed, || {
+            build_network(&config.network, &spec, &device)
+        })?;
         let target = online.valid();
         let optimizer = adam(&config);
         let buffer = ReplayBuffer::new(spec.observation, config.buffer_capacity)?;

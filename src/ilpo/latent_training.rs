@@ -2,11 +2,12 @@
 //! with `L_min + L_exp` (eq. 42), Adam with beta1 = 0.5.
 
 use super::IlpoConfig;
+use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
 use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::seeding::seeded_init;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
-use burn::optim::AdamConfig;
 use burn::prelude::*;
 use burn::tensor::ExecutionError;
 use burn::train::metric::{Adaptor, ItemLazy, LossInput};
@@ -156,7 +157,6 @@ pub fn train_latent_policy(
         valid
     };
     let device = device.clone().autodiff();
-    device.seed(seed);
     let (train_loader, valid_loader) = loaders(
         PairBatcher { dim },
         train,
@@ -165,10 +165,10 @@ pub fn train_latent_policy(
         seed,
         &device,
     );
-    let model = LatentPolicyModel {
+    let model = seeded_init(&device, seed, || LatentPolicyModel {
         network: LatentPolicyNetworkConfig::new(dim, num_latents).init(&device),
-    };
-    let optimizer = AdamConfig::new().with_beta_1(0.5).init();
+    });
+    let optimizer = tensorflow_adam().with_beta_1(0.5).init();
     let result = supervised_training::<LatentPolicyModel>(plan, train_loader, valid_loader)
         .launch(Learner::new(model, optimizer, config.learning_rate));
     if let Some(error) = result.error {

@@ -2,12 +2,14 @@
 //! learn `pi_xi(a | z, s)` by cross-entropy, with the latent network frozen.
 
 use super::{IlpoConfig, IlpoPolicy, LatentDistance};
+use crate::adam::tensorflow_adam;
 use crate::evaluation::{CurvePoint, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::Policy;
 use crate::replay::ReplayBuffer;
+use crate::seeding::seeded_init;
 use crate::{Error, Result};
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::GradientsParams;
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, ObservationSpace};
 use perceptual_goals_models::{ActionRemapNetworkConfig, LatentPolicyNetwork};
@@ -48,12 +50,12 @@ pub fn remap_actions(
     }
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
-    train_device.seed(seed);
     let latent = latent.valid();
     let num_latents = latent.num_latents();
-    let mut remap =
-        ActionRemapNetworkConfig::new(dim, num_latents, spec.num_actions()).init(&train_device);
-    let mut optimizer = AdamConfig::new().init();
+    let mut remap = seeded_init(&train_device, seed, || {
+        ActionRemapNetworkConfig::new(dim, num_latents, spec.num_actions()).init(&train_device)
+    });
+    let mut optimizer = tensorflow_adam().init();
     let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
 
