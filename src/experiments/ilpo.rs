@@ -19,7 +19,7 @@ use perceptual_goals_envs::{Env, make};
 use rand::SeedableRng;
 use serde::Serialize;
 use serde_json::{Value, json};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The scale of a run.
 #[derive(Debug, Clone, Serialize)]
@@ -67,10 +67,7 @@ impl IlpoExperiment {
             reference_episodes: 50,
             ilpo: IlpoConfig::default(),
             bco: BcoConfig::default(),
-            bc: BcConfig {
-                epochs: 10,
-                ..BcConfig::default()
-            },
+            bc: BcConfig::default(),
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
             expert_env_steps: None,
         }
@@ -184,10 +181,317 @@ fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {
     }
 }
 
+/// One environment and demonstration regime, ready for the ILPO and BCO runs.
+struct Setting {
+    env_name: String,
+    regime: String,
+    dir: PathBuf,
+    /// The demonstrations without their actions (what ILPO and BCO see).
+    observed: Demonstrations,
+    demo: f64,
+    bc: f64,
+    random: f64,
+}
+
+/// Trains the environment's expert, records each regime's demonstrations and measures the
+/// demonstration, BC and random reference lines.
+fn prepare(
+    experiment: &IlpoExperiment,
+    env_name: &str,
+    root: &Path,
+    device: &Device,
+) -> Result<Vec<Setting>> {
+    let mut expert = train_expert(env_name, experiment.expert_env_steps, device)?;
+    let make_env = env_factory(env_name);
+    let spec = make_env().spec();
+    let mut settings = Vec::new();
+    for (regime, share) in &experiment.regimes {
+        let dir = root.join("ilpo").join(env_name).join(regime);
+        let mut env = make_env();
+        let demos = record_demonstrations(
+            env.as_mut(),
+            &mut expert,
+            1,
+            experiment.demo_transitions,
+            *share,
+            1,
+        )?;
+        dataset_dir::save(
+            &demos,
+            &dir.join("demos"),
+            json!({"policy": "dqn expert", "random_action_share": share}),
+        )?;
+        let demo = demos
+            .mean_return()
+            .expect("recorded episodes carry returns");
+        let bc_policy = train_bc(
+            &demos,
+            spec.num_actions(),
+            &experiment.bc,
+            &silent_plan(&dir.join("bc"), experiment.bc.epochs),
+            0,
+            device,
+        )?;
+        let bc = evaluate(
+            &make_env,
+            &mut Greedy::new(&bc_policy, spec.observation, device),
+            experiment.reference_episodes,
+            0,
+        )
+        .mean();
+        let mut random_policy = RandomPolicy {
+            num_actions: spec.num_actions(),
+            rng: rand::rngs::StdRng::seed_from_u64(0),
+        };
+        let random = evaluate(
+            &make_env,
+            &mut random_policy,
+            experiment.reference_episodes,
+            0,
+        )
+        .mean();
+        let observed = Demonstrations {
+            episodes: demos
+                .episodes
+                .iter()
+                .map(|e| crate::data::Episode {
+                    actions: None,
+                    ..e.clone()
+                })
+                .collect(),
+            ..demos
+        };
+        settings.push(Setting {
+            env_name: env_name.to_string(),
+            regime: regime.clone(),
+            dir,
+            observed,
+            demo,
+            bc,
+            random,
+        });
+    }
+    Ok(settings)
+}
+
+/// One independent run of an environment's job pool.
+enum Job {
+    /// `latents: None` is a main run (|Z| from the configuration); `Some(z)` a sweep run.
+    Ilpo {
+        setting: usize,
+        latents: Option<usize>,
+        seed: u64,
+    },
+    Bco {
+        setting: usize,
+        seed: u64,
+    },
+}
+
+enum JobResult {
+    Ilpo(IlpoRun),
+    Bco(Vec<CurvePoint>),
+}
+
+/// Every run for one environment's settings, ILPO (the longest) first, so the threads finish
+/// together instead of waiting on one last long job.
+fn jobs_for(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<Job> {
+    let seeds = 0..experiment.seeds as u64;
+    let mut jobs: Vec<Job> = (0..settings)
+        .flat_map(|setting| {
+            seeds.clone().map(move |seed| Job::Ilpo {
+                setting,
+                latents: None,
+                seed,
+            })
+        })
+        .collect();
+    // The |Z| sweep runs on the first regime; |Z| = |A| reuses the main runs where it can.
+    let default_latents = experiment.ilpo.num_latents.unwrap_or(num_actions);
+    for &z in &experiment.sweep_latents {
+        if z != default_latents || experiment.sweep_seeds > experiment.seeds {
+            jobs.extend((0..experiment.sweep_seeds as u64).map(|seed| Job::Ilpo {
+                setting: 0,
+                latents: Some(z),
+                seed,
+            }));
+        }
+    }
+    jobs.extend(
+        (0..settings).flat_map(|setting| seeds.clone().map(move |seed| Job::Bco { setting, seed })),
+    );
+    jobs
+}
+
+fn run_job(
+    experiment: &IlpoExperiment,
+    settings: &[Setting],
+    job: &Job,
+    device: &Device,
+) -> Result<JobResult> {
+    match *job {
+        Job::Ilpo {
+            setting,
+            latents,
+            seed,
+        } => {
+            let s = &settings[setting];
+            let (config, scratch) = match latents {
+                None => (experiment.ilpo.clone(), format!("scratch/ilpo_{seed}")),
+                Some(z) => (
+                    IlpoConfig {
+                        num_latents: Some(z),
+                        ..experiment.ilpo.clone()
+                    },
+                    format!("scratch/sweep_{z}_{seed}"),
+                ),
+            };
+            // Each job clears and uses its own scratch directory for the Learner's logs.
+            run_ilpo(
+                &s.observed,
+                &s.env_name,
+                &config,
+                seed,
+                &s.dir.join(scratch),
+                device,
+            )
+            .map(JobResult::Ilpo)
+        }
+        Job::Bco { setting, seed } => {
+            let s = &settings[setting];
+            let make_env = env_factory(&s.env_name);
+            let mut env = make_env();
+            let outcome = train_bco(
+                &s.observed,
+                env.as_mut(),
+                &make_env,
+                &experiment.bco,
+                seed,
+                device,
+            )?;
+            Ok(JobResult::Bco(outcome.curve))
+        }
+    }
+}
+
+/// Writes one regime's curves, figures and latent-usage histograms; returns its report row
+/// and summary object.
+fn write_setting(
+    experiment: &IlpoExperiment,
+    root: &Path,
+    setting: &Setting,
+    ilpo_runs: &[&IlpoRun],
+    bco_runs: &[Vec<CurvePoint>],
+    report: &mut Report,
+) -> Result<(Vec<String>, Value)> {
+    let (env_name, regime, dir) = (&setting.env_name, &setting.regime, &setting.dir);
+    for (seed, run) in ilpo_runs.iter().enumerate() {
+        bars(
+            &dir.join(format!("latent_usage_seed{seed}.png")),
+            &format!("ILPO latent usage, {env_name} {regime}, seed {seed}"),
+            "latent z",
+            "share of demonstration transitions",
+            &run.usage.closest,
+        )?;
+    }
+    let ilpo_curves: Vec<Vec<CurvePoint>> = ilpo_runs.iter().map(|r| r.curve.clone()).collect();
+    write_curves(
+        &dir.join("curves.csv"),
+        &[("ilpo", &ilpo_curves), ("bco", bco_runs)],
+    )?;
+    let ilpo_mean = mean_curve(&ilpo_curves);
+    let steps_to_demo = ilpo_mean
+        .iter()
+        .find(|p| p.1 >= setting.demo)
+        .map(|p| p.0 as usize);
+    let best_mean = ilpo_mean.iter().map(|p| p.1).reduce(f64::max);
+    let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(bco_runs));
+    let figure = format!("ilpo/{env_name}/{regime}/returns.png");
+    let reference = |label: &str, value: f64| Reference {
+        label: label.into(),
+        value,
+    };
+    learning_curves(
+        &root.join(&figure),
+        &format!("{env_name}, {regime} demonstrations"),
+        "environment steps",
+        "greedy return",
+        &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", bco_runs)],
+        &[
+            reference("demonstrations", setting.demo),
+            reference("BC", setting.bc),
+            reference("random", setting.random),
+        ],
+    )?;
+    report.figure(&format!("{env_name}, {regime}"), &figure);
+    let row = vec![
+        format!("{env_name} {regime}"),
+        cell(ilpo),
+        cell(best_mean),
+        cell(bco),
+        cell(Some(setting.bc)),
+        cell(Some(setting.demo)),
+        cell(Some(setting.random)),
+        steps_to_demo.map_or("not reached".into(), |s| s.to_string()),
+    ];
+    let summary = json!({
+        "ilpo": ilpo, "ilpo_best_mean": best_mean, "bco": bco, "bc": setting.bc,
+        "demo": setting.demo, "random": setting.random,
+        "steps_to_demo": steps_to_demo,
+        "remap_env_steps": experiment.ilpo.remap_env_steps,
+        "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
+    });
+    Ok((row, summary))
+}
+
+/// The |Z| sweep's figure and summary (final mean return per |Z|).
+fn write_sweep(
+    experiment: &IlpoExperiment,
+    root: &Path,
+    setting: &Setting,
+    sweep_runs: &[(usize, &IlpoRun)],
+    main_runs: &[&IlpoRun],
+    report: &mut Report,
+) -> Result<Value> {
+    let mut curves = Vec::new();
+    let mut sweep = serde_json::Map::new();
+    for &z in &experiment.sweep_latents {
+        let mut runs: Vec<Vec<CurvePoint>> = sweep_runs
+            .iter()
+            .filter(|(jz, _)| *jz == z)
+            .map(|(_, r)| r.curve.clone())
+            .collect();
+        if runs.is_empty() {
+            runs = main_runs
+                .iter()
+                .take(experiment.sweep_seeds)
+                .map(|r| r.curve.clone())
+                .collect();
+        }
+        sweep.insert(z.to_string(), json!(final_mean(&runs)));
+        curves.push(curve_of(&format!("|Z| = {z}"), &runs));
+    }
+    let env_name = &setting.env_name;
+    let figure = format!("ilpo/{env_name}/latent_sweep.png");
+    learning_curves(
+        &root.join(&figure),
+        &format!("{env_name}: number of latent actions"),
+        "environment steps",
+        "greedy return",
+        &curves,
+        &[Reference {
+            label: "demonstrations".into(),
+            value: setting.demo,
+        }],
+    )?;
+    report.figure(&format!("{env_name}: |Z| sweep"), &figure);
+    Ok(Value::Object(sweep))
+}
+
 /// Runs every part of the experiment under `root/ilpo` (figures linked from a report at
 /// `root`); returns the `ilpo` summary object.
-/// `finished` receives the summary so far after each environment and regime, so a crash or
-/// Ctrl-C loses no finished part.
+/// `finished` receives the summary so far after each environment, so a crash or Ctrl-C loses
+/// no finished environment.
 pub fn run(
     experiment: &IlpoExperiment,
     root: &Path,
@@ -202,227 +506,59 @@ pub fn run(
     );
     report.paragraph(&format!(
         "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
-         BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean.",
-        experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes
+         BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean. \
+         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps.",
+        experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes,
+        experiment.ilpo.remap_env_steps
     ));
-    for env_name in &experiment.envs {
-        let env_dir = root.join("ilpo").join(env_name);
-        println!("ILPO experiment on {env_name}");
-        let mut expert = train_expert(env_name, experiment.expert_env_steps, device)?;
-        let make_env = env_factory(env_name);
-        let spec = make_env().spec();
+    // The experts train side by side, one environment per thread.
+    let prepared = parallel_map(&experiment.envs, experiment.workers, |env_name| {
+        println!("ILPO experiment on {env_name}: expert, demonstrations, BC");
+        prepare(experiment, env_name, root, device)
+    })?;
+    for (env_name, settings) in experiment.envs.iter().zip(prepared) {
+        println!("ILPO experiment on {env_name}: ILPO and BCO runs");
+        let num_actions = make(env_name)?.spec().num_actions();
+        let jobs = jobs_for(experiment, num_actions, settings.len());
+        let results = parallel_map(&jobs, experiment.workers, |job| {
+            run_job(experiment, &settings, job, device)
+        })?;
         let mut env_summary = serde_json::Map::new();
         let mut rows = Vec::new();
-        for (regime, share) in &experiment.regimes {
-            let dir = env_dir.join(regime);
-            let mut env = make_env();
-            let demos = record_demonstrations(
-                env.as_mut(),
-                &mut expert,
-                1,
-                experiment.demo_transitions,
-                *share,
-                1,
-            )?;
-            dataset_dir::save(
-                &demos,
-                &dir.join("demos"),
-                json!({"policy": "dqn expert", "random_action_share": share}),
-            )?;
-            let demo = demos
-                .mean_return()
-                .expect("recorded episodes carry returns");
-
-            let bc_policy = train_bc(
-                &demos,
-                spec.num_actions(),
-                &experiment.bc,
-                &silent_plan(&dir.join("bc"), experiment.bc.epochs),
-                0,
-                device,
-            )?;
-            let bc = evaluate(
-                &make_env,
-                &mut Greedy::new(&bc_policy, spec.observation, device),
-                experiment.reference_episodes,
-                0,
-            )
-            .mean();
-            let mut random_policy = RandomPolicy {
-                num_actions: spec.num_actions(),
-                rng: rand::rngs::StdRng::seed_from_u64(0),
-            };
-            let random = evaluate(
-                &make_env,
-                &mut random_policy,
-                experiment.reference_episodes,
-                0,
-            )
-            .mean();
-
-            // Each job clears and uses its own scratch directory for the Learner's logs.
-            let seeds: Vec<u64> = (0..experiment.seeds as u64).collect();
-            let observed = Demonstrations {
-                episodes: demos
-                    .episodes
-                    .iter()
-                    .map(|e| crate::data::Episode {
-                        actions: None,
-                        ..e.clone()
-                    })
-                    .collect(),
-                ..demos.clone()
-            };
-            let ilpo_runs = parallel_map(&seeds, experiment.workers, |&seed| {
-                run_ilpo(
-                    &observed,
-                    env_name,
-                    &experiment.ilpo,
-                    seed,
-                    &dir.join(format!("scratch/ilpo_{seed}")),
-                    device,
-                )
-            })?;
-            let bco_runs = parallel_map(&seeds, experiment.workers, |&seed| {
-                let mut env = make_env();
-                Ok(train_bco(
-                    &observed,
-                    env.as_mut(),
-                    &make_env,
-                    &experiment.bco,
-                    seed,
-                    device,
-                )?
-                .curve)
-            })?;
-            for (seed, run) in ilpo_runs.iter().enumerate() {
-                let path = dir.join(format!("latent_usage_seed{seed}.png"));
-                bars(
-                    &path,
-                    &format!("ILPO latent usage, {env_name} {regime}, seed {seed}"),
-                    "latent z",
-                    "share of demonstration transitions",
-                    &run.usage.closest,
-                )?;
-            }
-            let ilpo_curves: Vec<Vec<CurvePoint>> =
-                ilpo_runs.iter().map(|r| r.curve.clone()).collect();
-            write_curves(
-                &dir.join("curves.csv"),
-                &[("ilpo", &ilpo_curves), ("bco", &bco_runs)],
-            )?;
-            let ilpo_mean = mean_curve(&ilpo_curves);
-            let steps_to_demo = ilpo_mean.iter().find(|p| p.1 >= demo).map(|p| p.0 as usize);
-            let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(&bco_runs));
-            let figure = format!("ilpo/{env_name}/{regime}/returns.png");
-            learning_curves(
-                &root.join(&figure),
-                &format!("{env_name}, {regime} demonstrations"),
-                "environment steps",
-                "greedy return",
-                &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", &bco_runs)],
-                &[
-                    Reference {
-                        label: "demonstrations".into(),
-                        value: demo,
+        for (index, setting) in settings.iter().enumerate() {
+            let (mut main, mut sweep, mut bco) = (Vec::new(), Vec::new(), Vec::new());
+            for (job, result) in jobs.iter().zip(&results) {
+                match (job, result) {
+                    (
+                        Job::Ilpo {
+                            setting, latents, ..
+                        },
+                        JobResult::Ilpo(run),
+                    ) if *setting == index => match latents {
+                        None => main.push(run),
+                        Some(z) => sweep.push((*z, run)),
                     },
-                    Reference {
-                        label: "BC".into(),
-                        value: bc,
-                    },
-                    Reference {
-                        label: "random".into(),
-                        value: random,
-                    },
-                ],
-            )?;
-            report.figure(&format!("{env_name}, {regime}"), &figure);
-            rows.push(vec![
-                format!("{env_name} {regime}"),
-                cell(ilpo),
-                cell(bco),
-                cell(Some(bc)),
-                cell(Some(demo)),
-                cell(Some(random)),
-                steps_to_demo.map_or("not reached".into(), |s| s.to_string()),
-            ]);
-            env_summary.insert(
-                regime.clone(),
-                json!({
-                    "ilpo": ilpo, "bco": bco, "bc": bc, "demo": demo, "random": random,
-                    "steps_to_demo": steps_to_demo,
-                    "remap_env_steps": experiment.ilpo.remap_env_steps,
-                    "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
-                }),
-            );
-
-            if regime == &experiment.regimes[0].0 {
-                // |Z| = |A| with the main runs' seeds is already done: reuse those runs.
-                let default_latents = experiment.ilpo.num_latents.unwrap_or(spec.num_actions());
-                let jobs: Vec<(usize, u64)> = experiment
-                    .sweep_latents
-                    .iter()
-                    .filter(|&&z| z != default_latents || experiment.sweep_seeds > experiment.seeds)
-                    .flat_map(|&z| (0..experiment.sweep_seeds as u64).map(move |s| (z, s)))
-                    .collect();
-                let sweep_runs = parallel_map(&jobs, experiment.workers, |&(z, seed)| {
-                    let config = IlpoConfig {
-                        num_latents: Some(z),
-                        ..experiment.ilpo.clone()
-                    };
-                    Ok(run_ilpo(
-                        &observed,
-                        env_name,
-                        &config,
-                        seed,
-                        &dir.join(format!("scratch/sweep_{z}_{seed}")),
-                        device,
-                    )?
-                    .curve)
-                })?;
-                let mut curves = Vec::new();
-                let mut sweep = serde_json::Map::new();
-                for &z in &experiment.sweep_latents {
-                    let mut runs: Vec<Vec<CurvePoint>> = jobs
-                        .iter()
-                        .zip(&sweep_runs)
-                        .filter(|((jz, _), _)| *jz == z)
-                        .map(|(_, r)| r.clone())
-                        .collect();
-                    if runs.is_empty() {
-                        runs = ilpo_curves
-                            .iter()
-                            .take(experiment.sweep_seeds)
-                            .cloned()
-                            .collect();
+                    (Job::Bco { setting, .. }, JobResult::Bco(curve)) if *setting == index => {
+                        bco.push(curve.clone())
                     }
-                    sweep.insert(z.to_string(), json!(final_mean(&runs)));
-                    curves.push(curve_of(&format!("|Z| = {z}"), &runs));
+                    _ => {}
                 }
-                let figure = format!("ilpo/{env_name}/latent_sweep.png");
-                learning_curves(
-                    &root.join(&figure),
-                    &format!("{env_name}: number of latent actions"),
-                    "environment steps",
-                    "greedy return",
-                    &curves,
-                    &[Reference {
-                        label: "demonstrations".into(),
-                        value: demo,
-                    }],
-                )?;
-                report.figure(&format!("{env_name}: |Z| sweep"), &figure);
-                env_summary.insert("latent_sweep".into(), Value::Object(sweep));
             }
-            let _ = std::fs::remove_dir_all(dir.join("scratch"));
-            let mut so_far = summary.clone();
-            so_far.insert(env_name.clone(), Value::Object(env_summary.clone()));
-            finished(&Value::Object(so_far))?;
+            let (row, regime_summary) =
+                write_setting(experiment, root, setting, &main, &bco, report)?;
+            rows.push(row);
+            env_summary.insert(setting.regime.clone(), regime_summary);
+            if index == 0 {
+                let sweep = write_sweep(experiment, root, setting, &sweep, &main, report)?;
+                env_summary.insert("latent_sweep".into(), sweep);
+            }
+            let _ = std::fs::remove_dir_all(setting.dir.join("scratch"));
         }
         report.table(
             &[
                 "setting",
                 "ILPO",
+                "ILPO best",
                 "BCO",
                 "BC",
                 "demonstrations",
@@ -432,6 +568,7 @@ pub fn run(
             &rows,
         );
         summary.insert(env_name.clone(), Value::Object(env_summary));
+        finished(&Value::Object(summary.clone()))?;
     }
     Ok(Value::Object(summary))
 }
@@ -483,6 +620,7 @@ mod tests {
         let noisy = &summary["cartpole"]["noisy"];
         for key in [
             "ilpo",
+            "ilpo_best_mean",
             "bco",
             "bc",
             "demo",
