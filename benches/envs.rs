@@ -1,4 +1,5 @@
-//! Environment steps per second (CartPole-v1, Acrobot-v1), random actions, resets included.
+//! Environment steps per second (CartPole-v1, Acrobot-v1, 10x10 mazes with their images), random
+//! actions, resets (maze generation) included.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use perceptual_goals::envs::make;
@@ -7,7 +8,7 @@ fn env_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("env_steps");
     const STEPS: u64 = 1_000;
     group.throughput(Throughput::Elements(STEPS));
-    for name in ["cartpole", "acrobot"] {
+    for name in ["cartpole", "acrobot", "maze", "maze-obstacles"] {
         let mut env = make(name).unwrap();
         let actions = env.spec().num_actions();
         let mut episode = 0;

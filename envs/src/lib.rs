@@ -1,14 +1,16 @@
 //! Environments for perceptual-goals.
 //!
 //! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`]), and the
-//! simulators of the dissertation's experiments. This crate knows nothing of learning and has no
-//! burn dependency, so it compiles fast and is usable on its own.
+//! simulators of the dissertation's experiments (classic control, and the grid mazes of
+//! [`maze`]). This crate knows nothing of learning and has no burn dependency, so it compiles
+//! fast and is usable on its own.
 
 mod acrobot;
 mod cartpole;
 mod env;
 mod error;
 mod frame;
+pub mod maze;
 mod raster;
 mod registry;
 mod time_limit;
@@ -19,5 +21,6 @@ pub use env::{Env, EnvSpec, Observation, ObservationSpace, Step};
 pub use error::EnvError;
 pub use frame::Frame;
 pub use image::RgbImage;
+pub use maze::{Maze, MazeConfig};
 pub use registry::{ENV_NAMES, make};
 pub use time_limit::TimeLimit;

@@ -30,6 +30,22 @@ fn make_builds_every_known_env_with_its_gymnasium_spec() {
 }
 
 #[test]
+fn make_builds_10x10_mazes_that_see_20_pixel_images() {
+    for name in ["maze", "maze-obstacles"] {
+        let spec = make(name).unwrap().spec();
+        assert_eq!(spec.name, name);
+        let image = ObservationSpace::Image {
+            height: 20,
+            width: 20,
+            channels: 3,
+        };
+        assert_eq!(spec.observation, image);
+        assert_eq!(spec.action_names, ["up", "down", "left", "right"]);
+        assert_eq!(spec.max_episode_steps, Some(400));
+    }
+}
+
+#[test]
 fn the_raw_env_has_no_time_limit() {
     assert_eq!(CartPole::new().spec().max_episode_steps, None);
 }
