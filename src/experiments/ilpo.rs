@@ -16,6 +16,7 @@ use crate::policy::{Greedy, RandomPolicy};
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, make};
+use perceptual_goals_models::LatentPolicyNetwork;
 use rand::SeedableRng;
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -43,19 +44,27 @@ pub struct IlpoExperiment {
     pub workers: usize,
     /// Training budget of the DQN experts (`None`: each environment's default).
     pub expert_env_steps: Option<usize>,
+    /// One step-1 latent policy network per environment, regime and |Z|, shared by every
+    /// seed's remapping, as the dissertation's code ran it (one network trained 1000 epochs,
+    /// then 100 remapping runs); otherwise each seed trains its own.
+    pub shared_latent_policy: bool,
 }
 
 impl IlpoExperiment {
-    /// `--quick`: 5 seeds, 1 seed per |Z|, otherwise the full setting.
+    /// `--quick`: 5 seeds (1 per |Z|), each training its own latent policy network for
+    /// [`IlpoConfig::default`]'s 10 epochs, so seeds are independent of step 1 too.
     pub fn quick() -> Self {
         Self {
             seeds: 5,
             sweep_seeds: 1,
+            ilpo: IlpoConfig::default(),
+            shared_latent_policy: false,
             ..Self::full()
         }
     }
 
-    /// The dissertation's scale: 50 seeds (5 per |Z|), 50,000 demonstration transitions.
+    /// The dissertation's scale and protocol: one latent policy network per setting trained
+    /// 1000 epochs, 50 remapping seeds (5 per |Z|), 50,000 demonstration transitions.
     pub fn full() -> Self {
         Self {
             envs: vec!["cartpole".into(), "acrobot".into()],
@@ -65,11 +74,15 @@ impl IlpoExperiment {
             sweep_seeds: 5,
             demo_transitions: 50_000,
             reference_episodes: 50,
-            ilpo: IlpoConfig::default(),
+            ilpo: IlpoConfig {
+                epochs: 1000,
+                ..IlpoConfig::default()
+            },
             bco: BcoConfig::default(),
             bc: BcConfig::default(),
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
             expert_env_steps: None,
+            shared_latent_policy: true,
         }
     }
 }
@@ -126,18 +139,22 @@ fn train_expert(
     Ok(Greedy::new(&network, spec.observation, device))
 }
 
-fn run_ilpo(
+/// A trained step-1 network and how it uses its latents on the demonstrations.
+struct LatentModel {
+    network: LatentPolicyNetwork,
+    usage: LatentUsage,
+}
+
+fn train_latent_model(
     demos: &Demonstrations,
     env_name: &str,
     config: &IlpoConfig,
     seed: u64,
     scratch: &Path,
     device: &Device,
-) -> Result<IlpoRun> {
-    let make_env = env_factory(env_name);
-    let mut env = make_env();
-    let actions = env.spec().num_actions();
-    let latent = train_latent_policy(
+) -> Result<LatentModel> {
+    let actions = make(env_name)?.spec().num_actions();
+    let network = train_latent_policy(
         demos,
         actions,
         config,
@@ -145,11 +162,31 @@ fn run_ilpo(
         seed,
         device,
     )?;
-    let usage = latent_usage(&latent, demos, device);
-    let outcome = remap_actions(&latent, env.as_mut(), &make_env, config, seed, device)?;
+    let usage = latent_usage(&network, demos, device);
+    Ok(LatentModel { network, usage })
+}
+
+/// Step 2 of one ILPO run on a trained latent policy network.
+fn remap_run(
+    model: &LatentModel,
+    env_name: &str,
+    config: &IlpoConfig,
+    seed: u64,
+    device: &Device,
+) -> Result<IlpoRun> {
+    let make_env = env_factory(env_name);
+    let mut env = make_env();
+    let outcome = remap_actions(
+        &model.network,
+        env.as_mut(),
+        &make_env,
+        config,
+        seed,
+        device,
+    )?;
     Ok(IlpoRun {
         curve: outcome.curve,
-        usage,
+        usage: model.usage.clone(),
     })
 }
 
@@ -274,13 +311,22 @@ fn prepare(
     Ok(settings)
 }
 
-/// One independent run of an environment's job pool.
+/// A step-1 training: `latents: None` is the main configuration's |Z|, `Some(z)` a sweep value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct LatentJob {
+    setting: usize,
+    latents: Option<usize>,
+    seed: u64,
+}
+
+/// A run of the second stage of an environment's pool.
 enum Job {
-    /// `latents: None` is a main run (|Z| from the configuration); `Some(z)` a sweep run.
+    /// Step 2 of ILPO with the latent model `model` (an index into the first stage's results).
     Ilpo {
         setting: usize,
         latents: Option<usize>,
         seed: u64,
+        model: usize,
     },
     Bco {
         setting: usize,
@@ -293,66 +339,110 @@ enum JobResult {
     Bco(Vec<CurvePoint>),
 }
 
-/// Every run for one environment's settings, ILPO (the longest) first, so the threads finish
-/// together instead of waiting on one last long job.
-fn jobs_for(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<Job> {
-    let seeds = 0..experiment.seeds as u64;
-    let mut jobs: Vec<Job> = (0..settings)
+/// Every ILPO run of an environment's settings as `(setting, latents, seed)`: the main
+/// configuration on each regime, and the |Z| sweep on the first one (|Z| = |A| reuses the main
+/// runs where it can).
+fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<LatentJob> {
+    let mut runs: Vec<LatentJob> = (0..settings)
         .flat_map(|setting| {
-            seeds.clone().map(move |seed| Job::Ilpo {
+            (0..experiment.seeds as u64).map(move |seed| LatentJob {
                 setting,
                 latents: None,
                 seed,
             })
         })
         .collect();
-    // The |Z| sweep runs on the first regime; |Z| = |A| reuses the main runs where it can.
     let default_latents = experiment.ilpo.num_latents.unwrap_or(num_actions);
     for &z in &experiment.sweep_latents {
         if z != default_latents || experiment.sweep_seeds > experiment.seeds {
-            jobs.extend((0..experiment.sweep_seeds as u64).map(|seed| Job::Ilpo {
+            runs.extend((0..experiment.sweep_seeds as u64).map(|seed| LatentJob {
                 setting: 0,
                 latents: Some(z),
                 seed,
             }));
         }
     }
-    jobs.extend(
-        (0..settings).flat_map(|setting| seeds.clone().map(move |seed| Job::Bco { setting, seed })),
-    );
-    jobs
+    runs
 }
 
-fn run_job(
+/// The step-1 training a run uses: its own, or its setting's shared one (seed 0).
+fn latent_job_of(experiment: &IlpoExperiment, run: LatentJob) -> LatentJob {
+    if experiment.shared_latent_policy {
+        LatentJob { seed: 0, ..run }
+    } else {
+        run
+    }
+}
+
+fn ilpo_config(experiment: &IlpoExperiment, latents: Option<usize>) -> IlpoConfig {
+    IlpoConfig {
+        num_latents: latents.or(experiment.ilpo.num_latents),
+        ..experiment.ilpo.clone()
+    }
+}
+
+/// Runs an environment's ILPO and BCO runs on `experiment.workers` threads in two stages: every
+/// step-1 training, then every remapping and BCO run, each stage longest jobs first.
+fn run_pool(
     experiment: &IlpoExperiment,
     settings: &[Setting],
-    job: &Job,
+    num_actions: usize,
     device: &Device,
-) -> Result<JobResult> {
-    match *job {
+) -> Result<(Vec<Job>, Vec<JobResult>)> {
+    let runs = ilpo_runs(experiment, num_actions, settings.len());
+    let mut latent_jobs: Vec<LatentJob> = Vec::new();
+    for run in &runs {
+        let job = latent_job_of(experiment, *run);
+        if !latent_jobs.contains(&job) {
+            latent_jobs.push(job);
+        }
+    }
+    let models = parallel_map(&latent_jobs, experiment.workers, |job| {
+        let s = &settings[job.setting];
+        // Each training clears and uses its own scratch directory for the Learner's logs.
+        let scratch = match job.latents {
+            None => format!("scratch/ilpo_{}", job.seed),
+            Some(z) => format!("scratch/sweep_{z}_{}", job.seed),
+        };
+        train_latent_model(
+            &s.observed,
+            &s.env_name,
+            &ilpo_config(experiment, job.latents),
+            job.seed,
+            &s.dir.join(scratch),
+            device,
+        )
+    })?;
+    let mut jobs: Vec<Job> = runs
+        .iter()
+        .map(|run| Job::Ilpo {
+            setting: run.setting,
+            latents: run.latents,
+            seed: run.seed,
+            model: latent_jobs
+                .iter()
+                .position(|j| *j == latent_job_of(experiment, *run))
+                .expect("every run's step-1 job was listed"),
+        })
+        .collect();
+    jobs.extend((0..settings.len()).flat_map(|setting| {
+        (0..experiment.seeds as u64).map(move |seed| Job::Bco { setting, seed })
+    }));
+    // BCO first: each BCO run is longer than one remapping.
+    jobs.sort_by_key(|job| matches!(job, Job::Ilpo { .. }));
+    let results = parallel_map(&jobs, experiment.workers, |job| match *job {
         Job::Ilpo {
             setting,
             latents,
             seed,
+            model,
         } => {
             let s = &settings[setting];
-            let (config, scratch) = match latents {
-                None => (experiment.ilpo.clone(), format!("scratch/ilpo_{seed}")),
-                Some(z) => (
-                    IlpoConfig {
-                        num_latents: Some(z),
-                        ..experiment.ilpo.clone()
-                    },
-                    format!("scratch/sweep_{z}_{seed}"),
-                ),
-            };
-            // Each job clears and uses its own scratch directory for the Learner's logs.
-            run_ilpo(
-                &s.observed,
+            remap_run(
+                &models[model],
                 &s.env_name,
-                &config,
+                &ilpo_config(experiment, latents),
                 seed,
-                &s.dir.join(scratch),
                 device,
             )
             .map(JobResult::Ilpo)
@@ -371,7 +461,8 @@ fn run_job(
             )?;
             Ok(JobResult::Bco(outcome.curve))
         }
-    }
+    })?;
+    Ok((jobs, results))
 }
 
 /// Writes one regime's curves, figures and latent-usage histograms; returns its report row
@@ -507,9 +598,15 @@ pub fn run(
     report.paragraph(&format!(
         "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
          BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean. \
-         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps.",
+         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps. ILPO's step 1: {}, {} epochs.",
         experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes,
-        experiment.ilpo.remap_env_steps
+        experiment.ilpo.remap_env_steps,
+        if experiment.shared_latent_policy {
+            "one latent policy network per setting, shared by every seed's remapping (the dissertation's protocol)"
+        } else {
+            "each seed trains its own latent policy network"
+        },
+        experiment.ilpo.epochs,
     ));
     // The experts train side by side, one environment per thread.
     let prepared = parallel_map(&experiment.envs, experiment.workers, |env_name| {
@@ -519,10 +616,7 @@ pub fn run(
     for (env_name, settings) in experiment.envs.iter().zip(prepared) {
         println!("ILPO experiment on {env_name}: ILPO and BCO runs");
         let num_actions = make(env_name)?.spec().num_actions();
-        let jobs = jobs_for(experiment, num_actions, settings.len());
-        let results = parallel_map(&jobs, experiment.workers, |job| {
-            run_job(experiment, &settings, job, device)
-        })?;
+        let (jobs, results) = run_pool(experiment, &settings, num_actions, device)?;
         let mut env_summary = serde_json::Map::new();
         let mut rows = Vec::new();
         for (index, setting) in settings.iter().enumerate() {
@@ -578,6 +672,28 @@ mod tests {
     use super::*;
 
     #[test]
+    fn seeds_share_one_step_1_network_per_setting_and_latents_only_when_asked() {
+        let mut experiment = IlpoExperiment::quick();
+        let distinct = |experiment: &IlpoExperiment| {
+            let mut jobs: Vec<LatentJob> = ilpo_runs(experiment, 3, 2)
+                .into_iter()
+                .map(|run| latent_job_of(experiment, run))
+                .collect();
+            jobs.dedup();
+            jobs.len()
+        };
+        // 2 regimes x 5 seeds, and 1 seed for each of |Z| = 1, 2, 4, 6 (|Z| = 3 is the main run).
+        assert_eq!(ilpo_runs(&experiment, 3, 2).len(), 14);
+        assert_eq!(distinct(&experiment), 14);
+        experiment.shared_latent_policy = true;
+        assert_eq!(distinct(&experiment), 2 + 4);
+        let full = IlpoExperiment::full();
+        assert!(full.shared_latent_policy);
+        assert_eq!(full.ilpo.epochs, 1000, "the dissertation's step-1 epochs");
+        assert_eq!(ilpo_runs(&full, 3, 2).len(), 2 * 50 + 4 * 5);
+    }
+
+    #[test]
     fn a_tiny_run_writes_every_summary_key_and_figure() {
         let device = crate::device::ndarray();
         let experiment = IlpoExperiment {
@@ -607,6 +723,7 @@ mod tests {
             },
             workers: 2,
             expert_env_steps: Some(1_500),
+            shared_latent_policy: false,
         };
         let root = tempfile::tempdir().unwrap();
         let mut report = Report::default();
