@@ -4,7 +4,7 @@
 use crate::adam::tensorflow_adam;
 use crate::data::{Demonstrations, Episode};
 use crate::learner::{TrainingPlan, loaders, supervised_training};
-use crate::seeding::seeded_init;
+use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
@@ -168,9 +168,13 @@ pub fn train_bc(
         seed,
         &device,
     );
-    let model = seeded_init(&device, seed, || BcModel {
-        policy: BcPolicyConfig::new(dim, num_actions).init(&device),
-    });
+    let model = BcModel {
+        policy: initialise_seeded(
+            BcPolicyConfig::new(dim, num_actions).init(&device),
+            &device,
+            seed,
+        ),
+    };
     let training = supervised_training::<BcModel>(plan, train_loader, valid_loader)
         .metric_train_numeric(AccuracyMetric::new())
         .metric_valid_numeric(AccuracyMetric::new());

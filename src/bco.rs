@@ -9,7 +9,7 @@ use crate::interaction::Interaction;
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows};
 use crate::replay::ReplayBuffer;
-use crate::seeding::seeded_init;
+use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
@@ -103,13 +103,14 @@ pub fn train_bco(
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
     let networks = BcoNetworksConfig::new(dim, spec.num_actions());
-    let (mut inverse, mut policy): (InverseDynamics, BcoPolicy) =
-        seeded_init(&train_device, seed, || {
-            (
-                networks.init_inverse(&train_device),
-                networks.init_policy(&train_device),
-            )
-        });
+    let (mut inverse, mut policy): (InverseDynamics, BcoPolicy) = initialise_seeded(
+        (
+            networks.init_inverse(&train_device),
+            networks.init_policy(&train_device),
+        ),
+        &train_device,
+        seed,
+    );
     let (mut inverse_optim, mut policy_optim) =
         (tensorflow_adam().init(), tensorflow_adam().init());
     let (expert_states, expert_next) = expert_pairs(demos, &inner)?;

@@ -5,7 +5,7 @@ use crate::evaluation::{EvalStats, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::{Greedy, Policy};
 use crate::replay::{ReplayBuffer, Transition};
-use crate::seeding::seeded_init;
+use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::nn::loss::{HuberLossConfig, Reduction};
@@ -134,9 +134,11 @@ impl DqnTrainer {
     pub fn new(config: DqnConfig, spec: EnvSpec, seed: u64, device: &Device) -> Result<Self> {
         config.validate().map_err(Error::Config)?;
         let device = device.clone().autodiff();
-        let online = seeded_init(&device, seed, || {
-            build_network(&config.network, &spec, &device)
-        })?;
+        let online = initialise_seeded(
+            build_network(&config.network, &spec, &device)?,
+            &device,
+            seed,
+        );
         let target = online.valid();
         let optimizer = adam(&config);
         let buffer = ReplayBuffer::new(spec.observation, config.buffer_capacity)?;

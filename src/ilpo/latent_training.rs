@@ -5,7 +5,7 @@ use super::IlpoConfig;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
 use crate::learner::{TrainingPlan, loaders, supervised_training};
-use crate::seeding::seeded_init;
+use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
@@ -165,9 +165,13 @@ pub fn train_latent_policy(
         seed,
         &device,
     );
-    let model = seeded_init(&device, seed, || LatentPolicyModel {
-        network: LatentPolicyNetworkConfig::new(dim, num_latents).init(&device),
-    });
+    let model = LatentPolicyModel {
+        network: initialise_seeded(
+            LatentPolicyNetworkConfig::new(dim, num_latents).init(&device),
+            &device,
+            seed,
+        ),
+    };
     let optimizer = tensorflow_adam().with_beta_1(0.5).init();
     let result = supervised_training::<LatentPolicyModel>(plan, train_loader, valid_loader)
         .launch(Learner::new(model, optimizer, config.learning_rate));

@@ -7,7 +7,7 @@ use crate::evaluation::{CurvePoint, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::Policy;
 use crate::replay::ReplayBuffer;
-use crate::seeding::seeded_init;
+use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
@@ -52,9 +52,11 @@ pub fn remap_actions(
     let inner = device.clone().inner();
     let latent = latent.valid();
     let num_latents = latent.num_latents();
-    let mut remap = seeded_init(&train_device, seed, || {
-        ActionRemapNetworkConfig::new(dim, num_latents, spec.num_actions()).init(&train_device)
-    });
+    let mut remap = initialise_seeded(
+        ActionRemapNetworkConfig::new(dim, num_latents, spec.num_actions()).init(&train_device),
+        &train_device,
+        seed,
+    );
     let mut optimizer = tensorflow_adam().init();
     let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
