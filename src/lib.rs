@@ -27,6 +27,7 @@ pub mod module_file;
 pub mod observations;
 pub mod plot;
 pub mod policy;
+pub mod pvo;
 pub mod replay;
 pub mod run_output;
 pub mod saved_policy;

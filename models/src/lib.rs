@@ -16,6 +16,7 @@ mod observation_batch;
 mod polyak;
 mod q_network;
 mod state_embedding;
+mod value_network;
 
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
@@ -31,3 +32,4 @@ pub use observation_batch::ObservationBatch;
 pub use polyak::soft_update;
 pub use q_network::QNetwork;
 pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};
+pub use value_network::{ValueNetwork, ValueNetworkConfig};

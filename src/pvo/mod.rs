@@ -1,0 +1,64 @@
+//! PVO: perceptual values from observation (dissertation ch. 6).
+//!
+//! Step 1 learns a value network from expert observations alone ([`train_value_network`]):
+//! along each demonstration, whose last observation is taken as the goal, the value of the
+//! observation `t` steps before the end is `gamma^t`. Step 2 (DQN that bootstraps from or is
+//! shaped by these values) plugs into the foundation's DQN trainer.
+
+mod dqn_plugins;
+mod targets;
+mod value_training;
+
+pub use dqn_plugins::{PvoShaping, PvoValueTarget};
+pub use targets::{check_gamma, value_targets};
+pub use value_training::{ValueBatch, train_value_network};
+
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// PVO step-1 hyperparameters (appendix A.3: Adam 2e-5, batch 32, gamma 0.99, 100,000 steps).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PvoConfig {
+    pub gamma: f64,
+    pub learning_rate: f64,
+    pub batch_size: usize,
+    /// Gradient steps, each on `batch_size` freshly sampled observations.
+    pub steps: usize,
+    /// Share of demonstrations held out (whole) for validation.
+    pub validation_share: f64,
+    /// Filters of the value network's five convolutions (appendix A.3: 64, 128, 256, 256, 256).
+    pub filters: [usize; 5],
+}
+
+impl Default for PvoConfig {
+    fn default() -> Self {
+        Self {
+            gamma: 0.99,
+            learning_rate: 2e-5,
+            batch_size: 32,
+            steps: 100_000,
+            validation_share: 0.1,
+            filters: [64, 128, 256, 256, 256],
+        }
+    }
+}
+
+impl PvoConfig {
+    /// A clear error for a configuration training cannot run with.
+    pub fn validate(&self) -> Result<()> {
+        check_gamma(self.gamma)?;
+        if self.batch_size == 0 || self.steps == 0 {
+            return Err(Error::Config(
+                "PVO needs batch_size >= 1 and steps >= 1".into(),
+            ));
+        }
+        if !(0.0..1.0).contains(&self.validation_share) {
+            return Err(Error::Config(format!(
+                "validation_share must lie in [0, 1), got {}",
+                self.validation_share
+            )));
+        }
+        Ok(())
+    }
+}

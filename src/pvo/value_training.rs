@@ -1,0 +1,225 @@
+//! PVO step 1 (Algorithm 2) through burn's Learner: sample a demonstration, then a time step
+//! `t` in it, and regress `V(s_t)` on `gamma^(T-t-1)` (eq. 32).
+
+use super::PvoConfig;
+use super::targets::value_targets;
+use crate::adam::tensorflow_adam;
+use crate::data::Demonstrations;
+use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::observations::stack;
+use crate::seeding::initialise_seeded;
+use crate::{Error, Result};
+use burn::data::dataloader::batcher::Batcher;
+use burn::prelude::*;
+use burn::tensor::ExecutionError;
+use burn::train::metric::{Adaptor, ItemLazy, LossInput};
+use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
+use perceptual_goals_envs::{Observation, ObservationSpace};
+use perceptual_goals_models::{ObservationBatch, ValueNetwork, ValueNetworkConfig};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use std::sync::Arc;
+
+/// One sampled observation: which episode and step, and its target value.
+#[derive(Debug, Clone)]
+struct ValueSample {
+    episode: usize,
+    step: usize,
+    target: f32,
+}
+
+/// A batch of images `[batch, channels, height, width]` and their targets `[batch]`.
+#[derive(Debug, Clone)]
+pub struct ValueBatch {
+    pub images: Tensor<4>,
+    pub targets: Tensor<1>,
+}
+
+/// Looks the sampled observations up in the demonstrations, so samples stay small.
+#[derive(Clone)]
+struct ValueBatcher {
+    episodes: Arc<Vec<Vec<Observation>>>,
+    space: ObservationSpace,
+}
+
+impl Batcher<ValueSample, ValueBatch> for ValueBatcher {
+    fn batch(&self, items: Vec<ValueSample>, device: &Device) -> ValueBatch {
+        let observations = items.iter().map(|i| &self.episodes[i.episode][i.step]);
+        let Some(ObservationBatch::Image(images)) = stack(observations, self.space, device) else {
+            unreachable!("every observation was checked to be an image of one size");
+        };
+        let targets: Vec<f32> = items.iter().map(|i| i.target).collect();
+        let n = targets.len();
+        ValueBatch {
+            images,
+            targets: Tensor::from_data(TensorData::new(targets, [n]), device),
+        }
+    }
+}
+
+/// The step's output: the mean squared error the Learner reports.
+pub struct ValueOutput {
+    pub loss: Tensor<1>,
+}
+
+impl ItemLazy for ValueOutput {
+    fn sync(self) -> Result<Self, ExecutionError> {
+        Ok(Self {
+            loss: self.loss.without_autodiff(),
+        })
+    }
+}
+
+impl Adaptor<LossInput> for ValueOutput {
+    fn adapt(&self) -> LossInput {
+        LossInput::new(self.loss.clone())
+    }
+}
+
+/// The value network as a Learner model.
+#[derive(Module, Debug)]
+struct ValueModel {
+    network: ValueNetwork,
+}
+
+impl ValueModel {
+    fn loss(&self, batch: ValueBatch) -> Tensor<1> {
+        (self.network.forward(batch.images) - batch.targets)
+            .powf_scalar(2.0)
+            .mean()
+    }
+}
+
+impl TrainStep for ValueModel {
+    type Input = ValueBatch;
+    type Output = ValueOutput;
+    fn step(&self, batch: ValueBatch) -> TrainOutput<ValueOutput> {
+        let loss = self.loss(batch);
+        TrainOutput::new(self, loss.backward(), ValueOutput { loss })
+    }
+}
+
+impl InferenceStep for ValueModel {
+    type Input = ValueBatch;
+    type Output = ValueOutput;
+    fn step(&self, batch: ValueBatch) -> ValueOutput {
+        ValueOutput {
+            loss: self.loss(batch),
+        }
+    }
+}
+
+/// `count` samples as Algorithm 2 draws them: a demonstration uniformly, then a step in it.
+fn sample(
+    targets: &[Vec<f32>],
+    episodes: &[usize],
+    count: usize,
+    rng: &mut StdRng,
+) -> Vec<ValueSample> {
+    (0..count)
+        .map(|_| {
+            let episode = episodes[rng.random_range(0..episodes.len())];
+            let step = rng.random_range(0..targets[episode].len());
+            ValueSample {
+                episode,
+                step,
+                target: targets[episode][step],
+            }
+        })
+        .collect()
+}
+
+/// Every step of `episodes`, in order (the validation set).
+fn every_step(targets: &[Vec<f32>], episodes: &[usize]) -> Vec<ValueSample> {
+    episodes
+        .iter()
+        .flat_map(|&episode| {
+            targets[episode]
+                .iter()
+                .enumerate()
+                .map(move |(step, &target)| ValueSample {
+                    episode,
+                    step,
+                    target,
+                })
+        })
+        .collect()
+}
+
+/// Trains a value network on observation-only image demonstrations (each episode's last
+/// observation taken as its goal) for `config.steps` gradient steps; returns it for inference.
+pub fn train_value_network(
+    demos: &Demonstrations,
+    config: &PvoConfig,
+    plan: &TrainingPlan,
+    seed: u64,
+    device: &Device,
+) -> Result<ValueNetwork> {
+    config.validate()?;
+    let ObservationSpace::Image {
+        height,
+        width,
+        channels,
+    } = demos.space
+    else {
+        return Err(Error::Config(
+            "PVO's value network takes image observations".into(),
+        ));
+    };
+    let targets = demos
+        .episodes
+        .iter()
+        .map(|e| value_targets(e.observations.len(), config.gamma))
+        .collect::<Result<Vec<_>>>()?;
+    // Whole episodes go to validation, so it measures values on demonstrations never trained on.
+    let held_out = ((demos.episodes.len() as f64 * config.validation_share).round() as usize)
+        .min(demos.episodes.len() - 1);
+    let (valid_episodes, train_episodes): (Vec<usize>, Vec<usize>) =
+        (0..demos.episodes.len()).partition(|&i| i < held_out);
+    let mut rng = StdRng::seed_from_u64(seed);
+    let train = sample(
+        &targets,
+        &train_episodes,
+        config.steps * config.batch_size,
+        &mut rng,
+    );
+    let valid = if valid_episodes.is_empty() {
+        every_step(&targets, &train_episodes)
+    } else {
+        every_step(&targets, &valid_episodes)
+    };
+    let batcher = ValueBatcher {
+        episodes: Arc::new(
+            demos
+                .episodes
+                .iter()
+                .map(|e| e.observations.clone())
+                .collect(),
+        ),
+        space: demos.space,
+    };
+    let device = device.clone().autodiff();
+    let (train_loader, valid_loader) =
+        loaders(batcher, train, valid, config.batch_size, seed, &device);
+    let network = ValueNetworkConfig::new(channels, height, width)
+        .with_filters(config.filters)
+        .try_init(&device)
+        .map_err(Error::Config)?;
+    let model = ValueModel {
+        network: initialise_seeded(network, &device, seed),
+    };
+    // The samples already are Algorithm 2's random draws: one epoch over them is `steps` steps.
+    let one_epoch = TrainingPlan {
+        epochs: 1,
+        ..plan.clone()
+    };
+    let result = supervised_training::<ValueModel>(&one_epoch, train_loader, valid_loader).launch(
+        Learner::new(model, tensorflow_adam().init(), config.learning_rate),
+    );
+    if let Some(error) = result.error {
+        return Err(Error::Model(format!(
+            "PVO value training failed: {error:?}"
+        )));
+    }
+    Ok(result.model.network)
+}

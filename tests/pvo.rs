@@ -1,0 +1,183 @@
+//! PVO step 1 on A* maze demonstrations: the learned value rises towards the goal.
+
+use perceptual_goals::data::{Demonstrations, Episode};
+use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, record_demonstration};
+use perceptual_goals::envs::{Observation, ObservationSpace};
+use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::observations::stack;
+use perceptual_goals::pvo::{PvoConfig, train_value_network};
+use perceptual_goals_models::ObservationBatch;
+
+fn maze_demos(episodes: u64, size: usize) -> Demonstrations {
+    let mut maze = Maze::new(MazeConfig {
+        size,
+        ..MazeConfig::default()
+    })
+    .unwrap();
+    let episodes = (0..episodes)
+        .map(|seed| {
+            let demo = record_demonstration(&mut maze, seed, ExpertOptions::OPTIMAL).unwrap();
+            Episode {
+                observations: demo
+                    .observations
+                    .into_iter()
+                    .map(Observation::Image)
+                    .collect(),
+                actions: None,
+                episode_return: None,
+            }
+        })
+        .collect();
+    Demonstrations::new(episodes, Some("maze".into()), &|i| {
+        format!("episode {i}").into()
+    })
+    .unwrap()
+}
+
+fn plan(dir: &std::path::Path) -> TrainingPlan {
+    TrainingPlan {
+        dir: dir.to_path_buf(),
+        epochs: 1,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    }
+}
+
+#[test]
+fn learned_values_rise_along_an_unseen_demonstration() {
+    let device = perceptual_goals::device::ndarray();
+    let demos = maze_demos(60, 6);
+    let config = PvoConfig {
+        gamma: 0.8,
+        learning_rate: 1e-3,
+        steps: 300,
+        filters: [8, 16, 16, 16, 16],
+        ..PvoConfig::default()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let network = train_value_network(&demos, &config, &plan(dir.path()), 0, &device).unwrap();
+    // Demonstrations of unseen maze levels (seeds the training never drew).
+    let unseen = maze_demos(80, 6);
+    let (mut rising, mut total) = (0, 0);
+    for episode in unseen
+        .episodes
+        .iter()
+        .skip(60)
+        .filter(|e| e.observations.len() >= 4)
+    {
+        let Some(ObservationBatch::Image(images)) =
+            stack(&episode.observations, unseen.space, &device)
+        else {
+            panic!("maze observations are images");
+        };
+        let values: Vec<f32> = network.forward(images).into_data().iter().collect();
+        rising += (values.last() > values.first()) as usize;
+        total += 1;
+    }
+    assert!(
+        total >= 10,
+        "{total} unseen demonstrations of 4+ observations"
+    );
+    assert!(
+        rising as f64 >= 0.8 * total as f64,
+        "the goal is valued above the start in {rising} of {total} unseen demonstrations"
+    );
+}
+
+#[test]
+fn bad_inputs_are_clear_errors() {
+    let device = perceptual_goals::device::ndarray();
+    let dir = tempfile::tempdir().unwrap();
+    let demos = maze_demos(3, 4);
+    let bad_gamma = PvoConfig {
+        gamma: 1.5,
+        ..PvoConfig::default()
+    };
+    let error = train_value_network(&demos, &bad_gamma, &plan(dir.path()), 0, &device)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("gamma"), "{error}");
+    let vectors = Demonstrations::new(
+        vec![Episode {
+            observations: vec![
+                Observation::Vector(vec![0.0]),
+                Observation::Vector(vec![1.0]),
+            ],
+            actions: None,
+            episode_return: None,
+        }],
+        None,
+        &|_| "vectors".into(),
+    )
+    .unwrap();
+    assert_eq!(vectors.space, ObservationSpace::Vector { dim: 1 });
+    let error = train_value_network(
+        &vectors,
+        &PvoConfig::default(),
+        &plan(dir.path()),
+        0,
+        &device,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.contains("image"), "{error}");
+}
+
+#[test]
+fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
+    use perceptual_goals::dqn::{BootstrapTarget, RewardSource};
+    use perceptual_goals::pvo::{PvoShaping, PvoValueTarget};
+    use perceptual_goals::replay::{ReplayBuffer, Transition};
+    use perceptual_goals_models::{MlpQNetworkConfig, QNetwork, ValueNetworkConfig};
+
+    let device = perceptual_goals::device::ndarray();
+    let demos = maze_demos(2, 5);
+    let frames = &demos.episodes[0].observations;
+    let value = ValueNetworkConfig::new(3, 10, 10)
+        .try_init(&device)
+        .unwrap();
+    let mut buffer = ReplayBuffer::new(demos.space, 8).unwrap();
+    for pair in frames.windows(2) {
+        buffer
+            .push(Transition {
+                observation: &pair[0],
+                action: 0,
+                reward: 0.5,
+                next_observation: &pair[1],
+                terminated: false,
+                truncated: false,
+            })
+            .unwrap();
+    }
+    let indices: Vec<usize> = (0..buffer.len()).collect();
+    let batch = buffer.batch(&indices, &device);
+    let images = |observations: &[Observation]| {
+        let Some(ObservationBatch::Image(images)) = stack(observations, demos.space, &device)
+        else {
+            panic!("images");
+        };
+        value.forward(images)
+    };
+    let n = indices.len();
+    let v_now = images(&frames[..n]);
+    let v_next = images(&frames[1..=n]);
+
+    let q = QNetwork::Mlp(MlpQNetworkConfig::new(1, 4).init(&device));
+    let target = PvoValueTarget::new(&value, demos.space).unwrap();
+    let bootstrapped = target.next_state_values(&batch, &q, &q);
+    assert!(bootstrapped.all_close(v_next.clone(), None, None));
+
+    let mut shaping = PvoShaping::new(&value, demos.space, 0.9).unwrap();
+    let expected = v_next.mul_scalar(0.9) - v_now + 0.5;
+    assert!(shaping.rewards(&batch).all_close(expected, None, None));
+
+    let other = ObservationSpace::Image {
+        height: 12,
+        width: 12,
+        channels: 3,
+    };
+    let error = PvoValueTarget::new(&value, other).unwrap_err().to_string();
+    assert!(error.contains("10x10x3"), "{error}");
+    assert!(PvoShaping::new(&value, demos.space, 0.0).is_err());
+}
