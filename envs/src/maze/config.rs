@@ -34,6 +34,10 @@ pub struct MazeConfig {
     pub split: MazeSplit,
     /// Pixels per cell side in the observation image (at least 1).
     pub cell_pixels: usize,
+    /// Side of the observation in cells (at least `size`); `None` for `size`. A larger canvas
+    /// shows the maze in its top-left corner, the rest drawn as obstacles, so mazes of several
+    /// sizes share one image size and one value network can see them all.
+    pub canvas_cells: Option<usize>,
     /// Steps after which an episode is truncated; `None` for `4 * size^2`, which stays in step
     /// with the size when a configuration changes it. A shortest path visits each cell at most
     /// once, so is shorter than `size^2`: four times that leaves an exploring agent room to
@@ -51,6 +55,7 @@ impl Default for MazeConfig {
             family: MazeFamily::Empty,
             split: MazeSplit::Train,
             cell_pixels: 2,
+            canvas_cells: None,
             max_steps: None,
             step_reward: 0.0,
         }
@@ -75,10 +80,19 @@ impl MazeConfig {
         if self.cell_pixels == 0 {
             return invalid("cell_pixels must be at least 1, got 0".to_string());
         }
-        if self.size.saturating_mul(self.cell_pixels) > MAX_IMAGE_SIDE {
+        if let Some(canvas) = self.canvas_cells
+            && canvas < self.size
+        {
             return invalid(format!(
-                "the image side size * cell_pixels = {} * {} is over {MAX_IMAGE_SIDE} pixels",
-                self.size, self.cell_pixels
+                "canvas_cells must be at least the size {}, got {canvas}",
+                self.size
+            ));
+        }
+        if self.canvas().saturating_mul(self.cell_pixels) > MAX_IMAGE_SIDE {
+            return invalid(format!(
+                "the image side canvas * cell_pixels = {} * {} is over {MAX_IMAGE_SIDE} pixels",
+                self.canvas(),
+                self.cell_pixels
             ));
         }
         if self.max_steps == Some(0) {
@@ -98,9 +112,14 @@ impl MazeConfig {
         self.max_steps.unwrap_or(4 * self.size * self.size)
     }
 
+    /// Side of the observation in cells.
+    pub fn canvas(&self) -> usize {
+        self.canvas_cells.unwrap_or(self.size)
+    }
+
     /// Width and height of the observation image in pixels.
     pub fn image_side(&self) -> usize {
-        self.size * self.cell_pixels
+        self.canvas() * self.cell_pixels
     }
 }
 

@@ -236,6 +236,36 @@ mod tests {
     }
 
     #[test]
+    fn a_larger_canvas_pads_the_maze_with_obstacles() {
+        let config = |canvas_cells| MazeConfig {
+            size: 5,
+            cell_pixels: 2,
+            canvas_cells,
+            ..MazeConfig::default()
+        };
+        let mut plain = Maze::new(config(None)).unwrap();
+        let mut padded = Maze::new(config(Some(8))).unwrap();
+        let (small, large) = (plain.reset(3), padded.reset(3));
+        assert_eq!(padded.spec().observation, large.space());
+        let (small, large) = (small.as_image().unwrap(), large.as_image().unwrap());
+        assert_eq!((large.height, large.width), (16, 16));
+        for y in 0..16 {
+            for x in 0..16 {
+                let pixel = &large.pixels[(y * 16 + x) * 3..][..3];
+                if y < 10 && x < 10 {
+                    assert_eq!(pixel, &small.pixels[(y * 10 + x) * 3..][..3]);
+                } else {
+                    assert_eq!(pixel, OBSTACLE_COLOR.0);
+                }
+            }
+        }
+        assert!(
+            Maze::new(config(Some(4))).is_err(),
+            "a canvas smaller than the maze"
+        );
+    }
+
+    #[test]
     fn same_seed_same_maze_and_different_seeds_differ() {
         let (mut a, mut b) = (
             maze(10, MazeFamily::Obstacles),
