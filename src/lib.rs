@@ -28,6 +28,7 @@ pub mod observations;
 pub mod plot;
 pub mod policy;
 pub mod pvo;
+pub mod rank_correlation;
 pub mod replay;
 pub mod run_output;
 pub mod saved_policy;

@@ -1,11 +1,12 @@
 //! PVO step 1 on A* maze demonstrations: the learned value rises towards the goal.
 
 use perceptual_goals::data::{Demonstrations, Episode};
+use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, record_demonstration};
 use perceptual_goals::envs::{Observation, ObservationSpace};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::observations::stack;
-use perceptual_goals::pvo::{PvoConfig, train_value_network};
+use perceptual_goals::pvo::{PvoConfig, train_value_network, value_map};
 use perceptual_goals_models::ObservationBatch;
 
 fn maze_demos(episodes: u64, size: usize) -> Demonstrations {
@@ -180,4 +181,41 @@ fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     let error = PvoValueTarget::new(&value, other).unwrap_err().to_string();
     assert!(error.contains("10x10x3"), "{error}");
     assert!(PvoShaping::new(&value, demos.space, 0.0).is_err());
+}
+
+#[test]
+fn a_value_map_covers_every_free_cell_and_leaves_the_agent_where_it_was() {
+    use perceptual_goals::envs::maze::{Cell, MazeFamily};
+    use perceptual_goals_models::ValueNetworkConfig;
+
+    let device = perceptual_goals::device::ndarray();
+    let mut maze = Maze::new(MazeConfig {
+        size: 7,
+        family: MazeFamily::Obstacles,
+        ..MazeConfig::default()
+    })
+    .unwrap();
+    maze.reset(2);
+    let start = maze.agent();
+    let value = ValueNetworkConfig::new(3, 14, 14)
+        .with_filters([4, 4, 4, 4, 4])
+        .try_init(&device)
+        .unwrap();
+    let map = value_map(&mut maze, &value, &device).unwrap();
+    assert_eq!(maze.agent(), start);
+    let layout = maze.layout();
+    for row in 0..7 {
+        for col in 0..7 {
+            let cell = Cell::new(row, col);
+            assert_eq!(
+                map.values[layout.index(cell)].is_some(),
+                layout.is_free(cell),
+                "{cell:?}"
+            );
+        }
+    }
+    let rho = map
+        .spearman
+        .expect("an untrained network still varies across cells");
+    assert!((-1.0..=1.0).contains(&rho));
 }

@@ -7,10 +7,12 @@
 
 mod dqn_plugins;
 mod targets;
+mod value_map;
 mod value_training;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget};
 pub use targets::{check_gamma, value_targets};
+pub use value_map::{ValueMap, value_map};
 pub use value_training::{ValueBatch, train_value_network};
 
 use crate::{Error, Result};

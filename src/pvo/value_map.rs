@@ -1,0 +1,61 @@
+//! Learned values over a whole maze (Fig. 20), and how well they order cells by distance to the
+//! goal (`value_spearman`).
+
+use crate::observations::stack;
+use crate::rank_correlation::spearman;
+use crate::{Error, Result};
+use burn::prelude::*;
+use perceptual_goals_envs::Env;
+use perceptual_goals_envs::maze::Maze;
+use perceptual_goals_models::{ObservationBatch, ValueNetwork};
+
+/// The value at every cell of a maze level, row-major; `None` on obstacles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValueMap {
+    pub size: usize,
+    pub values: Vec<Option<f32>>,
+    /// Spearman's rho between the values and minus the shortest-path distance to the goal over
+    /// every free cell; `None` if undefined (e.g. a constant value).
+    pub spearman: Option<f64>,
+}
+
+/// Places the agent on every free cell of `maze`'s current level, values each picture with
+/// `value`, and puts the agent back.
+pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Result<ValueMap> {
+    let space = maze.spec().observation;
+    let start = maze.agent();
+    let cells: Vec<_> = maze.layout().free_cells().collect();
+    let mut observations = Vec::with_capacity(cells.len());
+    for &cell in &cells {
+        maze.set_agent(cell)?;
+        observations.push(maze.observation());
+    }
+    maze.set_agent(start)?;
+    let value = value.valid();
+    let mut free_values = Vec::with_capacity(cells.len());
+    for chunk in observations.chunks(256) {
+        let Some(ObservationBatch::Image(images)) = stack(chunk, space, device) else {
+            return Err(Error::Config(
+                "maze observations are images of one size".into(),
+            ));
+        };
+        free_values.extend(value.forward(images).into_data().iter::<f32>());
+    }
+    let size = maze.config().size;
+    let layout = maze.layout();
+    let mut values = vec![None; size * size];
+    for (cell, v) in cells.iter().zip(&free_values) {
+        values[layout.index(*cell)] = Some(*v);
+    }
+    let distances = maze.shortest_path_lengths_to_goal();
+    let minus_distance: Vec<f64> = cells
+        .iter()
+        .map(|&c| -(distances[layout.index(c)].expect("every free cell reaches the goal") as f64))
+        .collect();
+    let as_f64: Vec<f64> = free_values.iter().map(|&v| f64::from(v)).collect();
+    Ok(ValueMap {
+        size,
+        values,
+        spearman: spearman(&as_f64, &minus_distance),
+    })
+}
