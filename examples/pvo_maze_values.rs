@@ -4,8 +4,8 @@
 //! ```text
 //! cargo run --release --example pvo_maze_values -- [empty|obstacles] STEPS LEARNING_RATE
 //! ```
-//! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, so one network sees all
-//! sizes. The value network is narrowed (filters 16-32-32-32-32) to fit a CPU.
+//! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, at a random place on it,
+//! so one network sees all sizes and every part of the canvas. The value network is narrowed (filters 16-32-32-32-32) to fit a CPU.
 
 use perceptual_goals::data::{Demonstrations, Episode};
 use perceptual_goals::device::DeviceChoice;
@@ -26,6 +26,7 @@ fn config(size: usize, family: MazeFamily, split: MazeSplit) -> MazeConfig {
         split,
         cell_pixels: 1,
         canvas_cells: Some(CANVAS),
+        place_randomly: true,
         ..MazeConfig::default()
     }
 }
@@ -83,23 +84,28 @@ fn main() -> anyhow::Result<()> {
     let _ = std::fs::remove_dir_all(scratch);
     let trained = started.elapsed().as_secs_f64();
 
-    let mut test = Maze::new(config(CANVAS, family, MazeSplit::Test))?;
-    let mut rhos = Vec::new();
-    for level in 0..20 {
-        test.reset(level);
-        rhos.push(
-            value_map(&mut test, &value, &device)?
-                .spearman
-                .unwrap_or(0.0),
-        );
-    }
-    let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
     println!(
         "{family:?}: {} demonstration transitions, {} steps at lr {}, trained in {trained:.0} s",
         demos.transitions(),
         pvo.steps,
         pvo.learning_rate
     );
-    println!("value_spearman on 20 unseen 25x25 mazes: mean {mean:.3}, per maze {rhos:.2?}");
+    // Unseen levels of a training size, then of the unseen size.
+    for size in [10, CANVAS] {
+        let mut test = Maze::new(config(size, family, MazeSplit::Test))?;
+        let mut rhos = Vec::new();
+        for level in 0..20 {
+            test.reset(level);
+            rhos.push(
+                value_map(&mut test, &value, &device)?
+                    .spearman
+                    .unwrap_or(0.0),
+            );
+        }
+        let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
+        println!(
+            "value_spearman on 20 unseen {size}x{size} mazes: mean {mean:.3}, per maze {rhos:.2?}"
+        );
+    }
     Ok(())
 }

@@ -38,6 +38,9 @@ pub struct MazeConfig {
     /// shows the maze in its top-left corner, the rest drawn as obstacles, so mazes of several
     /// sizes share one image size and one value network can see them all.
     pub canvas_cells: Option<usize>,
+    /// On a larger canvas, put each level at an offset drawn from its seed instead of the
+    /// top-left corner, so smaller training mazes cover every part of the canvas.
+    pub place_randomly: bool,
     /// Steps after which an episode is truncated; `None` for `4 * size^2`, which stays in step
     /// with the size when a configuration changes it. A shortest path visits each cell at most
     /// once, so is shorter than `size^2`: four times that leaves an exploring agent room to
@@ -56,6 +59,7 @@ impl Default for MazeConfig {
             split: MazeSplit::Train,
             cell_pixels: 2,
             canvas_cells: None,
+            place_randomly: false,
             max_steps: None,
             step_reward: 0.0,
         }

@@ -4,6 +4,8 @@ use super::generation::Level;
 use super::{Cell, MazeConfig, MazeFamily, MazeLayout, Move};
 use crate::{Env, EnvError, EnvSpec, Frame, Observation, ObservationSpace, RgbImage, Step};
 use image::Rgb;
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
 
 const FREE_COLOR: Rgb<u8> = Rgb([255, 255, 255]);
 const OBSTACLE_COLOR: Rgb<u8> = Rgb([0, 0, 0]);
@@ -26,6 +28,8 @@ pub struct Maze {
     config: MazeConfig,
     level_seed: u64,
     level: Level,
+    /// Cells between the canvas's top-left corner and the maze's: `(rows, columns)`.
+    offset: (usize, usize),
     steps: usize,
 }
 
@@ -35,10 +39,12 @@ impl Maze {
         config.validate()?;
         let level_seed = config.split.level_seed(0);
         let level = Level::generate(config.size, config.family, level_seed);
+        let offset = placement(&config, level_seed);
         Ok(Self {
             config,
             level_seed,
             level,
+            offset,
             steps: 0,
         })
     }
@@ -104,8 +110,15 @@ impl Maze {
         let pixels = self.config.cell_pixels;
         // Validation caps the side at MAX_IMAGE_SIDE, so it fits a u32.
         let side = self.config.image_side() as u32;
+        let (top, left) = self.offset;
         RgbImage::from_fn(side, side, |x, y| {
-            let cell = Cell::new(y as usize / pixels, x as usize / pixels);
+            let (Some(row), Some(col)) = (
+                (y as usize / pixels).checked_sub(top),
+                (x as usize / pixels).checked_sub(left),
+            ) else {
+                return OBSTACLE_COLOR;
+            };
+            let cell = Cell::new(row, col);
             if cell == self.agent() {
                 AGENT_COLOR
             } else if cell == self.goal() {
@@ -117,6 +130,17 @@ impl Maze {
             }
         })
     }
+}
+
+/// Where a level sits on the canvas: the top-left corner, or an offset drawn from its seed (a
+/// stream apart from the one that generates the level, which placement leaves unchanged).
+fn placement(config: &MazeConfig, level_seed: u64) -> (usize, usize) {
+    let room = config.canvas() - config.size;
+    if !config.place_randomly || room == 0 {
+        return (0, 0);
+    }
+    let mut rng = StdRng::seed_from_u64(level_seed ^ 0x9e37_79b9_7f4a_7c15);
+    (rng.random_range(0..=room), rng.random_range(0..=room))
 }
 
 impl Env for Maze {
@@ -143,6 +167,7 @@ impl Env for Maze {
     fn reset(&mut self, seed: u64) -> Observation {
         self.level_seed = self.config.split.level_seed(seed);
         self.level = Level::generate(self.config.size, self.config.family, self.level_seed);
+        self.offset = placement(&self.config, self.level_seed);
         self.steps = 0;
         self.observation()
     }
@@ -263,6 +288,25 @@ mod tests {
             Maze::new(config(Some(4))).is_err(),
             "a canvas smaller than the maze"
         );
+        let mut placed = Maze::new(MazeConfig {
+            place_randomly: true,
+            ..config(Some(8))
+        })
+        .unwrap();
+        let offsets: Vec<(usize, usize)> = (0..20)
+            .map(|level| {
+                placed.reset(level);
+                padded.reset(level);
+                assert_eq!(
+                    placed.layout(),
+                    padded.layout(),
+                    "placement keeps the level"
+                );
+                placed.offset
+            })
+            .collect();
+        assert!(offsets.iter().all(|&(r, c)| r <= 3 && c <= 3));
+        assert!(offsets.iter().filter(|&&o| o != (0, 0)).count() >= 10);
     }
 
     #[test]
