@@ -7,13 +7,10 @@
 //! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, at a random place on it,
 //! so one network sees all sizes and every part of the canvas. The value network is narrowed (filters 16-32-32-32-32) to fit a CPU.
 
-use perceptual_goals::data::{Demonstrations, Episode};
+use perceptual_goals::data::{Demonstrations, record_maze_episode};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::Env;
-use perceptual_goals::envs::Observation;
-use perceptual_goals::envs::maze::{
-    ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit, record_demonstration,
-};
+use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::pvo::{PvoConfig, train_value_network, value_map};
 
@@ -51,18 +48,9 @@ fn main() -> anyhow::Result<()> {
     let episodes = (0..1000u64)
         .map(|i| {
             let maze = &mut mazes[i as usize % 17];
-            let demo = record_demonstration(maze, i, ExpertOptions::OPTIMAL)?;
-            Ok(Episode {
-                observations: demo
-                    .observations
-                    .into_iter()
-                    .map(Observation::Image)
-                    .collect(),
-                actions: None,
-                episode_return: None,
-            })
+            record_maze_episode(maze, i, ExpertOptions::OPTIMAL)
         })
-        .collect::<anyhow::Result<Vec<_>>>()?;
+        .collect::<perceptual_goals::Result<Vec<_>>>()?;
     let demos = Demonstrations::new(episodes, Some("maze".into()), &|i| {
         format!("episode {i}").into()
     })?;

@@ -1,8 +1,8 @@
 //! PVO step 1 on A* maze demonstrations: the learned value rises towards the goal.
 
-use perceptual_goals::data::{Demonstrations, Episode};
+use perceptual_goals::data::{Demonstrations, Episode, record_maze_episode};
 use perceptual_goals::envs::Env;
-use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, record_demonstration};
+use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig};
 use perceptual_goals::envs::{Observation, ObservationSpace};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::observations::stack;
@@ -16,18 +16,7 @@ fn maze_demos(episodes: u64, size: usize) -> Demonstrations {
     })
     .unwrap();
     let episodes = (0..episodes)
-        .map(|seed| {
-            let demo = record_demonstration(&mut maze, seed, ExpertOptions::OPTIMAL).unwrap();
-            Episode {
-                observations: demo
-                    .observations
-                    .into_iter()
-                    .map(Observation::Image)
-                    .collect(),
-                actions: None,
-                episode_return: None,
-            }
-        })
+        .map(|seed| record_maze_episode(&mut maze, seed, ExpertOptions::OPTIMAL).unwrap())
         .collect();
     Demonstrations::new(episodes, Some("maze".into()), &|i| {
         format!("episode {i}").into()

@@ -11,10 +11,12 @@
 pub mod dataset_dir;
 mod demonstrations;
 pub mod frames;
+mod maze_expert;
 pub mod npy;
 mod record;
 
 pub use demonstrations::{Demonstrations, Episode};
+pub use maze_expert::record_maze_episode;
 pub use record::record_demonstrations;
 
 use crate::{Error, Result};
