@@ -4,13 +4,11 @@
 use super::IlpoConfig;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
-use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
-use burn::tensor::ExecutionError;
-use burn::train::metric::{Adaptor, ItemLazy, LossInput};
 use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{LatentPolicyNetwork, LatentPolicyNetworkConfig};
@@ -49,25 +47,6 @@ impl Batcher<TransitionPair, PairBatch> for PairBatcher {
     }
 }
 
-/// The step's output: the total loss the Learner reports, and its two parts.
-pub struct LatentPolicyOutput {
-    pub loss: Tensor<1>,
-}
-
-impl ItemLazy for LatentPolicyOutput {
-    fn sync(self) -> Result<Self, ExecutionError> {
-        Ok(Self {
-            loss: self.loss.without_autodiff(),
-        })
-    }
-}
-
-impl Adaptor<LossInput> for LatentPolicyOutput {
-    fn adapt(&self) -> LossInput {
-        LossInput::new(self.loss.clone())
-    }
-}
-
 /// The latent policy network as a Learner model.
 #[derive(Module, Debug)]
 struct LatentPolicyModel {
@@ -83,18 +62,18 @@ impl LatentPolicyModel {
 
 impl TrainStep for LatentPolicyModel {
     type Input = PairBatch;
-    type Output = LatentPolicyOutput;
-    fn step(&self, batch: PairBatch) -> TrainOutput<LatentPolicyOutput> {
+    type Output = LossOutput;
+    fn step(&self, batch: PairBatch) -> TrainOutput<LossOutput> {
         let loss = self.total_loss(batch);
-        TrainOutput::new(self, loss.backward(), LatentPolicyOutput { loss })
+        TrainOutput::new(self, loss.backward(), LossOutput { loss })
     }
 }
 
 impl InferenceStep for LatentPolicyModel {
     type Input = PairBatch;
-    type Output = LatentPolicyOutput;
-    fn step(&self, batch: PairBatch) -> LatentPolicyOutput {
-        LatentPolicyOutput {
+    type Output = LossOutput;
+    fn step(&self, batch: PairBatch) -> LossOutput {
+        LossOutput {
             loss: self.total_loss(batch),
         }
     }

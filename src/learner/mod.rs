@@ -1,8 +1,10 @@
 //! The one place that builds a burn-train `SupervisedTraining`: the TUI dashboard on a terminal,
 //! compact text lines otherwise, checkpoints every epoch, and resumption.
 
+mod loss_output;
 mod text_renderer;
 
+pub use loss_output::LossOutput;
 pub use text_renderer::TextRenderer;
 
 use burn::data::dataloader::batcher::Batcher;

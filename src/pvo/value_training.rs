@@ -5,14 +5,12 @@ use super::PvoConfig;
 use super::targets::value_targets;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
-use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
 use crate::observations::stack;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
-use burn::tensor::ExecutionError;
-use burn::train::metric::{Adaptor, ItemLazy, LossInput};
 use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{ObservationBatch, ValueNetwork, ValueNetworkConfig};
@@ -57,25 +55,6 @@ impl Batcher<ValueSample, ValueBatch> for ValueBatcher {
     }
 }
 
-/// The step's output: the mean squared error the Learner reports.
-pub struct ValueOutput {
-    pub loss: Tensor<1>,
-}
-
-impl ItemLazy for ValueOutput {
-    fn sync(self) -> Result<Self, ExecutionError> {
-        Ok(Self {
-            loss: self.loss.without_autodiff(),
-        })
-    }
-}
-
-impl Adaptor<LossInput> for ValueOutput {
-    fn adapt(&self) -> LossInput {
-        LossInput::new(self.loss.clone())
-    }
-}
-
 /// The value network as a Learner model.
 #[derive(Module, Debug)]
 struct ValueModel {
@@ -92,18 +71,18 @@ impl ValueModel {
 
 impl TrainStep for ValueModel {
     type Input = ValueBatch;
-    type Output = ValueOutput;
-    fn step(&self, batch: ValueBatch) -> TrainOutput<ValueOutput> {
+    type Output = LossOutput;
+    fn step(&self, batch: ValueBatch) -> TrainOutput<LossOutput> {
         let loss = self.loss(batch);
-        TrainOutput::new(self, loss.backward(), ValueOutput { loss })
+        TrainOutput::new(self, loss.backward(), LossOutput { loss })
     }
 }
 
 impl InferenceStep for ValueModel {
     type Input = ValueBatch;
-    type Output = ValueOutput;
-    fn step(&self, batch: ValueBatch) -> ValueOutput {
-        ValueOutput {
+    type Output = LossOutput;
+    fn step(&self, batch: ValueBatch) -> LossOutput {
+        LossOutput {
             loss: self.loss(batch),
         }
     }
