@@ -207,6 +207,17 @@ mod tests {
     use super::*;
     use crate::maze::MazeSplit;
 
+    /// Puts the agent on a cell beside the goal (on an empty maze) and returns the move onto it.
+    fn place_next_to_goal(env: &mut Maze) -> Move {
+        let (goal, size) = (env.goal(), env.config().size);
+        let (start, mv) = Move::ALL
+            .iter()
+            .find_map(|&mv| Some((goal.moved(mv.opposite(), size)?, mv)))
+            .unwrap();
+        env.set_agent(start).unwrap();
+        mv
+    }
+
     fn maze(size: usize, family: MazeFamily) -> Maze {
         Maze::new(MazeConfig {
             size,
@@ -375,11 +386,7 @@ mod tests {
         for seed in 0..20 {
             env.reset(seed);
             let goal = env.goal();
-            let (start, mv) = Move::ALL
-                .iter()
-                .find_map(|&mv| Some((goal.moved(mv.opposite(), 5)?, mv)))
-                .unwrap();
-            env.set_agent(start).unwrap();
+            let mv = place_next_to_goal(&mut env);
             let step = env.step(mv.action());
             assert_eq!(env.agent(), goal);
             assert!(step.terminated && !step.truncated, "seed {seed}");
@@ -410,11 +417,7 @@ mod tests {
         for mv in Move::ALL {
             assert_eq!(env.step(mv.action()).reward, -0.25);
         }
-        let (start, mv) = Move::ALL
-            .iter()
-            .find_map(|&mv| Some((goal.moved(mv.opposite(), 6)?, mv)))
-            .unwrap();
-        env.set_agent(start).unwrap();
+        let mv = place_next_to_goal(&mut env);
         let arrival = env.step(mv.action());
         assert!(arrival.terminated);
         assert_eq!(arrival.reward, 0.75);
