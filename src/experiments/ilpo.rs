@@ -311,9 +311,10 @@ fn prepare(
     Ok(settings)
 }
 
-/// A step-1 training: `latents: None` is the main configuration's |Z|, `Some(z)` a sweep value.
+/// One ILPO run, and the step-1 training it uses: `latents: None` is the main configuration's
+/// |Z|, `Some(z)` a sweep value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct LatentJob {
+struct IlpoRunKey {
     setting: usize,
     latents: Option<usize>,
     seed: u64,
@@ -323,9 +324,7 @@ struct LatentJob {
 enum Job {
     /// Step 2 of ILPO with the latent model `model` (an index into the first stage's results).
     Ilpo {
-        setting: usize,
-        latents: Option<usize>,
-        seed: u64,
+        run: IlpoRunKey,
         model: usize,
     },
     Bco {
@@ -342,10 +341,10 @@ enum JobResult {
 /// Every ILPO run of an environment's settings as `(setting, latents, seed)`: the main
 /// configuration on each regime, and the |Z| sweep on the first one (|Z| = |A| reuses the main
 /// runs where it can).
-fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<LatentJob> {
-    let mut runs: Vec<LatentJob> = (0..settings)
+fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<IlpoRunKey> {
+    let mut runs: Vec<IlpoRunKey> = (0..settings)
         .flat_map(|setting| {
-            (0..experiment.seeds as u64).map(move |seed| LatentJob {
+            (0..experiment.seeds as u64).map(move |seed| IlpoRunKey {
                 setting,
                 latents: None,
                 seed,
@@ -355,7 +354,7 @@ fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -
     let default_latents = experiment.ilpo.num_latents.unwrap_or(num_actions);
     for &z in &experiment.sweep_latents {
         if z != default_latents || experiment.sweep_seeds > experiment.seeds {
-            runs.extend((0..experiment.sweep_seeds as u64).map(|seed| LatentJob {
+            runs.extend((0..experiment.sweep_seeds as u64).map(|seed| IlpoRunKey {
                 setting: 0,
                 latents: Some(z),
                 seed,
@@ -366,9 +365,9 @@ fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -
 }
 
 /// The step-1 training a run uses: its own, or its setting's shared one (seed 0).
-fn latent_job_of(experiment: &IlpoExperiment, run: LatentJob) -> LatentJob {
+fn latent_job_of(experiment: &IlpoExperiment, run: IlpoRunKey) -> IlpoRunKey {
     if experiment.shared_latent_policy {
-        LatentJob { seed: 0, ..run }
+        IlpoRunKey { seed: 0, ..run }
     } else {
         run
     }
@@ -390,7 +389,7 @@ fn run_pool(
     device: &Device,
 ) -> Result<(Vec<Job>, Vec<JobResult>)> {
     let runs = ilpo_runs(experiment, num_actions, settings.len());
-    let mut latent_jobs: Vec<LatentJob> = Vec::new();
+    let mut latent_jobs: Vec<IlpoRunKey> = Vec::new();
     for run in &runs {
         let job = latent_job_of(experiment, *run);
         if !latent_jobs.contains(&job) {
@@ -416,9 +415,7 @@ fn run_pool(
     let mut jobs: Vec<Job> = runs
         .iter()
         .map(|run| Job::Ilpo {
-            setting: run.setting,
-            latents: run.latents,
-            seed: run.seed,
+            run: *run,
             model: latent_jobs
                 .iter()
                 .position(|j| *j == latent_job_of(experiment, *run))
@@ -431,18 +428,13 @@ fn run_pool(
     // BCO first: each BCO run is longer than one remapping.
     jobs.sort_by_key(|job| matches!(job, Job::Ilpo { .. }));
     let results = parallel_map(&jobs, experiment.workers, |job| match *job {
-        Job::Ilpo {
-            setting,
-            latents,
-            seed,
-            model,
-        } => {
-            let s = &settings[setting];
+        Job::Ilpo { run, model } => {
+            let s = &settings[run.setting];
             remap_run(
                 &models[model],
                 &s.env_name,
-                &ilpo_config(experiment, latents),
-                seed,
+                &ilpo_config(experiment, run.latents),
+                run.seed,
                 device,
             )
             .map(JobResult::Ilpo)
@@ -623,15 +615,12 @@ pub fn run(
             let (mut main, mut sweep, mut bco) = (Vec::new(), Vec::new(), Vec::new());
             for (job, result) in jobs.iter().zip(&results) {
                 match (job, result) {
-                    (
-                        Job::Ilpo {
-                            setting, latents, ..
-                        },
-                        JobResult::Ilpo(run),
-                    ) if *setting == index => match latents {
-                        None => main.push(run),
-                        Some(z) => sweep.push((*z, run)),
-                    },
+                    (Job::Ilpo { run: key, .. }, JobResult::Ilpo(run)) if key.setting == index => {
+                        match key.latents {
+                            None => main.push(run),
+                            Some(z) => sweep.push((z, run)),
+                        }
+                    }
                     (Job::Bco { setting, .. }, JobResult::Bco(curve)) if *setting == index => {
                         bco.push(curve.clone())
                     }
@@ -675,7 +664,7 @@ mod tests {
     fn seeds_share_one_step_1_network_per_setting_and_latents_only_when_asked() {
         let mut experiment = IlpoExperiment::quick();
         let distinct = |experiment: &IlpoExperiment| {
-            let mut jobs: Vec<LatentJob> = ilpo_runs(experiment, 3, 2)
+            let mut jobs: Vec<IlpoRunKey> = ilpo_runs(experiment, 3, 2)
                 .into_iter()
                 .map(|run| latent_job_of(experiment, run))
                 .collect();
