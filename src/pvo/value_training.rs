@@ -151,10 +151,9 @@ pub fn train_value_network(
         .map(|e| value_targets(e.observations.len(), config.gamma))
         .collect::<Result<Vec<_>>>()?;
     // Whole episodes go to validation, so it measures values on demonstrations never trained on.
-    let held_out = ((demos.episodes.len() as f64 * config.validation_share).round() as usize)
-        .min(demos.episodes.len() - 1);
-    let (valid_episodes, train_episodes): (Vec<usize>, Vec<usize>) =
-        (0..demos.episodes.len()).partition(|&i| i < held_out);
+    let trained = demos.split_episodes(config.validation_share).0.len();
+    let train_episodes: Vec<usize> = (0..trained).collect();
+    let valid_episodes: Vec<usize> = (trained..demos.episodes.len()).collect();
     let mut rng = StdRng::seed_from_u64(seed);
     let train = sample(
         &targets,
