@@ -2,7 +2,7 @@
 //! learned from expert observations alone.
 
 use burn::nn::conv::{Conv2d, Conv2dConfig};
-use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
+use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
 
 /// Configuration of [`ValueNetwork`]; the defaults are appendix A.3's.
@@ -27,6 +27,12 @@ pub struct ValueNetworkConfig {
     /// Leak of every leaky ReLU.
     #[config(default = 0.2)]
     pub negative_slope: f64,
+    /// The value is `value_offset + value_scale * output`: set them to the targets' mean and
+    /// spread, so the layers learn standardised targets whatever their range.
+    #[config(default = 0.0)]
+    pub value_offset: f32,
+    #[config(default = 1.0)]
+    pub value_scale: f32,
 }
 
 /// `V(s) = FC_1(lrelu(FC_32(lrelu(FC_32(lrelu(FC_32(flatten(conv5(...conv1(s)))))))))`, every
@@ -41,9 +47,21 @@ pub struct ValueNetwork {
     channels: usize,
     height: usize,
     width: usize,
+    value_offset: f32,
+    value_scale: f32,
 }
 
 impl ValueNetworkConfig {
+    /// He initialisation for leaky ReLUs: each layer keeps its input's variance. burn's default
+    /// shrinks it about sixfold a layer, so through nine layers the value barely depends on the
+    /// image and regression stalls at the targets' mean.
+    fn he_initializer(&self) -> Initializer {
+        Initializer::KaimingNormal {
+            gain: (2.0 / (1.0 + self.negative_slope * self.negative_slope)).sqrt(),
+            fan_out_only: false,
+        }
+    }
+
     /// The network; a config with an empty image or a zero width is an error naming it.
     pub fn try_init(&self, device: &Device) -> Result<ValueNetwork, String> {
         if self.channels == 0 || self.height == 0 || self.width == 0 {
@@ -65,6 +83,7 @@ impl ValueNetworkConfig {
                 Conv2dConfig::new([channels, filters], kernel)
                     .with_stride([2, 2])
                     .with_padding(PaddingConfig2d::Same)
+                    .with_initializer(self.he_initializer())
                     .init(device),
             );
             (height, width, channels) = (height.div_ceil(2), width.div_ceil(2), filters);
@@ -73,7 +92,9 @@ impl ValueNetworkConfig {
         let hidden = (0..3)
             .map(|i| {
                 let input = if i == 0 { flat } else { self.hidden };
-                LinearConfig::new(input, self.hidden).init(device)
+                LinearConfig::new(input, self.hidden)
+                    .with_initializer(self.he_initializer())
+                    .init(device)
             })
             .collect();
         Ok(ValueNetwork {
@@ -86,6 +107,8 @@ impl ValueNetworkConfig {
             channels: self.channels,
             height: self.height,
             width: self.width,
+            value_offset: self.value_offset,
+            value_scale: self.value_scale,
         })
     }
 }
@@ -94,6 +117,11 @@ impl ValueNetwork {
     /// The image size it was built for: `(channels, height, width)`.
     pub fn input_size(&self) -> (usize, usize, usize) {
         (self.channels, self.height, self.width)
+    }
+
+    /// The spread its raw output is scaled by (see [`ValueNetworkConfig::value_scale`]).
+    pub fn value_scale(&self) -> f32 {
+        self.value_scale
     }
 
     /// `[batch, channels, height, width]` images in [0, 1] to `[batch]` values.
@@ -106,7 +134,11 @@ impl ValueNetwork {
         for layer in &self.hidden {
             x = self.activation.forward(layer.forward(x));
         }
-        self.output.forward(x).flatten::<1>(0, 1)
+        self.output
+            .forward(x)
+            .flatten::<1>(0, 1)
+            .mul_scalar(self.value_scale)
+            .add_scalar(self.value_offset)
     }
 }
 
@@ -143,6 +175,55 @@ mod tests {
             .try_init(&device())
             .unwrap();
         assert_eq!(small.convolutions[0].kernel_size, [8, 8]);
+    }
+
+    /// One blue pixel on a white 25x25 image, at `(row, col)`.
+    fn one_pixel_image(row: usize, col: usize, device: &Device) -> Tensor<4> {
+        let mut pixels = vec![1.0f32; 3 * 25 * 25];
+        pixels[row * 25 + col] = 0.0;
+        pixels[625 + row * 25 + col] = 0.0;
+        Tensor::from_data(TensorData::new(pixels, [1, 3, 25, 25]), device)
+    }
+
+    #[test]
+    fn at_initialisation_the_value_already_follows_a_single_pixel() {
+        let device = device();
+        device.seed(0);
+        let net = ValueNetworkConfig::new(3, 25, 25)
+            .with_filters([16, 32, 32, 32, 32])
+            .try_init(&device)
+            .unwrap();
+        let images = (0..25)
+            .map(|i| one_pixel_image(i, (7 * i) % 25, &device))
+            .collect();
+        let values: Vec<f32> = net
+            .forward(Tensor::cat(images, 0))
+            .into_data()
+            .iter()
+            .collect();
+        let mean = values.iter().sum::<f32>() / 25.0;
+        let spread = (values.iter().map(|v| (v - mean).powi(2)).sum::<f32>() / 25.0).sqrt();
+        assert!(spread > 1e-2, "values {values:?} spread {spread}");
+    }
+
+    #[test]
+    fn offset_and_scale_map_the_raw_output() {
+        let device = device();
+        let plain = ValueNetworkConfig::new(3, 25, 25)
+            .with_filters([4, 4, 4, 4, 4])
+            .try_init(&device)
+            .unwrap();
+        let image = one_pixel_image(3, 4, &device);
+        let raw: f32 = plain.forward(image.clone()).into_scalar();
+        let scaled = ValueNetworkConfig::new(3, 25, 25)
+            .with_filters([4, 4, 4, 4, 4])
+            .with_value_offset(0.5)
+            .with_value_scale(2.0)
+            .try_init(&device)
+            .unwrap()
+            .load_record(plain.into_record());
+        let value: f32 = scaled.forward(image).into_scalar();
+        assert!((value - (0.5 + 2.0 * raw)).abs() < 1e-5, "{raw} -> {value}");
     }
 
     #[test]

@@ -62,8 +62,11 @@ struct ValueModel {
 }
 
 impl ValueModel {
+    /// Mean squared error in units of the targets' spread, so its scale is the same for any
+    /// gamma and episode length.
     fn loss(&self, batch: ValueBatch) -> Tensor<1> {
         (self.network.forward(batch.images) - batch.targets)
+            .div_scalar(self.network.value_scale())
             .powf_scalar(2.0)
             .mean()
     }
@@ -106,6 +109,19 @@ fn sample(
             }
         })
         .collect()
+}
+
+/// The mean and standard deviation of the samples' targets (a spread of 1 if they are all equal).
+fn mean_and_spread(samples: &[ValueSample]) -> (f32, f32) {
+    let n = samples.len() as f64;
+    let mean = samples.iter().map(|s| f64::from(s.target)).sum::<f64>() / n;
+    let variance = samples
+        .iter()
+        .map(|s| (f64::from(s.target) - mean).powi(2))
+        .sum::<f64>()
+        / n;
+    let spread = if variance > 0.0 { variance.sqrt() } else { 1.0 };
+    (mean as f32, spread as f32)
 }
 
 /// Every step of `episodes`, in order (the validation set).
@@ -166,6 +182,7 @@ pub fn train_value_network(
     } else {
         every_step(&targets, &valid_episodes)
     };
+    let (offset, scale) = mean_and_spread(&train);
     let batcher = ValueBatcher {
         episodes: Arc::new(
             demos
@@ -181,6 +198,8 @@ pub fn train_value_network(
         loaders(batcher, train, valid, config.batch_size, seed, &device);
     let network = ValueNetworkConfig::new(channels, height, width)
         .with_filters(config.filters)
+        .with_value_offset(offset)
+        .with_value_scale(scale)
         .try_init(&device)
         .map_err(Error::Config)?;
     let model = ValueModel {
