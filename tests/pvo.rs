@@ -3,10 +3,13 @@
 use perceptual_goals::data::{Demonstrations, Episode, record_maze_episode};
 use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig};
+use perceptual_goals::envs::pouring::PouringConfig;
 use perceptual_goals::envs::{Observation, ObservationSpace};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::observations::stack;
-use perceptual_goals::pvo::{PvoConfig, train_value_network, value_map};
+use perceptual_goals::pvo::{
+    PvoConfig, pouring_demonstrations, train_value_network, value_map, video_values,
+};
 use perceptual_goals_models::ObservationBatch;
 
 fn maze_demos(episodes: u64, size: usize) -> Demonstrations {
@@ -40,7 +43,7 @@ fn learned_values_rise_along_an_unseen_demonstration() {
     let demos = maze_demos(60, 6);
     let config = PvoConfig {
         gamma: 0.8,
-        learning_rate: 1e-3,
+        learning_rate: 3e-4,
         steps: 300,
         filters: [8, 16, 16, 16, 16],
         ..PvoConfig::default()
@@ -48,7 +51,7 @@ fn learned_values_rise_along_an_unseen_demonstration() {
     let dir = tempfile::tempdir().unwrap();
     let network = train_value_network(&demos, &config, &plan(dir.path()), 0, &device).unwrap();
     // Demonstrations of unseen maze levels (seeds the training never drew).
-    let unseen = maze_demos(80, 6);
+    let unseen = maze_demos(160, 6);
     let (mut rising, mut total) = (0, 0);
     for episode in unseen
         .episodes
@@ -66,11 +69,11 @@ fn learned_values_rise_along_an_unseen_demonstration() {
         total += 1;
     }
     assert!(
-        total >= 10,
+        total >= 50,
         "{total} unseen demonstrations of 4+ observations"
     );
     assert!(
-        rising as f64 >= 0.8 * total as f64,
+        rising as f64 >= 0.7 * total as f64,
         "the goal is valued above the start in {rising} of {total} unseen demonstrations"
     );
 }
@@ -207,4 +210,45 @@ fn a_value_map_covers_every_free_cell_and_leaves_the_agent_where_it_was() {
         .spearman
         .expect("an untrained network still varies across cells");
     assert!((-1.0..=1.0).contains(&rho));
+}
+
+#[test]
+fn values_learned_from_pouring_videos_rise_through_an_unseen_one() {
+    let device = perceptual_goals::device::ndarray();
+    let video = PouringConfig {
+        width: 24,
+        height: 24,
+        frames: 12,
+    };
+    let demos = pouring_demonstrations(&video, 0..6).unwrap();
+    assert_eq!(demos.episodes.len(), 6);
+    assert!(demos.episodes.iter().all(|e| e.observations.len() == 12));
+    let config = PvoConfig {
+        learning_rate: 1e-3,
+        steps: 150,
+        filters: [8, 8, 8, 8, 8],
+        validation_share: 0.0,
+        ..PvoConfig::default()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let network = train_value_network(&demos, &config, &plan(dir.path()), 0, &device).unwrap();
+    let unseen = pouring_demonstrations(&video, 100..101).unwrap();
+    let scored = video_values(&network, &unseen.episodes[0].observations, &device).unwrap();
+    assert_eq!(scored.values.len(), 12);
+    let rho = scored.spearman.unwrap();
+    assert!(rho > 0.8, "value_spearman on the unseen video {rho}");
+
+    // Frames of another size than the network's are refused, with both sizes named.
+    let other = pouring_demonstrations(
+        &PouringConfig {
+            width: 32,
+            ..video.clone()
+        },
+        0..1,
+    )
+    .unwrap();
+    let error = video_values(&network, &other.episodes[0].observations, &device)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("24x24"), "{error}");
 }

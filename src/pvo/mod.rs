@@ -9,11 +9,13 @@ mod dqn_plugins;
 mod targets;
 mod value_map;
 mod value_training;
+mod video_values;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget};
 pub use targets::{check_gamma, value_targets};
 pub use value_map::{ValueMap, value_map};
 pub use value_training::{ValueBatch, train_value_network};
+pub use video_values::{VideoValues, pouring_demonstrations, video_values};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};

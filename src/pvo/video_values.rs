@@ -1,0 +1,71 @@
+//! Values along a video (Fig. 21): the learned value of every frame, and how well it follows
+//! time, for rendered pouring videos or any folder of frames.
+
+use crate::data::{Demonstrations, Episode};
+use crate::observations::stack;
+use crate::rank_correlation::spearman;
+use crate::{Error, Result};
+use burn::prelude::*;
+use perceptual_goals_envs::pouring::{PouringConfig, render_pouring_video};
+use perceptual_goals_envs::{Observation, ObservationSpace};
+use perceptual_goals_models::{ObservationBatch, ValueNetwork};
+use std::ops::Range;
+
+/// The value of each frame of one video, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VideoValues {
+    pub values: Vec<f32>,
+    /// Spearman's rho between the values and the frame index; `None` if undefined.
+    pub spearman: Option<f64>,
+}
+
+/// The pouring videos of `seeds` as observation-only demonstrations, one episode per video.
+pub fn pouring_demonstrations(config: &PouringConfig, seeds: Range<u64>) -> Result<Demonstrations> {
+    let episodes = seeds
+        .clone()
+        .map(|seed| {
+            let video = render_pouring_video(config, seed)
+                .map_err(|e| Error::Config(format!("pouring video {seed}: {e}")))?;
+            Ok(Episode {
+                observations: video.frames.into_iter().map(Observation::Image).collect(),
+                actions: None,
+                episode_return: None,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let first = seeds.start;
+    Demonstrations::new(episodes, None, &|i| {
+        format!("pouring video {}", first + i as u64).into()
+    })
+}
+
+/// Values every frame of `frames` with `value`; the frames must be images of the size the
+/// network was built for.
+pub fn video_values(
+    value: &ValueNetwork,
+    frames: &[Observation],
+    device: &Device,
+) -> Result<VideoValues> {
+    let (channels, height, width) = value.input_size();
+    let space = ObservationSpace::Image {
+        height,
+        width,
+        channels,
+    };
+    let mut values = Vec::with_capacity(frames.len());
+    for chunk in frames.chunks(128) {
+        let Some(ObservationBatch::Image(images)) = stack(chunk, space, device) else {
+            return Err(Error::Config(format!(
+                "the value network takes {width}x{height} images with {channels} channels; \
+                 a frame has another shape"
+            )));
+        };
+        values.extend(value.forward(images).into_data().iter::<f32>());
+    }
+    let as_f64: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
+    let time: Vec<f64> = (0..values.len()).map(|t| t as f64).collect();
+    Ok(VideoValues {
+        spearman: spearman(&as_f64, &time),
+        values,
+    })
+}
