@@ -25,6 +25,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
+/// An RGB image as PNG, written atomically.
+pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
+    let mut png = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| Error::data(path, format!("cannot encode the PNG: {e}")))?;
+    write_atomic(path, &png)
+}
+
 /// Pretty JSON, written atomically.
 pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     let text = serde_json::to_string_pretty(value)

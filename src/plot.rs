@@ -1,6 +1,6 @@
 //! Figures as PNG: learning curves with a band and reference lines.
 
-use crate::atomic::write_atomic;
+use crate::atomic::write_png;
 use crate::{Error, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -59,11 +59,7 @@ fn draw_png(
     }
     let image =
         image::RgbImage::from_raw(width, height, buffer).expect("buffer matches the figure size");
-    let mut png = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| fail(&e))?;
-    write_atomic(path, &png)
+    write_png(path, &image)
 }
 
 /// Draws curves (mean with a shaded band) and reference lines into a PNG at `path`.
