@@ -44,11 +44,9 @@ pub struct ValueNetwork {
     hidden: Vec<Linear>,
     output: Linear,
     activation: LeakyRelu,
-    channels: usize,
-    height: usize,
-    width: usize,
-    value_offset: f32,
-    value_scale: f32,
+    /// What it was built from, kept so a saved network can be rebuilt and reloaded.
+    #[module(skip)]
+    config: ValueNetworkConfig,
 }
 
 impl ValueNetworkConfig {
@@ -104,11 +102,7 @@ impl ValueNetworkConfig {
             activation: LeakyReluConfig::new()
                 .with_negative_slope(self.negative_slope)
                 .init(),
-            channels: self.channels,
-            height: self.height,
-            width: self.width,
-            value_offset: self.value_offset,
-            value_scale: self.value_scale,
+            config: self.clone(),
         })
     }
 }
@@ -116,12 +110,13 @@ impl ValueNetworkConfig {
 impl ValueNetwork {
     /// The image size it was built for: `(channels, height, width)`.
     pub fn input_size(&self) -> (usize, usize, usize) {
-        (self.channels, self.height, self.width)
+        let config = &self.config;
+        (config.channels, config.height, config.width)
     }
 
-    /// The spread its raw output is scaled by (see [`ValueNetworkConfig::value_scale`]).
-    pub fn value_scale(&self) -> f32 {
-        self.value_scale
+    /// The configuration it was built from.
+    pub fn config(&self) -> &ValueNetworkConfig {
+        &self.config
     }
 
     /// `[batch, channels, height, width]` images in [0, 1] to `[batch]` values.
@@ -137,8 +132,8 @@ impl ValueNetwork {
         self.output
             .forward(x)
             .flatten::<1>(0, 1)
-            .mul_scalar(self.value_scale)
-            .add_scalar(self.value_offset)
+            .mul_scalar(self.config.value_scale)
+            .add_scalar(self.config.value_offset)
     }
 }
 

@@ -6,13 +6,22 @@
 //! shaped by these values) plugs into the foundation's DQN trainer.
 
 mod dqn_plugins;
+mod heat_map;
+mod maze_setting;
 mod targets;
+mod value_file;
 mod value_map;
 mod value_training;
 mod video_values;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget};
+pub use heat_map::heat_map;
+pub use maze_setting::{
+    CANVAS_CELLS, TRAINING_SIZES, maze_config, maze_demonstrations, mean_spearman,
+    unseen_value_maps,
+};
 pub use targets::{check_gamma, value_targets};
+pub use value_file::{load_value_network, save_value_network};
 pub use value_map::{ValueMap, value_map};
 pub use value_training::{ValueBatch, train_value_network};
 pub use video_values::{VideoValues, pouring_demonstrations, video_values};
@@ -33,6 +42,14 @@ pub struct PvoConfig {
     pub validation_share: f64,
     /// Filters of the value network's five convolutions (appendix A.3: 64, 128, 256, 256, 256).
     pub filters: [usize; 5],
+    /// Kernel sides of the five convolutions (appendix A.3: 16, 8, 4, 2, 1), for images the
+    /// size of the dissertation's; smaller images want them scaled down.
+    #[serde(default = "appendix_kernels")]
+    pub kernels: [usize; 5],
+}
+
+fn appendix_kernels() -> [usize; 5] {
+    [16, 8, 4, 2, 1]
 }
 
 impl Default for PvoConfig {
@@ -44,6 +61,7 @@ impl Default for PvoConfig {
             steps: 100_000,
             validation_share: 0.1,
             filters: [64, 128, 256, 256, 256],
+            kernels: appendix_kernels(),
         }
     }
 }

@@ -66,7 +66,7 @@ impl ValueModel {
     /// gamma and episode length.
     fn loss(&self, batch: ValueBatch) -> Tensor<1> {
         (self.network.forward(batch.images) - batch.targets)
-            .div_scalar(self.network.value_scale())
+            .div_scalar(self.network.config().value_scale)
             .powf_scalar(2.0)
             .mean()
     }
@@ -198,6 +198,7 @@ pub fn train_value_network(
         loaders(batcher, train, valid, config.batch_size, seed, &device);
     let network = ValueNetworkConfig::new(channels, height, width)
         .with_filters(config.filters)
+        .with_kernels(config.kernels)
         .with_value_offset(offset)
         .with_value_scale(scale)
         .try_init(&device)

@@ -1,0 +1,75 @@
+//! The dissertation's maze setting (§6.4.0.2): A* demonstrations on mazes of sizes 4 to 20,
+//! values scored on unseen 25x25 mazes. Every maze is drawn on one 25x25-cell canvas, one pixel
+//! per cell, at a place drawn from its level, so one value network sees every size and every
+//! part of the canvas.
+
+use super::value_map::{ValueMap, value_map};
+use crate::Result;
+use crate::data::{Demonstrations, record_maze_episode};
+use burn::prelude::*;
+use perceptual_goals_envs::Env;
+use perceptual_goals_envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
+use perceptual_goals_models::ValueNetwork;
+use std::ops::RangeInclusive;
+
+/// The canvas side in cells: the unseen test size.
+pub const CANVAS_CELLS: usize = 25;
+/// The maze sizes demonstrations are recorded on.
+pub const TRAINING_SIZES: RangeInclusive<usize> = 4..=20;
+
+/// A maze of `size` in `family` and `split`, drawn on the shared canvas.
+pub fn maze_config(size: usize, family: MazeFamily, split: MazeSplit) -> MazeConfig {
+    MazeConfig {
+        size,
+        family,
+        split,
+        cell_pixels: 1,
+        canvas_cells: Some(CANVAS_CELLS),
+        place_randomly: true,
+        ..MazeConfig::default()
+    }
+}
+
+/// `episodes` A* demonstrations on training levels, the sizes of [`TRAINING_SIZES`] in turn.
+pub fn maze_demonstrations(
+    family: MazeFamily,
+    episodes: usize,
+    expert: ExpertOptions,
+) -> Result<Demonstrations> {
+    let mut mazes: Vec<Maze> = TRAINING_SIZES
+        .map(|size| Maze::new(maze_config(size, family, MazeSplit::Train)))
+        .collect::<std::result::Result<_, _>>()?;
+    let count = mazes.len();
+    let recorded = (0..episodes)
+        .map(|i| record_maze_episode(&mut mazes[i % count], i as u64, expert))
+        .collect::<Result<Vec<_>>>()?;
+    let name = match family {
+        MazeFamily::Empty => "maze",
+        MazeFamily::Obstacles => "maze-obstacles",
+    };
+    Demonstrations::new(recorded, Some(name.into()), &|i| {
+        format!("A* episode {i}").into()
+    })
+}
+
+/// Value maps of the first `count` unseen (test-split) levels of `size`.
+pub fn unseen_value_maps(
+    value: &ValueNetwork,
+    family: MazeFamily,
+    size: usize,
+    count: usize,
+    device: &Device,
+) -> Result<Vec<ValueMap>> {
+    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    (0..count as u64)
+        .map(|level| {
+            maze.reset(level);
+            value_map(&mut maze, value, device)
+        })
+        .collect()
+}
+
+/// The mean Spearman correlation of `maps`, an undefined one counted as 0.
+pub fn mean_spearman(maps: &[ValueMap]) -> f64 {
+    maps.iter().map(|m| m.spearman.unwrap_or(0.0)).sum::<f64>() / maps.len().max(1) as f64
+}
