@@ -3,7 +3,7 @@
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_json;
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::experiments::{Report, ilpo};
+use perceptual_goals::experiments::{Report, ilpo, pvo};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,6 +12,8 @@ use std::time::Instant;
 enum Experiment {
     /// Chapter 7: ILPO vs BCO, BC and random on CartPole and Acrobot, and the |Z| sweep.
     Ilpo,
+    /// Chapter 6: PVO values on unseen mazes and pouring videos.
+    Pvo,
     /// Every experiment implemented so far, in one report.
     All,
 }
@@ -57,6 +59,20 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         };
         let result = ilpo::run(&experiment, &args.out, &device, &mut report, &mut partial)?;
         summary.insert("ilpo".into(), result);
+    }
+    if matches!(args.experiment, Experiment::Pvo | Experiment::All) {
+        let experiment = if args.quick {
+            pvo::PvoExperiment::quick()
+        } else {
+            pvo::PvoExperiment::full()
+        };
+        config.insert("pvo".into(), json!(experiment));
+        write_json(&args.out.join("config.json"), &config)?;
+        let result = pvo::run(&experiment, &args.out, &device, &mut report)?;
+        summary.insert("pvo".into(), result);
+        let mut partial = summary.clone();
+        partial.insert("complete".into(), json!(false));
+        write_json(&args.out.join("summary.json"), &partial)?;
     }
     let report_path = args.out.join("report.md");
     summary.insert(

@@ -3,6 +3,7 @@
 
 pub mod ilpo;
 mod parallel;
+pub mod pvo;
 mod report;
 
 pub use parallel::parallel_map;

@@ -1,0 +1,262 @@
+//! Chapter 6's value experiments (`pgs reproduce pvo`): values learned from A* demonstrations
+//! on mazes of sizes 4-20 and scored on unseen 25x25 mazes (Fig. 20, `value_spearman`), and
+//! values learned from 10 pouring videos and scored on unseen ones (Fig. 21).
+
+use super::Report;
+use crate::Result;
+use crate::atomic::write_png;
+use crate::data::Demonstrations;
+use crate::learner::{Dashboard, TrainingPlan};
+use crate::plot::{Curve, learning_curves};
+use crate::pvo::{
+    CANVAS_CELLS, PvoConfig, heat_map, maze_config, maze_demonstrations, mean_spearman,
+    pouring_demonstrations, save_value_network, train_value_network, unseen_value_maps,
+    video_values,
+};
+use burn::prelude::*;
+use perceptual_goals_envs::Env;
+use perceptual_goals_envs::maze::{ExpertOptions, Maze, MazeFamily, MazeSplit};
+use perceptual_goals_envs::pouring::PouringConfig;
+use serde::Serialize;
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// What one reproduction trains and scores.
+#[derive(Debug, Clone, Serialize)]
+pub struct PvoExperiment {
+    /// A* demonstrations per maze family (the dissertation: 1000).
+    pub maze_episodes: usize,
+    /// Unseen 25x25 mazes `value_spearman` averages over.
+    pub unseen_mazes: usize,
+    pub maze: PvoConfig,
+    /// Pouring videos trained on (the dissertation: 10), and unseen ones scored.
+    pub pouring_videos: usize,
+    pub unseen_videos: usize,
+    pub pouring_video: PouringConfig,
+    pub pouring: PvoConfig,
+    pub seed: u64,
+}
+
+impl PvoExperiment {
+    /// The dissertation's scale: appendix A.3's network and 100,000 steps.
+    pub fn full() -> Self {
+        Self {
+            maze_episodes: 1000,
+            unseen_mazes: 20,
+            maze: PvoConfig::default(),
+            pouring_videos: 10,
+            unseen_videos: 5,
+            pouring_video: PouringConfig::default(),
+            pouring: PvoConfig {
+                validation_share: 0.0,
+                ..PvoConfig::default()
+            },
+            seed: 0,
+        }
+    }
+
+    /// A narrowed network (filters 16-32-32-32-32) and fewer steps, for two CPU cores.
+    pub fn quick() -> Self {
+        let narrow = |steps| PvoConfig {
+            steps,
+            learning_rate: 1e-3,
+            filters: [16, 32, 32, 32, 32],
+            ..PvoConfig::default()
+        };
+        Self {
+            maze: narrow(3000),
+            pouring: PvoConfig {
+                validation_share: 0.0,
+                ..narrow(500)
+            },
+            ..Self::full()
+        }
+    }
+}
+
+fn plan(dir: &Path) -> TrainingPlan {
+    TrainingPlan {
+        dir: dir.to_path_buf(),
+        epochs: 1,
+        dashboard: Dashboard::Text,
+        checkpoints: false,
+        resume: false,
+    }
+}
+
+fn family_name(family: MazeFamily) -> &'static str {
+    match family {
+        MazeFamily::Empty => "empty",
+        MazeFamily::Obstacles => "obstacles",
+    }
+}
+
+/// Trains on one maze family, saves the network and four heat maps under `out/pvo/<family>`,
+/// and returns the family's summary: `value_spearman` and each unseen maze's.
+pub fn maze_values(
+    experiment: &PvoExperiment,
+    family: MazeFamily,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let name = family_name(family);
+    let dir = out.join("pvo").join(name);
+    let demos = maze_demonstrations(family, experiment.maze_episodes, ExpertOptions::OPTIMAL)?;
+    let value = train_value_network(
+        &demos,
+        &experiment.maze,
+        &plan(&dir.join("learner")),
+        experiment.seed,
+        device,
+    )?;
+    save_value_network(&value, &dir)?;
+    let maps = unseen_value_maps(
+        &value,
+        family,
+        CANVAS_CELLS,
+        experiment.unseen_mazes,
+        device,
+    )?;
+    let mut test = Maze::new(maze_config(CANVAS_CELLS, family, MazeSplit::Test))?;
+    for (level, map) in maps.iter().take(4).enumerate() {
+        test.reset(level as u64);
+        let file = format!("pvo/{name}/heat_map_{level}.png");
+        write_png(&out.join(&file), &heat_map(map, test.goal()))?;
+        report.figure(
+            &format!(
+                "{name} maze, unseen 25x25 level {level}: value_spearman {:.3}",
+                map.spearman.unwrap_or(0.0)
+            ),
+            &file,
+        );
+    }
+    let spearman = mean_spearman(&maps);
+    Ok(json!({
+        "value_spearman": spearman,
+        "per_maze": maps.iter().map(|m| m.spearman).collect::<Vec<_>>(),
+        "demo_transitions": demos.transitions(),
+    }))
+}
+
+/// Trains on the pouring videos, scores the unseen ones, and plots their values (Fig. 21),
+/// under `out/pvo/pouring`.
+pub fn pouring_values(
+    experiment: &PvoExperiment,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let demos = pouring_demonstrations(
+        &experiment.pouring_video,
+        0..experiment.pouring_videos as u64,
+    )?;
+    // Unseen videos come from seeds far past the training ones.
+    let unseen = pouring_demonstrations(
+        &experiment.pouring_video,
+        1000..1000 + experiment.unseen_videos as u64,
+    )?;
+    video_experiment(
+        "pouring",
+        &demos,
+        &unseen,
+        &experiment.pouring,
+        experiment.seed,
+        out,
+        device,
+        report,
+    )
+}
+
+/// Trains on the videos of `demos`, saves the network under `out/pvo/<name>`, plots the values
+/// along each video of `unseen`, and returns the mean `value_spearman` against time.
+#[allow(clippy::too_many_arguments)]
+pub fn video_experiment(
+    name: &str,
+    demos: &Demonstrations,
+    unseen: &Demonstrations,
+    config: &PvoConfig,
+    seed: u64,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let dir = out.join("pvo").join(name);
+    let value = train_value_network(demos, config, &plan(&dir.join("learner")), seed, device)?;
+    save_value_network(&value, &dir)?;
+    let mut curves = Vec::new();
+    let mut rhos = Vec::new();
+    for (i, episode) in unseen.episodes.iter().enumerate() {
+        let scored = video_values(&value, &episode.observations, device)?;
+        rhos.push(scored.spearman);
+        curves.push(Curve {
+            label: format!("unseen video {i}"),
+            points: scored
+                .values
+                .iter()
+                .enumerate()
+                .map(|(t, &v)| (t as f64, f64::from(v), 0.0))
+                .collect(),
+        });
+    }
+    let file = format!("pvo/{name}/values.png");
+    learning_curves(
+        &out.join(&file),
+        &format!("PVO values along unseen {name} videos"),
+        "frame",
+        "value",
+        &curves,
+        &[],
+    )?;
+    report.figure(
+        &format!("Values per frame of unseen {name} videos (Fig. 21)"),
+        &file,
+    );
+    let mean = rhos.iter().map(|r| r.unwrap_or(0.0)).sum::<f64>() / rhos.len().max(1) as f64;
+    Ok(json!({ "value_spearman": mean, "per_video": rhos }))
+}
+
+/// Runs the value experiments and returns the `pvo` summary.
+pub fn run(
+    experiment: &PvoExperiment,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    report.heading(2, "PVO: values from observation (chapter 6)");
+    let empty = maze_values(experiment, MazeFamily::Empty, out, device, report)?;
+    let obstacles = maze_values(experiment, MazeFamily::Obstacles, out, device, report)?;
+    let pouring = pouring_values(experiment, out, device, report)?;
+    let figure = |v: &Value| v["value_spearman"].as_f64();
+    let three = |v: &Value| figure(v).map_or("undefined".into(), |r| format!("{r:.3}"));
+    report.table(
+        &["setting", "value_spearman", "target"],
+        &[
+            vec![
+                "empty mazes, unseen 25x25".into(),
+                three(&empty),
+                ">= 0.9".into(),
+            ],
+            vec![
+                "obstacle mazes, unseen 25x25".into(),
+                three(&obstacles),
+                ">= 0.8".into(),
+            ],
+            vec![
+                "unseen pouring videos".into(),
+                three(&pouring),
+                ">= 0.9".into(),
+            ],
+        ],
+    );
+    Ok(json!({
+        "value_spearman": {
+            "empty": figure(&empty),
+            "obstacles": figure(&obstacles),
+            "pouring": figure(&pouring),
+        },
+        "mazes": { "empty": empty, "obstacles": obstacles },
+        "pouring": pouring,
+        "config": experiment,
+    }))
+}
