@@ -253,3 +253,65 @@ fn bad_input_gets_a_clear_error() {
         "{stderr}"
     );
 }
+
+#[test]
+fn pvo_train_learns_from_png_frame_folders_and_names_bad_sources() {
+    let dir = tempfile::tempdir().unwrap();
+    // Three "videos" of a bar that grows, as folders of PNG frames.
+    for video in 0..3u32 {
+        let folder = dir.path().join(format!("videos/video_{video}"));
+        std::fs::create_dir_all(&folder).unwrap();
+        for t in 0..6u32 {
+            let frame = image::RgbImage::from_fn(16, 16, |x, y| {
+                let filled = y >= 16 - 2 * (t + 1) && x < 8 + video;
+                image::Rgb(if filled { [200, 120, 0] } else { [20, 20, 60] })
+            });
+            frame
+                .save(folder.join(format!("frame_{t:02}.png")))
+                .unwrap();
+        }
+    }
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, "filters = [4, 4, 4, 4, 4]\n").unwrap();
+    let out = dir.path().join("run");
+    let run = pgs(&[
+        "pvo",
+        "train",
+        "--demos",
+        dir.path().join("videos").to_str().unwrap(),
+        "--steps",
+        "20",
+        "--device",
+        "ndarray",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["method"], "pvo");
+    assert!(summary["value_spearman"].is_number(), "{summary}");
+    assert_eq!(summary["details"]["per_video"].as_array().unwrap().len(), 1);
+    for file in ["value_network.json", "value_network.bpk", "values.png"] {
+        assert!(out.join("pvo/video").join(file).exists(), "{file}");
+    }
+    assert!(out.join("report.md").exists());
+
+    let missing = dir.path().join("no-such-videos");
+    let run = pgs(&[
+        "pvo",
+        "train",
+        "--demos",
+        missing.to_str().unwrap(),
+        "--out",
+        dir.path().join("bad").to_str().unwrap(),
+    ]);
+    assert!(!run.status.success());
+    let error = String::from_utf8_lossy(&run.stderr);
+    assert!(error.contains("no-such-videos"), "{error}");
+}

@@ -9,6 +9,7 @@ mod eval;
 mod ilpo;
 mod imitation_outputs;
 mod progress;
+mod pvo;
 mod reproduce;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +39,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Imitate observation-only demonstrations with ILPO (latent policy, then action remapping).
     Ilpo(ilpo::IlpoArgs),
+    /// PVO: learn values from observation-only demonstrations (mazes, pouring videos, PNG frames).
+    Pvo(pvo::PvoArgs),
     /// Regenerate the dissertation's experiments: figures, a report and summary.json.
     Reproduce(reproduce::ReproduceArgs),
 }
@@ -50,6 +53,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Bco(args) => bco::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Ilpo(args) => ilpo::run(args),
+        Command::Pvo(args) => pvo::run(args),
         Command::Reproduce(args) => reproduce::run(args),
     }
 }
