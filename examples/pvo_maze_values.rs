@@ -1,34 +1,23 @@
-//! A first PVO measurement on mazes: values learned from A* demonstrations on mazes of sizes 4
-//! to 20, scored by `value_spearman` on unseen 25x25 mazes (Fig. 20's setting).
+//! A PVO measurement on mazes: values learned from A* demonstrations on mazes of sizes 4 to
+//! 20, scored by `value_spearman` on unseen 10x10 and 25x25 mazes (Fig. 20's setting).
 //!
 //! ```text
 //! cargo run --release --example pvo_maze_values -- [empty|obstacles] STEPS LEARNING_RATE [EPISODES] [GAMMA]
 //! ```
-//! It also prints how well values follow time along the training demonstrations themselves,
-//! which tells a network that cannot fit from one that fits but does not generalise.
 //! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, at a random place on it,
-//! so one network sees all sizes and every part of the canvas. The value network is narrowed (filters 16-32-32-32-32) to fit a CPU.
+//! so one network sees all sizes and every part of the canvas. The value network is narrowed
+//! (filters 16-32-32-32-32) to fit a CPU. It also prints how well values follow time along the
+//! training demonstrations themselves, and over the whole of the training mazes, which tells a
+//! network that cannot fit from one that memorises the demonstrated paths.
 
-use perceptual_goals::data::{Demonstrations, record_maze_episode};
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::envs::Env;
-use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
+use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
+use perceptual_goals::envs::{Env, maze::Maze};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::pvo::{PvoConfig, train_value_network, value_map, video_values};
-
-const CANVAS: usize = 25;
-
-fn config(size: usize, family: MazeFamily, split: MazeSplit) -> MazeConfig {
-    MazeConfig {
-        size,
-        family,
-        split,
-        cell_pixels: 1,
-        canvas_cells: Some(CANVAS),
-        place_randomly: true,
-        ..MazeConfig::default()
-    }
-}
+use perceptual_goals::pvo::{
+    CANVAS_CELLS, PvoConfig, TRAINING_SIZES, maze_config, maze_demonstrations, mean_spearman,
+    train_value_network, unseen_value_maps, value_map, video_values,
+};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -40,7 +29,7 @@ fn main() -> anyhow::Result<()> {
             "usage: pvo_maze_values empty|obstacles STEPS LEARNING_RATE [EPISODES] [GAMMA]"
         ),
     };
-    let episode_count: u64 = rest.first().map_or(Ok(1000), |v| v.parse())?;
+    let episodes: usize = rest.first().map_or(Ok(1000), |v| v.parse())?;
     let gamma: f64 = rest.get(1).map_or(Ok(0.99), |v| v.parse())?;
     let family = match family.as_str() {
         "empty" => MazeFamily::Empty,
@@ -49,20 +38,7 @@ fn main() -> anyhow::Result<()> {
     };
     let device = DeviceChoice::Flex.device()?;
     let started = std::time::Instant::now();
-
-    // A* episodes (1000 by default), sizes 4..=20 in turn, on training levels.
-    let mut mazes: Vec<Maze> = (4..=20)
-        .map(|size| Maze::new(config(size, family, MazeSplit::Train)))
-        .collect::<Result<_, _>>()?;
-    let episodes = (0..episode_count)
-        .map(|i| {
-            let maze = &mut mazes[i as usize % 17];
-            record_maze_episode(maze, i, ExpertOptions::OPTIMAL)
-        })
-        .collect::<perceptual_goals::Result<Vec<_>>>()?;
-    let demos = Demonstrations::new(episodes, Some("maze".into()), &|i| {
-        format!("episode {i}").into()
-    })?;
+    let demos = maze_demonstrations(family, episodes, ExpertOptions::OPTIMAL)?;
     let pvo = PvoConfig {
         steps: steps.parse()?,
         learning_rate: learning_rate.parse()?,
@@ -80,51 +56,48 @@ fn main() -> anyhow::Result<()> {
     };
     let value = train_value_network(&demos, &pvo, &plan, 0, &device)?;
     let _ = std::fs::remove_dir_all(scratch);
-    let trained = started.elapsed().as_secs_f64();
-
     println!(
-        "{family:?}: {} demonstration transitions, {} steps at lr {}, trained in {trained:.0} s",
+        "{family:?}: {} demonstration transitions, {} steps at lr {}, trained in {:.0} s",
         demos.transitions(),
         pvo.steps,
-        pvo.learning_rate
+        pvo.learning_rate,
+        started.elapsed().as_secs_f64()
     );
-    // Along the first 40 training demonstrations of 4 or more frames.
-    let mut rhos = Vec::new();
-    for episode in demos
+
+    let along: Vec<f64> = demos
         .episodes
         .iter()
         .filter(|e| e.observations.len() >= 4)
         .take(40)
-    {
-        let along = video_values(&value, &episode.observations, &device)?;
-        rhos.push(along.spearman.unwrap_or(0.0));
-    }
-    let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
-    println!("value_spearman against time along 40 training demonstrations: mean {mean:.3}");
-    // Levels trained on (sizes 4..=20), to tell fitting from generalising.
-    let mut rhos = Vec::new();
-    for i in 0..20u64 {
-        let maze = &mut mazes[i as usize % 17];
-        maze.reset(i);
-        rhos.push(value_map(maze, &value, &device)?.spearman.unwrap_or(0.0));
-    }
-    let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
-    println!("value_spearman on 20 training mazes: mean {mean:.3}, per maze {rhos:.2?}");
-    // Unseen levels of a training size, then of the unseen size.
-    for size in [10, CANVAS] {
-        let mut test = Maze::new(config(size, family, MazeSplit::Test))?;
-        let mut rhos = Vec::new();
-        for level in 0..20 {
-            test.reset(level);
-            rhos.push(
-                value_map(&mut test, &value, &device)?
-                    .spearman
-                    .unwrap_or(0.0),
-            );
-        }
-        let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
+        .map(|e| {
+            Ok(video_values(&value, &e.observations, &device)?
+                .spearman
+                .unwrap_or(0.0))
+        })
+        .collect::<perceptual_goals::Result<_>>()?;
+    let mean = along.iter().sum::<f64>() / along.len().max(1) as f64;
+    println!("value_spearman against time along 40 training demonstrations: {mean:.3}");
+
+    // The first 20 training levels, as the demonstrations drew them (sizes in turn).
+    let sizes: Vec<usize> = TRAINING_SIZES.collect();
+    let trained = (0..20u64)
+        .map(|level| {
+            let size = sizes[level as usize % sizes.len()];
+            let mut maze = Maze::new(maze_config(size, family, MazeSplit::Train))?;
+            maze.reset(level);
+            value_map(&mut maze, &value, &device)
+        })
+        .collect::<perceptual_goals::Result<Vec<_>>>()?;
+    println!(
+        "value_spearman over every cell of 20 training mazes: {:.3}",
+        mean_spearman(&trained)
+    );
+    for size in [10, CANVAS_CELLS] {
+        let maps = unseen_value_maps(&value, family, size, 20, &device)?;
+        let rhos: Vec<f64> = maps.iter().map(|m| m.spearman.unwrap_or(0.0)).collect();
         println!(
-            "value_spearman on 20 unseen {size}x{size} mazes: mean {mean:.3}, per maze {rhos:.2?}"
+            "value_spearman on 20 unseen {size}x{size} mazes: mean {:.3}, per maze {rhos:.2?}",
+            mean_spearman(&maps)
         );
     }
     Ok(())

@@ -2,11 +2,12 @@
 
 use perceptual_goals::data::{Demonstrations, Episode, record_maze_episode};
 use perceptual_goals::envs::Env;
-use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig};
+use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily};
 use perceptual_goals::envs::pouring::PouringConfig;
 use perceptual_goals::envs::{Observation, ObservationSpace};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::observations::stack;
+use perceptual_goals::pvo;
 use perceptual_goals::pvo::{
     PvoConfig, pouring_demonstrations, train_value_network, value_map, video_values,
 };
@@ -251,4 +252,28 @@ fn values_learned_from_pouring_videos_rise_through_an_unseen_one() {
         .unwrap_err()
         .to_string();
     assert!(error.contains("24x24"), "{error}");
+}
+
+#[test]
+fn maze_demonstrations_cover_every_training_size_on_one_canvas() {
+    let demos =
+        pvo::maze_demonstrations(MazeFamily::Obstacles, 17, ExpertOptions::OPTIMAL).unwrap();
+    assert_eq!(demos.episodes.len(), 17);
+    assert_eq!(
+        demos.space,
+        ObservationSpace::Image {
+            height: 25,
+            width: 25,
+            channels: 3
+        }
+    );
+    assert_eq!(demos.env.as_deref(), Some("maze-obstacles"));
+    // Every demonstration ends on its goal: the goal colour is gone from its last picture.
+    for episode in &demos.episodes {
+        let Observation::Image(last) = episode.observations.last().unwrap() else {
+            panic!("maze observations are images")
+        };
+        let goal_pixels = last.pixels.chunks(3).filter(|p| *p == [0, 255, 0]).count();
+        assert_eq!(goal_pixels, 0);
+    }
 }
