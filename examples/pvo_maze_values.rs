@@ -9,6 +9,9 @@
 //! (filters 16-32-32-32-32) to fit a CPU. It also prints how well values follow time along the
 //! training demonstrations themselves, and over the whole of the training mazes, which tells a
 //! network that cannot fit from one that memorises the demonstrated paths.
+//!
+//! `PVO_KERNELS=5,3,3,2,2` sets the five kernel sides (default appendix A.3's 16,8,4,2,1) and
+//! `PVO_SHIFT=1` turns on the shift augmentation.
 
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
@@ -44,6 +47,11 @@ fn main() -> anyhow::Result<()> {
         learning_rate: learning_rate.parse()?,
         filters: [16, 32, 32, 32, 32],
         gamma,
+        kernels: std::env::var("PVO_KERNELS").map_or([16, 8, 4, 2, 1], |k| {
+            let k: Vec<usize> = k.split(',').map(|x| x.parse().unwrap()).collect();
+            [k[0], k[1], k[2], k[3], k[4]]
+        }),
+        shift_augmentation: std::env::var("PVO_SHIFT").is_ok(),
         ..PvoConfig::default()
     };
     let scratch = std::env::temp_dir().join(format!("pvo-maze-{}", std::process::id()));

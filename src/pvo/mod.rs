@@ -8,6 +8,7 @@
 mod dqn_plugins;
 mod heat_map;
 mod maze_setting;
+mod shift_augmentation;
 mod targets;
 mod value_file;
 mod value_map;
@@ -46,6 +47,10 @@ pub struct PvoConfig {
     /// size of the dissertation's; smaller images want them scaled down.
     #[serde(default = "appendix_kernels")]
     pub kernels: [usize; 5],
+    /// Shows each sampled picture with its non-black content moved to a random place where it
+    /// fits (see `shift_augmentation`): mazes on a larger canvas, not video frames.
+    #[serde(default)]
+    pub shift_augmentation: bool,
 }
 
 fn appendix_kernels() -> [usize; 5] {
@@ -62,6 +67,7 @@ impl Default for PvoConfig {
             validation_share: 0.1,
             filters: [64, 128, 256, 256, 256],
             kernels: appendix_kernels(),
+            shift_augmentation: false,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! `t` in it, and regress `V(s_t)` on `gamma^(T-t-1)` (eq. 32).
 
 use super::PvoConfig;
+use super::shift_augmentation::shift_content;
 use super::targets::value_targets;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
@@ -18,12 +19,14 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use std::sync::Arc;
 
-/// One sampled observation: which episode and step, and its target value.
+/// One sampled observation: which episode and step, its target value, and where the shift
+/// augmentation moves it (when on).
 #[derive(Debug, Clone)]
 struct ValueSample {
     episode: usize,
     step: usize,
     target: f32,
+    shift_seed: Option<u64>,
 }
 
 /// A batch of images `[batch, channels, height, width]` and their targets `[batch]`.
@@ -40,10 +43,22 @@ struct ValueBatcher {
     space: ObservationSpace,
 }
 
+impl ValueBatcher {
+    fn observation(&self, sample: &ValueSample) -> Observation {
+        let observation = &self.episodes[sample.episode][sample.step];
+        match (sample.shift_seed, observation) {
+            (Some(seed), Observation::Image(frame)) => {
+                Observation::Image(shift_content(frame, seed))
+            }
+            _ => observation.clone(),
+        }
+    }
+}
+
 impl Batcher<ValueSample, ValueBatch> for ValueBatcher {
     fn batch(&self, items: Vec<ValueSample>, device: &Device) -> ValueBatch {
-        let observations = items.iter().map(|i| &self.episodes[i.episode][i.step]);
-        let Some(ObservationBatch::Image(images)) = stack(observations, self.space, device) else {
+        let observations: Vec<Observation> = items.iter().map(|i| self.observation(i)).collect();
+        let Some(ObservationBatch::Image(images)) = stack(&observations, self.space, device) else {
             unreachable!("every observation was checked to be an image of one size");
         };
         let targets: Vec<f32> = items.iter().map(|i| i.target).collect();
@@ -96,6 +111,7 @@ fn sample(
     targets: &[Vec<f32>],
     episodes: &[usize],
     count: usize,
+    shift: bool,
     rng: &mut StdRng,
 ) -> Vec<ValueSample> {
     (0..count)
@@ -106,6 +122,7 @@ fn sample(
                 episode,
                 step,
                 target: targets[episode][step],
+                shift_seed: shift.then(|| rng.random()),
             }
         })
         .collect()
@@ -136,6 +153,7 @@ fn every_step(targets: &[Vec<f32>], episodes: &[usize]) -> Vec<ValueSample> {
                     episode,
                     step,
                     target,
+                    shift_seed: None,
                 })
         })
         .collect()
@@ -175,6 +193,7 @@ pub fn train_value_network(
         &targets,
         &train_episodes,
         config.steps * config.batch_size,
+        config.shift_augmentation,
         &mut rng,
     );
     let valid = if valid_episodes.is_empty() {
@@ -220,4 +239,33 @@ pub fn train_value_network(
         )));
     }
     Ok(result.model.network)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use perceptual_goals_envs::Frame;
+
+    #[test]
+    fn the_batcher_shows_shifted_pictures_only_when_asked() {
+        // One white pixel in a black 8x8 picture, so shifting has room.
+        let mut pixels = vec![0u8; 8 * 8 * 3];
+        pixels[..3].copy_from_slice(&[255, 255, 255]);
+        let picture = Observation::Image(Frame::new(8, 8, 3, pixels).unwrap());
+        let batcher = ValueBatcher {
+            episodes: Arc::new(vec![vec![picture.clone(), picture.clone()]]),
+            space: picture.space(),
+        };
+        let sample = |shift_seed| ValueSample {
+            episode: 0,
+            step: 1,
+            target: 1.0,
+            shift_seed,
+        };
+        assert_eq!(batcher.observation(&sample(None)), picture);
+        let moved = (0..20)
+            .filter(|&seed| batcher.observation(&sample(Some(seed))) != picture)
+            .count();
+        assert!(moved >= 15, "{moved} of 20 shifted pictures moved");
+    }
 }
