@@ -38,12 +38,16 @@ pub struct PvoExperiment {
 }
 
 impl PvoExperiment {
-    /// The dissertation's scale: appendix A.3's network and 100,000 steps.
+    /// The dissertation's scale: appendix A.3's network and 100,000 steps, with the shift
+    /// augmentation on mazes (without it the network memorises the demonstrated paths).
     pub fn full() -> Self {
         Self {
             maze_episodes: 1000,
             unseen_mazes: 20,
-            maze: PvoConfig::default(),
+            maze: PvoConfig {
+                shift_augmentation: true,
+                ..PvoConfig::default()
+            },
             pouring_videos: 10,
             unseen_videos: 5,
             pouring_video: PouringConfig::default(),
@@ -55,19 +59,26 @@ impl PvoExperiment {
         }
     }
 
-    /// A narrowed network (filters 16-32-32-32-32) and fewer steps, for two CPU cores.
+    /// A narrowed network (filters 16-32-32-32-32) and fewer steps, for two CPU cores; on the
+    /// 25x25 maze pictures also smaller kernels (5-3-3-2-1), four times faster a step.
     pub fn quick() -> Self {
-        let narrow = |steps| PvoConfig {
-            steps,
-            learning_rate: 1e-3,
+        let narrow = PvoConfig {
             filters: [16, 32, 32, 32, 32],
             ..PvoConfig::default()
         };
         Self {
-            maze: narrow(3000),
+            maze: PvoConfig {
+                steps: 10_000,
+                learning_rate: 3e-4,
+                kernels: [5, 3, 3, 2, 1],
+                shift_augmentation: true,
+                ..narrow.clone()
+            },
             pouring: PvoConfig {
+                steps: 500,
+                learning_rate: 1e-3,
                 validation_share: 0.0,
-                ..narrow(500)
+                ..narrow
             },
             ..Self::full()
         }
