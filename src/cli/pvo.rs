@@ -73,6 +73,11 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     experiment.seed = args.seed;
     let source = args.demos.as_str();
     let is_video = !matches!(source, "maze" | "maze-obstacles");
+    if args.unseen.is_some() && matches!(source, "maze" | "maze-obstacles" | "pouring") {
+        anyhow::bail!(
+            "--unseen goes with a path in --demos; {source} is scored on its own unseen levels"
+        );
+    }
     let base = if is_video {
         &experiment.pouring
     } else {
