@@ -6,16 +6,15 @@ use super::Report;
 use crate::Result;
 use crate::atomic::write_png;
 use crate::data::Demonstrations;
+use crate::evaluation::mean;
 use crate::learner::{Dashboard, TrainingPlan};
 use crate::plot::{Curve, learning_curves};
 use crate::pvo::{
-    CANVAS_CELLS, PvoConfig, heat_map, maze_config, maze_demonstrations, mean_spearman,
-    pouring_demonstrations, save_value_network, train_value_network, unseen_value_maps,
-    video_values,
+    CANVAS_CELLS, PvoConfig, heat_map, maze_demonstrations, mean_spearman, pouring_demonstrations,
+    save_value_network, train_value_network, unseen_value_maps, video_values,
 };
 use burn::prelude::*;
-use perceptual_goals_envs::Env;
-use perceptual_goals_envs::maze::{ExpertOptions, Maze, MazeFamily, MazeSplit};
+use perceptual_goals_envs::maze::{ExpertOptions, MazeFamily};
 use perceptual_goals_envs::pouring::PouringConfig;
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -129,11 +128,9 @@ pub fn maze_values(
         experiment.unseen_mazes,
         device,
     )?;
-    let mut test = Maze::new(maze_config(CANVAS_CELLS, family, MazeSplit::Test))?;
     for (level, map) in maps.iter().take(4).enumerate() {
-        test.reset(level as u64);
         let file = format!("pvo/{name}/heat_map_{level}.png");
-        write_png(&out.join(&file), &heat_map(map, test.goal()))?;
+        write_png(&out.join(&file), &heat_map(map))?;
         report.figure(
             &format!(
                 "{name} maze, unseen 25x25 level {level}: value_spearman {:.3}",
@@ -223,8 +220,8 @@ pub fn video_experiment(
         &format!("Values per frame of unseen {name} videos (Fig. 21)"),
         &file,
     );
-    let mean = rhos.iter().map(|r| r.unwrap_or(0.0)).sum::<f64>() / rhos.len().max(1) as f64;
-    Ok(json!({ "value_spearman": mean, "per_video": rhos }))
+    let defined: Vec<f64> = rhos.iter().map(|r| r.unwrap_or(0.0)).collect();
+    Ok(json!({ "value_spearman": mean(&defined), "per_video": rhos }))
 }
 
 /// Runs the value experiments and returns the `pvo` summary.

@@ -1,6 +1,7 @@
 //! PVO step 2 (§6.3.2): the learned values inside the foundation's DQN, as its two plug-ins.
 //! Both compute values in batch on the device, from the sampled replay batch.
 
+use super::network_values::input_space;
 use crate::dqn::{BootstrapTarget, RewardSource};
 use crate::replay::TransitionBatch;
 use crate::{Error, Result};
@@ -16,13 +17,8 @@ struct Values {
 
 impl Values {
     fn new(network: &ValueNetwork, space: ObservationSpace) -> Result<Self> {
-        let (channels, height, width) = network.input_size();
-        let expected = ObservationSpace::Image {
-            height,
-            width,
-            channels,
-        };
-        if space != expected {
+        if space != input_space(network) {
+            let (channels, height, width) = network.input_size();
             return Err(Error::Config(format!(
                 "the value network takes {height}x{width}x{channels} images, the environment gives {space:?}"
             )));

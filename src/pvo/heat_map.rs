@@ -3,14 +3,14 @@
 
 use super::ValueMap;
 use image::{Rgb, RgbImage};
-use perceptual_goals_envs::maze::Cell;
 
 /// Pixels per maze cell in the picture.
 const CELL_PIXELS: u32 = 12;
 
-/// The heat map of `map`, whose goal is at `goal`; values are scaled from their minimum (dark
-/// blue) to their maximum (bright yellow).
-pub fn heat_map(map: &ValueMap, goal: Cell) -> RgbImage {
+/// The heat map of `map`; values are scaled from their minimum (dark blue) to their maximum
+/// (bright yellow).
+pub fn heat_map(map: &ValueMap) -> RgbImage {
+    let goal = map.goal;
     let free: Vec<f32> = map.values.iter().flatten().copied().collect();
     let low = free.iter().copied().fold(f32::INFINITY, f32::min);
     let high = free.iter().copied().fold(f32::NEG_INFINITY, f32::max);
@@ -45,6 +45,7 @@ fn colour(t: f32) -> Rgb<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use perceptual_goals_envs::maze::Cell;
 
     fn brightness(p: &Rgb<u8>) -> u32 {
         p.0.iter().map(|&c| u32::from(c)).sum()
@@ -55,9 +56,10 @@ mod tests {
         let map = ValueMap {
             size: 2,
             values: vec![Some(0.1), None, Some(0.5), Some(0.9)],
+            goal: Cell::new(1, 1),
             spearman: None,
         };
-        let picture = heat_map(&map, Cell::new(1, 1));
+        let picture = heat_map(&map);
         assert_eq!(picture.dimensions(), (24, 24));
         let centre = |row: u32, col: u32| *picture.get_pixel(col * 12 + 6, row * 12 + 6);
         assert_eq!(centre(0, 1), Rgb([0, 0, 0]));

@@ -8,6 +8,7 @@
 mod dqn_plugins;
 mod heat_map;
 mod maze_setting;
+mod network_values;
 mod shift_augmentation;
 mod targets;
 mod value_file;

@@ -1,19 +1,20 @@
 //! Learned values over a whole maze (Fig. 20), and how well they order cells by distance to the
 //! goal (`value_spearman`).
 
-use crate::observations::stack;
+use super::network_values::values_of;
+use crate::Result;
 use crate::rank_correlation::spearman;
-use crate::{Error, Result};
 use burn::prelude::*;
-use perceptual_goals_envs::Env;
-use perceptual_goals_envs::maze::Maze;
-use perceptual_goals_models::{ObservationBatch, ValueNetwork};
+use perceptual_goals_envs::maze::{Cell, Maze};
+use perceptual_goals_models::ValueNetwork;
 
 /// The value at every cell of a maze level, row-major; `None` on obstacles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValueMap {
     pub size: usize,
     pub values: Vec<Option<f32>>,
+    /// Where the goal is.
+    pub goal: Cell,
     /// Spearman's rho between the values and minus the shortest-path distance to the goal over
     /// every free cell; `None` if undefined (e.g. a constant value).
     pub spearman: Option<f64>,
@@ -22,7 +23,6 @@ pub struct ValueMap {
 /// Places the agent on every free cell of `maze`'s current level, values each picture with
 /// `value`, and puts the agent back.
 pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Result<ValueMap> {
-    let space = maze.spec().observation;
     let start = maze.agent();
     let cells: Vec<_> = maze.layout().free_cells().collect();
     let mut observations = Vec::with_capacity(cells.len());
@@ -31,16 +31,7 @@ pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Resu
         observations.push(maze.observation());
     }
     maze.set_agent(start)?;
-    let value = value.valid();
-    let mut free_values = Vec::with_capacity(cells.len());
-    for chunk in observations.chunks(256) {
-        let Some(ObservationBatch::Image(images)) = stack(chunk, space, device) else {
-            return Err(Error::Config(
-                "maze observations are images of one size".into(),
-            ));
-        };
-        free_values.extend(value.forward(images).into_data().iter::<f32>());
-    }
+    let free_values = values_of(&value.valid(), &observations, device)?;
     let size = maze.config().size;
     let layout = maze.layout();
     let mut values = vec![None; size * size];
@@ -55,6 +46,7 @@ pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Resu
     let as_f64: Vec<f64> = free_values.iter().map(|&v| f64::from(v)).collect();
     Ok(ValueMap {
         size,
+        goal: maze.goal(),
         values,
         spearman: spearman(&as_f64, &minus_distance),
     })

@@ -1,14 +1,14 @@
 //! Values along a video (Fig. 21): the learned value of every frame, and how well it follows
 //! time, for rendered pouring videos or any folder of frames.
 
+use super::network_values::values_of;
 use crate::data::{Demonstrations, Episode};
-use crate::observations::stack;
 use crate::rank_correlation::spearman;
 use crate::{Error, Result};
 use burn::prelude::*;
+use perceptual_goals_envs::Observation;
 use perceptual_goals_envs::pouring::{PouringConfig, render_pouring_video};
-use perceptual_goals_envs::{Observation, ObservationSpace};
-use perceptual_goals_models::{ObservationBatch, ValueNetwork};
+use perceptual_goals_models::ValueNetwork;
 use std::ops::Range;
 
 /// The value of each frame of one video, in order.
@@ -46,22 +46,7 @@ pub fn video_values(
     frames: &[Observation],
     device: &Device,
 ) -> Result<VideoValues> {
-    let (channels, height, width) = value.input_size();
-    let space = ObservationSpace::Image {
-        height,
-        width,
-        channels,
-    };
-    let mut values = Vec::with_capacity(frames.len());
-    for chunk in frames.chunks(128) {
-        let Some(ObservationBatch::Image(images)) = stack(chunk, space, device) else {
-            return Err(Error::Config(format!(
-                "the value network takes {width}x{height} images with {channels} channels; \
-                 a frame has another shape"
-            )));
-        };
-        values.extend(value.forward(images).into_data().iter::<f32>());
-    }
+    let values = values_of(value, frames, device)?;
     let as_f64: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
     let time: Vec<f64> = (0..values.len()).map(|t| t as f64).collect();
     Ok(VideoValues {
