@@ -6,6 +6,7 @@
 use super::value_map::{ValueMap, value_map};
 use crate::Result;
 use crate::data::{Demonstrations, record_maze_episode};
+use crate::evaluation::mean;
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
 use perceptual_goals_envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
@@ -43,13 +44,8 @@ pub fn maze_demonstrations(
     let recorded = (0..episodes)
         .map(|i| record_maze_episode(&mut mazes[i % count], i as u64, expert))
         .collect::<Result<Vec<_>>>()?;
-    let name = match family {
-        MazeFamily::Empty => "maze",
-        MazeFamily::Obstacles => "maze-obstacles",
-    };
-    Demonstrations::new(recorded, Some(name.into()), &|i| {
-        format!("A* episode {i}").into()
-    })
+    let name = mazes[0].spec().name;
+    Demonstrations::new(recorded, Some(name), &|i| format!("A* episode {i}").into())
 }
 
 /// Value maps of the first `count` unseen (test-split) levels of `size`.
@@ -71,5 +67,6 @@ pub fn unseen_value_maps(
 
 /// The mean Spearman correlation of `maps`, an undefined one counted as 0.
 pub fn mean_spearman(maps: &[ValueMap]) -> f64 {
-    maps.iter().map(|m| m.spearman.unwrap_or(0.0)).sum::<f64>() / maps.len().max(1) as f64
+    let rhos: Vec<f64> = maps.iter().map(|m| m.spearman.unwrap_or(0.0)).collect();
+    mean(&rhos)
 }
