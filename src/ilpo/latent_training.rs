@@ -4,12 +4,12 @@
 use super::IlpoConfig;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
-use crate::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
+use crate::learner::{TrainingPlan, loaders, supervised_training};
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
-use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
+use burn::train::Learner;
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{LatentPolicyNetwork, LatentPolicyNetworkConfig};
 
@@ -60,24 +60,7 @@ impl LatentPolicyModel {
     }
 }
 
-impl TrainStep for LatentPolicyModel {
-    type Input = PairBatch;
-    type Output = LossOutput;
-    fn step(&self, batch: PairBatch) -> TrainOutput<LossOutput> {
-        let loss = self.total_loss(batch);
-        TrainOutput::new(self, loss.backward(), LossOutput { loss })
-    }
-}
-
-impl InferenceStep for LatentPolicyModel {
-    type Input = PairBatch;
-    type Output = LossOutput;
-    fn step(&self, batch: PairBatch) -> LossOutput {
-        LossOutput {
-            loss: self.total_loss(batch),
-        }
-    }
-}
+crate::loss_only_steps!(LatentPolicyModel, PairBatch, total_loss);
 
 /// Every `(s, s')` of `episodes` as flat vectors.
 pub(crate) fn transition_pairs<'a>(

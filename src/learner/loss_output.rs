@@ -23,3 +23,33 @@ impl Adaptor<LossInput> for LossOutput {
         LossInput::new(self.loss.clone())
     }
 }
+
+/// Implements burn's `TrainStep` and `InferenceStep` for a model whose steps report only a loss,
+/// computed by its method `$loss(&self, $batch) -> Tensor<1>`.
+#[macro_export]
+macro_rules! loss_only_steps {
+    ($model:ty, $batch:ty, $loss:ident) => {
+        impl burn::train::TrainStep for $model {
+            type Input = $batch;
+            type Output = $crate::learner::LossOutput;
+            fn step(&self, batch: $batch) -> burn::train::TrainOutput<Self::Output> {
+                let loss = self.$loss(batch);
+                burn::train::TrainOutput::new(
+                    self,
+                    loss.backward(),
+                    $crate::learner::LossOutput { loss },
+                )
+            }
+        }
+
+        impl burn::train::InferenceStep for $model {
+            type Input = $batch;
+            type Output = $crate::learner::LossOutput;
+            fn step(&self, batch: $batch) -> Self::Output {
+                $crate::learner::LossOutput {
+                    loss: self.$loss(batch),
+                }
+            }
+        }
+    };
+}

@@ -6,13 +6,14 @@ use super::shift_augmentation::shift_content;
 use super::targets::value_targets;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
-use crate::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
+use crate::evaluation::{mean, std};
+use crate::learner::{TrainingPlan, loaders, supervised_training};
 use crate::observations::stack;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
-use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
+use burn::train::Learner;
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{ObservationBatch, ValueNetwork, ValueNetworkConfig};
 use rand::rngs::StdRng;
@@ -87,24 +88,7 @@ impl ValueModel {
     }
 }
 
-impl TrainStep for ValueModel {
-    type Input = ValueBatch;
-    type Output = LossOutput;
-    fn step(&self, batch: ValueBatch) -> TrainOutput<LossOutput> {
-        let loss = self.loss(batch);
-        TrainOutput::new(self, loss.backward(), LossOutput { loss })
-    }
-}
-
-impl InferenceStep for ValueModel {
-    type Input = ValueBatch;
-    type Output = LossOutput;
-    fn step(&self, batch: ValueBatch) -> LossOutput {
-        LossOutput {
-            loss: self.loss(batch),
-        }
-    }
-}
+crate::loss_only_steps!(ValueModel, ValueBatch, loss);
 
 /// `count` samples as Algorithm 2 draws them: a demonstration uniformly, then a step in it.
 fn sample(
@@ -130,15 +114,10 @@ fn sample(
 
 /// The mean and standard deviation of the samples' targets (a spread of 1 if they are all equal).
 fn mean_and_spread(samples: &[ValueSample]) -> (f32, f32) {
-    let n = samples.len() as f64;
-    let mean = samples.iter().map(|s| f64::from(s.target)).sum::<f64>() / n;
-    let variance = samples
-        .iter()
-        .map(|s| (f64::from(s.target) - mean).powi(2))
-        .sum::<f64>()
-        / n;
-    let spread = if variance > 0.0 { variance.sqrt() } else { 1.0 };
-    (mean as f32, spread as f32)
+    let targets: Vec<f64> = samples.iter().map(|s| f64::from(s.target)).collect();
+    let spread = std(&targets);
+    let spread = if spread > 0.0 { spread } else { 1.0 };
+    (mean(&targets) as f32, spread as f32)
 }
 
 /// Every step of `episodes`, in order (the validation set).
