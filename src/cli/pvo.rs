@@ -72,16 +72,21 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     let mut experiment = PvoExperiment::quick();
     experiment.seed = args.seed;
     let source = args.demos.as_str();
-    let is_video = !matches!(source, "maze" | "maze-obstacles");
-    if args.unseen.is_some() && matches!(source, "maze" | "maze-obstacles" | "pouring") {
+    let maze_family = match source {
+        "maze" => Some(MazeFamily::Empty),
+        "maze-obstacles" => Some(MazeFamily::Obstacles),
+        _ => None,
+    };
+    let generated = maze_family.is_some() || source == "pouring";
+    if args.unseen.is_some() && generated {
         anyhow::bail!(
             "--unseen goes with a path in --demos; {source} is scored on its own unseen levels"
         );
     }
-    let base = if is_video {
-        &experiment.pouring
-    } else {
+    let base = if maze_family.is_some() {
         &experiment.maze
+    } else {
+        &experiment.pouring
     };
     let mut config = config_file::with_overrides(base, args.config.as_deref())?;
     if let Some(steps) = args.steps {
@@ -103,23 +108,18 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     }))?;
     let mut report = Report::default();
     report.heading(1, &format!("PVO values learned from {source}"));
-    let (result, transitions) = match source {
-        "maze" | "maze-obstacles" => {
-            let family = if source == "maze" {
-                MazeFamily::Empty
-            } else {
-                MazeFamily::Obstacles
-            };
+    let (result, transitions) = match (maze_family, source) {
+        (Some(family), _) => {
             let result = maze_values(&experiment, family, out.dir(), &device, &mut report)?;
             let transitions = result["demo_transitions"].as_u64().unwrap_or(0) as usize;
             (result, transitions)
         }
-        "pouring" => {
+        (None, "pouring") => {
             let transitions = experiment.pouring_videos * (experiment.pouring_video.frames - 1);
             let result = pouring_values(&experiment, out.dir(), &device, &mut report)?;
             (result, transitions)
         }
-        path => {
+        (None, path) => {
             let demos = data::load(path.as_ref())?;
             let (train, unseen) = match &args.unseen {
                 Some(unseen) => (demos, data::load(unseen)?),
@@ -158,7 +158,11 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     })?;
     println!(
         "value_spearman on unseen {}: {}",
-        if is_video { "videos" } else { "25x25 mazes" },
+        if maze_family.is_some() {
+            "25x25 mazes"
+        } else {
+            "videos"
+        },
         spearman.map_or("undefined".into(), |r| format!("{r:.3}"))
     );
     Ok(())
