@@ -83,7 +83,7 @@ fn main() -> anyhow::Result<()> {
                 .unwrap_or(0.0))
         })
         .collect::<perceptual_goals::Result<_>>()?;
-    let mean = along.iter().sum::<f64>() / along.len().max(1) as f64;
+    let mean = perceptual_goals::evaluation::mean(&along);
     println!("value_spearman against time along 40 training demonstrations: {mean:.3}");
 
     // The first 20 training levels, as the demonstrations drew them (sizes in turn).
