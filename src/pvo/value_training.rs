@@ -18,6 +18,7 @@ use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{ObservationBatch, ValueNetwork, ValueNetworkConfig};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use std::borrow::Cow;
 use std::sync::Arc;
 
 /// One sampled observation: which episode and step, its target value, and where the shift
@@ -45,21 +46,24 @@ struct ValueBatcher {
 }
 
 impl ValueBatcher {
-    fn observation(&self, sample: &ValueSample) -> Observation {
+    /// The sampled observation, copied only when the shift augmentation moves it.
+    fn observation(&self, sample: &ValueSample) -> Cow<'_, Observation> {
         let observation = &self.episodes[sample.episode][sample.step];
         match (sample.shift_seed, observation) {
             (Some(seed), Observation::Image(frame)) => {
-                Observation::Image(shift_content(frame, seed))
+                Cow::Owned(Observation::Image(shift_content(frame, seed)))
             }
-            _ => observation.clone(),
+            _ => Cow::Borrowed(observation),
         }
     }
 }
 
 impl Batcher<ValueSample, ValueBatch> for ValueBatcher {
     fn batch(&self, items: Vec<ValueSample>, device: &Device) -> ValueBatch {
-        let observations: Vec<Observation> = items.iter().map(|i| self.observation(i)).collect();
-        let Some(ObservationBatch::Image(images)) = stack(&observations, self.space, device) else {
+        let observations: Vec<_> = items.iter().map(|i| self.observation(i)).collect();
+        let Some(ObservationBatch::Image(images)) =
+            stack(observations.iter().map(|o| &**o), self.space, device)
+        else {
             unreachable!("every observation was checked to be an image of one size");
         };
         let targets: Vec<f32> = items.iter().map(|i| i.target).collect();
@@ -241,9 +245,9 @@ mod tests {
             target: 1.0,
             shift_seed,
         };
-        assert_eq!(batcher.observation(&sample(None)), picture);
+        assert_eq!(*batcher.observation(&sample(None)), picture);
         let moved = (0..20)
-            .filter(|&seed| batcher.observation(&sample(Some(seed))) != picture)
+            .filter(|&seed| *batcher.observation(&sample(Some(seed))) != picture)
             .count();
         assert!(moved >= 15, "{moved} of 20 shifted pictures moved");
     }
