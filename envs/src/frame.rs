@@ -1,6 +1,6 @@
 //! Image observations, kept as u8 in memory.
 
-use image::RgbImage;
+use image::{GrayImage, RgbImage};
 
 /// An image observation: `height x width x channels` bytes in HWC order.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -28,6 +28,16 @@ impl Frame {
             height: image.height() as usize,
             width: image.width() as usize,
             channels: 3,
+            pixels: image.as_raw().clone(),
+        }
+    }
+
+    /// A one-channel frame from a grayscale image.
+    pub fn from_gray(image: &GrayImage) -> Self {
+        Self {
+            height: image.height() as usize,
+            width: image.width() as usize,
+            channels: 1,
             pixels: image.as_raw().clone(),
         }
     }

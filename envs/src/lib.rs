@@ -1,28 +1,39 @@
 //! Environments for perceptual-goals.
 //!
 //! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`]), and the
-//! simulators of the dissertation's experiments (classic control, the grid mazes of [`maze`],
-//! and the pouring videos of [`pouring`]). This crate knows nothing of learning and has no burn
-//! dependency, so it compiles fast and is usable on its own.
+//! simulators of the dissertation's experiments (classic control, the robot face of [`face`]
+//! with its human goal videos, the grid mazes of [`maze`], the coloured-room mazes of [`rooms`]
+//! with their handshape and speech goals in [`goals`], and the pouring videos of [`pouring`]).
+//! This crate knows nothing of learning and has no burn dependency, so it compiles fast and is
+//! usable on its own.
 
 mod acrobot;
 mod cartpole;
+mod colour;
 mod env;
 mod error;
+pub mod face;
 mod frame;
+pub mod goals;
 pub mod maze;
 pub mod pouring;
 mod raster;
 mod registry;
+pub mod rooms;
 mod time_limit;
 
 pub use acrobot::{Acrobot, AcrobotState};
 pub use cartpole::{CartPole, CartPoleState};
 pub use env::{Env, EnvSpec, Observation, ObservationSpace, Step};
 pub use error::EnvError;
+pub use face::{
+    ActionUnit, Expression, FaceConfig, FaceState, HumanStyle, RobotFace, human_expression_video,
+    render_human_face, render_robot_face,
+};
 pub use frame::Frame;
 pub use image::RgbImage;
 pub use maze::{Maze, MazeConfig};
 pub use pouring::{PouringConfig, PouringVideo, render_pouring_video};
 pub use registry::{ENV_NAMES, make};
+pub use rooms::{RoomColour, Rooms, RoomsConfig, RoomsMaze};
 pub use time_limit::TimeLimit;

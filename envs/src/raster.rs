@@ -1,11 +1,11 @@
-//! The few filled shapes the classic-control renderers draw.
+//! The few filled shapes the renderers draw (classic control, pouring, the faces).
 //!
 //! Coordinates are f64 image pixels (x right, y down). A pixel is painted when its centre lies
 //! inside the shape, and everything is clipped to the image. There is no anti-aliasing, so a
 //! picture is an exact function of the state it shows.
 
 use image::{Rgb, RgbImage};
-use std::ops::Range;
+use std::ops::{Range, RangeInclusive};
 
 /// A point in image pixel coordinates (x right, y down).
 pub(crate) type Point = (f64, f64);
@@ -37,10 +37,30 @@ pub(crate) fn fill_convex_polygon(image: &mut RgbImage, vertices: &[Point], colo
 
 /// Fills the disc of `radius` around `centre`.
 pub(crate) fn fill_circle(image: &mut RgbImage, centre: Point, radius: f64, color: Rgb<u8>) {
-    let (cx, cy) = centre;
-    for row in pixel_centres(cy - radius, cy + radius, image.height()) {
+    fill_ellipse(image, centre, (radius, radius), color);
+}
+
+/// Fills the axis-aligned ellipse with half-axes `radii` (horizontal, vertical) around `centre`.
+pub(crate) fn fill_ellipse(image: &mut RgbImage, centre: Point, radii: Point, color: Rgb<u8>) {
+    let all_rows = f64::NEG_INFINITY..=f64::INFINITY;
+    fill_ellipse_band(image, centre, radii, all_rows, color);
+}
+
+/// Fills the part of an axis-aligned ellipse between two heights (`rows`, in pixels): an eye
+/// between its lids, say, without a polygon for every lid position.
+pub(crate) fn fill_ellipse_band(
+    image: &mut RgbImage,
+    centre: Point,
+    radii: Point,
+    rows: RangeInclusive<f64>,
+    color: Rgb<u8>,
+) {
+    let ((cx, cy), (rx, ry)) = (centre, radii);
+    let (top, bottom) = ((cy - ry).max(*rows.start()), (cy + ry).min(*rows.end()));
+    for row in pixel_centres(top, bottom, image.height()) {
         let dy = f64::from(row) + 0.5 - cy;
-        let half = (radius * radius - dy * dy).max(0.0).sqrt();
+        // Written so that a circle (rx == ry) gets exactly the spans of `r^2 - dy^2`.
+        let half = rx / ry * (ry * ry - dy * dy).max(0.0).sqrt();
         fill_span(image, row, cx - half, cx + half, color);
     }
 }
@@ -62,6 +82,29 @@ pub(crate) fn thick_line(image: &mut RgbImage, from: Point, to: Point, width: f6
         (from.0 - nx, from.1 - ny),
     ];
     fill_convex_polygon(image, &corners, color);
+}
+
+/// Draws the polyline through `points` `width` pixels thick, with round joins so bends have
+/// no notches.
+pub(crate) fn polyline(image: &mut RgbImage, points: &[Point], width: f64, color: Rgb<u8>) {
+    for (i, pair) in points.windows(2).enumerate() {
+        thick_line(image, pair[0], pair[1], width, color);
+        if i + 2 < points.len() {
+            fill_circle(image, pair[1], width / 2.0, color);
+        }
+    }
+}
+
+/// Fills the region between two polylines over the same columns, `upper[i]` above `lower[i]`
+/// (a lip, the inside of a mouth): one convex quad per pair of neighbouring points. Where the
+/// lines meet the region is empty.
+pub(crate) fn fill_strip(image: &mut RgbImage, upper: &[Point], lower: &[Point], color: Rgb<u8>) {
+    for i in 1..upper.len().min(lower.len()) {
+        let quad = [upper[i - 1], upper[i], lower[i], lower[i - 1]];
+        if quad[0].1 < quad[3].1 || quad[1].1 < quad[2].1 {
+            fill_convex_polygon(image, &quad, color);
+        }
+    }
 }
 
 /// Paints the pixels of `row` whose centres lie in `[left, right]`.
@@ -122,6 +165,53 @@ mod tests {
         fill_circle(&mut image, (50.0, 50.0), 20.0, INK);
         let area = std::f64::consts::PI * 400.0;
         assert!((painted(&image) as f64 - area).abs() < 0.02 * area);
+    }
+
+    #[test]
+    fn ellipse_band_keeps_only_the_rows_between_its_heights() {
+        let mut image = RgbImage::new(40, 40);
+        fill_ellipse(&mut image, (20.0, 20.0), (15.0, 5.0), INK);
+        let area = std::f64::consts::PI * 75.0;
+        assert!((painted(&image) as f64 - area).abs() < 0.05 * area);
+        let mut band = RgbImage::new(40, 40);
+        fill_ellipse_band(&mut band, (20.0, 20.0), (15.0, 5.0), 20.0..=30.0, INK);
+        // No row's centre is on the ellipse's centre line, so the band is its lower half.
+        assert_eq!(painted(&band) * 2, painted(&image));
+        assert!(
+            band.enumerate_pixels()
+                .all(|(_, y, &p)| p != INK || y >= 20)
+        );
+    }
+
+    #[test]
+    fn strip_fills_between_its_lines_and_nothing_where_they_meet() {
+        let mut image = RgbImage::new(20, 20);
+        let upper = [(2.0, 5.0), (10.0, 5.0), (18.0, 5.0)];
+        fill_strip(&mut image, &upper, &upper, INK);
+        assert_eq!(painted(&image), 0);
+        let lower = [(2.0, 5.0), (10.0, 9.0), (18.0, 5.0)];
+        fill_strip(&mut image, &upper, &lower, INK);
+        // Two triangles of base 8 and height 4.
+        assert!(
+            (painted(&image) as i64 - 32).abs() <= 6,
+            "{}",
+            painted(&image)
+        );
+        assert_eq!(*image.get_pixel(10, 7), INK);
+    }
+
+    #[test]
+    fn polyline_joins_its_segments() {
+        let mut image = RgbImage::new(30, 30);
+        polyline(
+            &mut image,
+            &[(5.0, 5.0), (15.0, 15.0), (25.0, 5.0)],
+            3.0,
+            INK,
+        );
+        assert_eq!(*image.get_pixel(15, 14), INK);
+        assert_eq!(*image.get_pixel(5, 5), INK);
+        assert_ne!(*image.get_pixel(15, 5), INK);
     }
 
     #[test]

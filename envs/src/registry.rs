@@ -1,14 +1,29 @@
 //! Makes environments by name, with their standard wrappers.
 
+use crate::face::{Expression, FaceConfig, RobotFace};
 use crate::maze::{Maze, MazeConfig, MazeFamily};
+use crate::rooms::{RoomColour, Rooms, RoomsConfig};
 use crate::{Acrobot, CartPole, Env, EnvError, TimeLimit};
 
 /// Every name [`make`] accepts.
-pub const ENV_NAMES: &[&str] = &["cartpole", "acrobot", "maze", "maze-obstacles"];
+pub const ENV_NAMES: &[&str] = &[
+    "cartpole",
+    "acrobot",
+    "maze",
+    "maze-obstacles",
+    "face-happiness",
+    "face-surprise",
+    "rooms-green",
+    "rooms-blue",
+    "rooms-yellow",
+];
 
 /// The named environment: the classic-control tasks wrapped in their Gymnasium time limit (500
 /// steps for both v1 tasks); the mazes are [`MazeConfig::default`]'s 10x10 training mazes, empty
-/// or with obstacles, which truncate themselves at their step limit.
+/// or with obstacles, which truncate themselves at their step limit; the faces are
+/// [`FaceConfig::default`]'s 64-pixel robot face learning happiness or surprise in 10 steps; the
+/// rooms are [`RoomsConfig::default`]'s 15x15 training mazes, each with the named goal room, in
+/// 50-step episodes.
 pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
     match name {
         "cartpole" | "CartPole-v1" => Ok(Box::new(TimeLimit::new(CartPole::new(), 500))),
@@ -18,6 +33,18 @@ pub fn make(name: &str) -> Result<Box<dyn Env>, EnvError> {
             family: MazeFamily::Obstacles,
             ..MazeConfig::default()
         })?)),
+        "face-happiness" => Ok(Box::new(RobotFace::new(
+            FaceConfig::default(),
+            Expression::Happiness,
+        )?)),
+        "face-surprise" => Ok(Box::new(RobotFace::new(
+            FaceConfig::default(),
+            Expression::Surprise,
+        )?)),
+        "rooms-green" | "rooms-blue" | "rooms-yellow" => {
+            let goal: RoomColour = name["rooms-".len()..].parse()?;
+            Ok(Box::new(Rooms::new(RoomsConfig::default(), goal)?))
+        }
         _ => Err(EnvError::UnknownEnv {
             name: name.to_string(),
             known: ENV_NAMES.join(", "),

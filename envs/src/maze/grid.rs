@@ -93,6 +93,21 @@ impl MazeLayout {
         }
     }
 
+    /// A grid with every cell an obstacle, for generators that carve corridors and rooms out of
+    /// solid rock (the rooms mazes).
+    pub(crate) fn solid(size: usize) -> Self {
+        Self {
+            size,
+            blocked: vec![true; size * size],
+        }
+    }
+
+    /// Makes `cell` (inside the grid) free.
+    pub(crate) fn carve(&mut self, cell: Cell) {
+        let index = self.index(cell);
+        self.blocked[index] = false;
+    }
+
     /// Cells per side.
     pub fn size(&self) -> usize {
         self.size
