@@ -9,6 +9,7 @@ mod bc_policy;
 mod bco_networks;
 mod cross_entropy;
 mod glorot;
+mod hog;
 mod latent_policy;
 mod mlp_q_network;
 mod nature_cnn;
@@ -22,6 +23,7 @@ pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
 pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
 pub use glorot::{glorot_linear, glorot_part};
+pub use hog::{Hog, HogConfig};
 pub use latent_policy::{
     LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig,
     LatentPrediction,
