@@ -8,6 +8,7 @@ mod dqn;
 mod eval;
 mod ilpo;
 mod imitation_outputs;
+mod prf;
 mod progress;
 mod pvo;
 mod reproduce;
@@ -40,6 +41,7 @@ enum Command {
     /// Imitate observation-only demonstrations with ILPO (latent policy, then action remapping).
     Ilpo(ilpo::IlpoArgs),
     /// PVO: learn values from observation-only demonstrations (mazes, pouring videos, PNG frames).
+    Prf(prf::PrfArgs),
     Pvo(pvo::PvoArgs),
     /// Regenerate the dissertation's experiments: figures, a report and summary.json.
     Reproduce(reproduce::ReproduceArgs),
@@ -53,6 +55,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Bco(args) => bco::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Ilpo(args) => ilpo::run(args),
+        Command::Prf(args) => prf::run(args),
         Command::Pvo(args) => pvo::run(args),
         Command::Reproduce(args) => reproduce::run(args),
     }

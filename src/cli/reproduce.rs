@@ -3,7 +3,7 @@
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_json;
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::experiments::{Report, ilpo, pvo};
+use perceptual_goals::experiments::{Report, ilpo, prf, pvo};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,6 +12,8 @@ use std::time::Instant;
 enum Experiment {
     /// Chapter 7: ILPO vs BCO, BC and random on CartPole and Acrobot, and the |Z| sweep.
     Ilpo,
+    /// Chapter 4: a robot face learns expressions from the standard reward and the PRFs.
+    Prf,
     /// Chapter 6: PVO values on unseen mazes and pouring videos.
     Pvo,
     /// Every experiment implemented so far, in one report.
@@ -70,6 +72,20 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         write_json(&args.out.join("config.json"), &config)?;
         let result = pvo::run(&experiment, &args.out, &device, &mut report)?;
         summary.insert("pvo".into(), result);
+        let mut partial = summary.clone();
+        partial.insert("complete".into(), json!(false));
+        write_json(&args.out.join("summary.json"), &partial)?;
+    }
+    if matches!(args.experiment, Experiment::Prf | Experiment::All) {
+        let experiment = if args.quick {
+            prf::PrfExperiment::quick()
+        } else {
+            prf::PrfExperiment::full()
+        };
+        config.insert("prf".into(), json!(experiment));
+        write_json(&args.out.join("config.json"), &config)?;
+        let result = prf::run(&experiment, &args.out, &device, &mut report)?;
+        summary.insert("prf".into(), result);
         let mut partial = summary.clone();
         partial.insert("complete".into(), json!(false));
         write_json(&args.out.join("summary.json"), &partial)?;

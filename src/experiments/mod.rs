@@ -3,6 +3,7 @@
 
 pub mod ilpo;
 mod parallel;
+pub mod prf;
 pub mod pvo;
 mod report;
 
