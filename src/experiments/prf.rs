@@ -239,21 +239,20 @@ fn report_checks(summary: &serde_json::Map<String, Value>, report: &mut Report) 
         get("happiness", "standard"),
         get("happiness", "neutral"),
     ) {
+        let closer = if motion < neutral {
+            "closer"
+        } else {
+            "not closer"
+        };
+        let within = if motion <= 1.5 * standard {
+            "met"
+        } else {
+            "not met"
+        };
         report.paragraph(&format!(
             "Happiness, motion PRF: final face at {motion:.3} from the standard goal, against \
-             {neutral:.3} for the neutral face ({}) and {:.2}x the standard reward's {standard:.3} \
-             (target at most 1.5x: {}).",
-            if motion < neutral {
-                "closer"
-            } else {
-                "not closer"
-            },
-            motion / standard.max(1e-9),
-            if motion <= 1.5 * standard {
-                "met"
-            } else {
-                "not met"
-            },
+             {neutral:.3} for the neutral face ({closer}); the standard reward's is {standard:.3}, \
+             and the target of at most 1.5 times it is {within}."
         ));
     }
 }
@@ -277,6 +276,7 @@ fn action_names(actions: &[usize]) -> String {
 }
 
 /// Trailing means over `window` episodes of each run, then the mean over runs with a 95% band.
+/// (The points go through [`mean_curve`] as if they were evaluations, with the episode as x.)
 fn smoothed_band(per_run: &[Vec<f64>], window: usize) -> Vec<(f64, f64, f64)> {
     let runs: Vec<Vec<CurvePoint>> = per_run
         .iter()
