@@ -5,7 +5,7 @@ use perceptual_goals::atomic::write_json;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::experiments::{Report, ilpo, prf, pvo};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -62,19 +62,20 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         let result = ilpo::run(&experiment, &args.out, &device, &mut report, &mut partial)?;
         summary.insert("ilpo".into(), result);
     }
+    let mut chapters = Chapters {
+        out: &args.out,
+        config: &mut config,
+        summary: &mut summary,
+    };
     if matches!(args.experiment, Experiment::Pvo | Experiment::All) {
         let experiment = if args.quick {
             pvo::PvoExperiment::quick()
         } else {
             pvo::PvoExperiment::full()
         };
-        config.insert("pvo".into(), json!(experiment));
-        write_json(&args.out.join("config.json"), &config)?;
-        let result = pvo::run(&experiment, &args.out, &device, &mut report)?;
-        summary.insert("pvo".into(), result);
-        let mut partial = summary.clone();
-        partial.insert("complete".into(), json!(false));
-        write_json(&args.out.join("summary.json"), &partial)?;
+        chapters.run("pvo", &experiment, |e| {
+            pvo::run(e, &args.out, &device, &mut report)
+        })?;
     }
     if matches!(args.experiment, Experiment::Prf | Experiment::All) {
         let experiment = if args.quick {
@@ -82,13 +83,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         } else {
             prf::PrfExperiment::full()
         };
-        config.insert("prf".into(), json!(experiment));
-        write_json(&args.out.join("config.json"), &config)?;
-        let result = prf::run(&experiment, &args.out, &device, &mut report)?;
-        summary.insert("prf".into(), result);
-        let mut partial = summary.clone();
-        partial.insert("complete".into(), json!(false));
-        write_json(&args.out.join("summary.json"), &partial)?;
+        chapters.run("prf", &experiment, |e| {
+            prf::run(e, &args.out, &device, &mut report)
+        })?;
     }
     let report_path = args.out.join("report.md");
     summary.insert(
@@ -108,4 +105,31 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         args.out.join("summary.json").display()
     );
     Ok(())
+}
+
+/// The configuration and summary of the chapters run so far, each written as soon as it changes.
+struct Chapters<'a> {
+    out: &'a Path,
+    config: &'a mut serde_json::Map<String, serde_json::Value>,
+    summary: &'a mut serde_json::Map<String, serde_json::Value>,
+}
+
+impl Chapters<'_> {
+    /// Records `experiment`'s configuration, runs it, and records its figures in a summary
+    /// marked incomplete, so a crash or Ctrl-C keeps the chapters already finished.
+    fn run<E: serde::Serialize>(
+        &mut self,
+        name: &str,
+        experiment: &E,
+        run: impl FnOnce(&E) -> perceptual_goals::Result<serde_json::Value>,
+    ) -> anyhow::Result<()> {
+        self.config.insert(name.into(), json!(experiment));
+        write_json(&self.out.join("config.json"), &*self.config)?;
+        let result = run(experiment)?;
+        self.summary.insert(name.into(), result);
+        let mut partial = self.summary.clone();
+        partial.insert("complete".into(), json!(false));
+        write_json(&self.out.join("summary.json"), &partial)?;
+        Ok(())
+    }
 }
