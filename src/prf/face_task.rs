@@ -228,6 +228,7 @@ impl FaceGoals {
     }
 }
 
+/// A motion template's raw `mu` values (not its 0-255 picture) as a template to compare.
 fn motion_values(template: &MotionTemplate) -> Template {
     Template {
         height: template.height() as usize,
