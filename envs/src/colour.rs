@@ -2,6 +2,12 @@
 
 use image::Rgb;
 
+/// Brightness as the eye sees it (Rec. 601 weights), 0 to 255.
+pub(crate) fn luma(colour: Rgb<u8>) -> f64 {
+    let [r, g, b] = colour.0.map(f64::from);
+    0.299 * r + 0.587 * g + 0.114 * b
+}
+
 /// `a` moved the share `t` of the way to `b`.
 pub(crate) fn mix(a: Rgb<u8>, b: Rgb<u8>, t: f64) -> Rgb<u8> {
     Rgb(std::array::from_fn(|i| {

@@ -1,7 +1,7 @@
 //! What a handshape is photographed against: a warm textured surface drawn from the seed, so a
 //! reward must look at the hand, not at the wall behind it.
 
-use crate::colour::{hsv, mix};
+use crate::colour::{hsv, luma, mix};
 use image::Rgb;
 use rand::RngExt;
 use rand::rngs::StdRng;
@@ -118,12 +118,6 @@ impl Backdrop {
         };
         mix(self.base, self.accent, t)
     }
-}
-
-/// Brightness as the eye sees it (Rec. 601 weights), 0 to 255.
-pub(super) fn luma(colour: Rgb<u8>) -> f64 {
-    let [r, g, b] = colour.0.map(f64::from);
-    0.299 * r + 0.587 * g + 0.114 * b
 }
 
 #[cfg(test)]

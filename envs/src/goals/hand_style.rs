@@ -2,8 +2,8 @@
 //! (skin, outline, size, turn, side, framing, backdrop, light, noise), since only the shape of
 //! the hand is the goal.
 
-use super::backdrop::{Backdrop, luma};
-use crate::colour::mix;
+use super::backdrop::Backdrop;
+use crate::colour::{luma, mix};
 use image::Rgb;
 use rand::RngExt;
 use rand::rngs::StdRng;

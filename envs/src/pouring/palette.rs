@@ -1,6 +1,6 @@
 //! The colours of one video, drawn from its seed.
 
-use crate::colour::{hsv, mix};
+use crate::colour::{hsv, luma, mix};
 use image::Rgb;
 use rand::RngExt;
 use rand::rngs::StdRng;
@@ -56,11 +56,7 @@ impl Palette {
             1.0,
         );
         let glass = mix(wall, tint, rng.random_range(0.25..0.5));
-        let edge_contrast = if luminance(wall) > 150.0 {
-            DARK_EDGE
-        } else {
-            WHITE
-        };
+        let edge_contrast = if luma(wall) > 150.0 { DARK_EDGE } else { WHITE };
         let glass_edge = mix(glass, edge_contrast, 0.6);
         let liquid = liquid(rng, &[glass, glass_edge]);
         let jug = distinct_from(&[wall, glass, liquid], || {
@@ -125,11 +121,6 @@ pub(super) fn distance(a: Rgb<u8>, b: Rgb<u8>) -> f64 {
         .map(|(&x, y)| (f64::from(x) - f64::from(y)).powi(2))
         .sum::<f64>()
         .sqrt()
-}
-
-fn luminance(colour: Rgb<u8>) -> f64 {
-    let [r, g, b] = colour.0.map(f64::from);
-    0.299 * r + 0.587 * g + 0.114 * b
 }
 
 #[cfg(test)]
