@@ -5,7 +5,7 @@ use super::progress::Progress;
 use anyhow::{Context, bail};
 use clap::Args;
 use perceptual_goals::dqn::{
-    DoubleQ, DqnCheckpoint, DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint, MaxTargetQ,
+    DqnCheckpoint, DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint,
 };
 use perceptual_goals::envs::make;
 use perceptual_goals::plot::{Curve, learning_curves};
@@ -29,7 +29,8 @@ pub struct DqnArgs {
     resume: bool,
 }
 
-const METRICS_HEADER: [&str; 8] = [
+/// The columns of a DQN run's `metrics.csv`, one row per [`EvalPoint`] (also `pgs prf`'s).
+pub(super) const METRICS_HEADER: [&str; 8] = [
     "env_steps",
     "eval_return_mean",
     "eval_return_std",
@@ -40,7 +41,7 @@ const METRICS_HEADER: [&str; 8] = [
     "wall_seconds",
 ];
 
-fn metrics_row(p: &EvalPoint) -> Vec<Option<f64>> {
+pub(super) fn metrics_row(p: &EvalPoint) -> Vec<Option<f64>> {
     vec![
         Some(p.env_steps as f64),
         Some(p.eval_return_mean),
@@ -140,23 +141,13 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
             trainer.env_steps() as u64,
         ),
     };
-    let outcome = if config.double_dqn {
-        trainer.run(
-            &mut env,
-            &make_eval_env,
-            &mut EnvReward,
-            &DoubleQ,
-            &mut monitor,
-        )?
-    } else {
-        trainer.run(
-            &mut env,
-            &make_eval_env,
-            &mut EnvReward,
-            &MaxTargetQ,
-            &mut monitor,
-        )?
-    };
+    let outcome = trainer.run(
+        &mut env,
+        &make_eval_env,
+        &mut EnvReward,
+        config.bootstrap_target(),
+        &mut monitor,
+    )?;
     monitor.progress.finish();
 
     let network = config.network.clone();

@@ -1,5 +1,6 @@
 //! DQN hyperparameters, with defaults per environment.
 
+use super::{BootstrapTarget, DoubleQ, MaxTargetQ};
 use crate::schedule::LinearSchedule;
 use serde::{Deserialize, Serialize};
 
@@ -112,6 +113,15 @@ impl DqnConfig {
                 eval_episodes: 20,
                 stop_at_return: Some(475.0),
             },
+        }
+    }
+
+    /// The bootstrap target this configuration asks for: Double DQN's or the target network's max.
+    pub fn bootstrap_target(&self) -> &'static dyn BootstrapTarget {
+        if self.double_dqn {
+            &DoubleQ
+        } else {
+            &MaxTargetQ
         }
     }
 

@@ -2,14 +2,12 @@
 //! reward (its internal variables against the goal's), the motion PRF (its motion template
 //! against a human video's) or the face PRF (its face against the human's last frame).
 
+use super::motion_observation::grey_image;
 use super::{
     Cropping, EpisodeLog, EpisodeRecord, MotionTemplate, MotionTemplateConfig,
     MotionTemplateObservation, PerceptualReward, PerceptualRewardEnv, Template,
 };
-use crate::dqn::{
-    BootstrapTarget, DoubleQ, DqnConfig, DqnTrainer, EnvReward, EvalPoint, MaxTargetQ,
-    NetworkConfig, TargetUpdate,
-};
+use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, EvalPoint, NetworkConfig, TargetUpdate};
 use crate::policy::{Greedy, Policy};
 use crate::schedule::LinearSchedule;
 use crate::{Error, Result};
@@ -248,38 +246,27 @@ pub fn face_env(
     device: &Device,
 ) -> Result<Box<dyn Env>> {
     let robot = RobotFace::new(config.face.clone(), goals.expression)?;
-    let perceptual = |template: Template, crop: Option<Cropping>| {
-        PerceptualReward::new(&template, config.cell_fraction, crop, device)
+    let observed: Box<dyn Env> = match kind {
+        RewardKind::Motion => Box::new(MotionTemplateObservation::new(
+            robot,
+            config.agent_template.clone(),
+            config.lead_in,
+        )?),
+        RewardKind::Standard | RewardKind::Face => Box::new(robot),
     };
-    let env: Box<dyn Env> = match (kind, goals.template(kind)) {
-        (RewardKind::Standard, _) | (_, None) => Box::new(robot),
-        (RewardKind::Motion, Some(goal)) => {
-            let observed = MotionTemplateObservation::new(
-                robot,
-                config.agent_template.clone(),
-                config.lead_in,
-            )?;
-            if training {
-                Box::new(PerceptualRewardEnv::new(
-                    observed,
-                    perceptual(goal, config.motion_crop)?,
-                )?)
-            } else {
-                Box::new(observed)
-            }
-        }
-        (RewardKind::Face, Some(goal)) => {
-            if training {
-                Box::new(PerceptualRewardEnv::new(
-                    robot,
-                    perceptual(goal, config.face_crop)?,
-                )?)
-            } else {
-                Box::new(robot)
-            }
-        }
+    let crop = match kind {
+        RewardKind::Motion => config.motion_crop,
+        RewardKind::Standard | RewardKind::Face => config.face_crop,
     };
-    Ok(env)
+    // Evaluation keeps the standard reward, so its envs need no goal template.
+    let goal = if training { goals.template(kind) } else { None };
+    match goal {
+        Some(goal) => {
+            let reward = PerceptualReward::new(&goal, config.cell_fraction, crop, device)?;
+            Ok(Box::new(PerceptualRewardEnv::new(observed, reward)?))
+        }
+        None => Ok(observed),
+    }
 }
 
 /// What one training run produced.
@@ -318,12 +305,13 @@ pub fn train_face(
         face_env(kind, goals, config, false, device).expect("the evaluation env was built above")
     };
     let mut trainer = DqnTrainer::new(config.dqn.clone(), spec.clone(), seed, device)?;
-    let bootstrap: &dyn BootstrapTarget = if config.dqn.double_dqn {
-        &DoubleQ
-    } else {
-        &MaxTargetQ
-    };
-    let outcome = trainer.run(&mut env, &make_eval_env, &mut EnvReward, bootstrap, &mut ())?;
+    let outcome = trainer.run(
+        &mut env,
+        &make_eval_env,
+        &mut EnvReward,
+        config.dqn.bootstrap_target(),
+        &mut (),
+    )?;
 
     let mut policy = Greedy::new(&outcome.last, spec.observation, device);
     let mut play = make_eval_env();
@@ -362,23 +350,11 @@ pub fn replay(
     actions: &[usize],
 ) -> Result<(Vec<GrayImage>, FaceState)> {
     let mut robot = RobotFace::new(config.face.clone(), expression)?;
-    let mut frames = vec![grey(&robot.reset(0))];
+    let mut frames = vec![grey_image(&robot.reset(0))];
     for &action in actions {
-        frames.push(grey(&robot.step(action).observation));
+        frames.push(grey_image(&robot.step(action).observation));
     }
     Ok((frames, *robot.state()))
-}
-
-fn grey(observation: &perceptual_goals_envs::Observation) -> GrayImage {
-    let frame = observation
-        .as_image()
-        .expect("the face is seen as a picture");
-    GrayImage::from_raw(
-        frame.width as u32,
-        frame.height as u32,
-        frame.pixels.clone(),
-    )
-    .expect("the face's pictures are grey")
 }
 
 /// `D(Psi(S), T_G)` of each episode's motion template against the human video's (Fig. 12),
