@@ -1,6 +1,7 @@
 //! `pgs prf`: teach the robot face an expression with DQN on one reward (standard, motion PRF or
 //! face PRF), from the rendered human video or from a folder of real video frames.
 
+use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_png;
@@ -104,29 +105,8 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
 
     let run = train_face(kind, &goals, &config, args.seed, &device)?;
     let distances = template_distances(&run.episodes, &goals, &config, &device)?;
-    let rows: Vec<Vec<Option<f64>>> = run
-        .evaluations
-        .iter()
-        .map(|p| {
-            vec![
-                Some(p.env_steps as f64),
-                Some(p.eval_return_mean),
-                Some(p.eval_return_std),
-                Some(p.episodes as f64),
-                p.loss,
-            ]
-        })
-        .collect();
-    out.write_metrics(
-        &[
-            "env_steps",
-            "eval_return_mean",
-            "eval_return_std",
-            "episodes",
-            "loss",
-        ],
-        &rows,
-    )?;
+    let rows: Vec<_> = run.evaluations.iter().map(metrics_row).collect();
+    out.write_metrics(&METRICS_HEADER, &rows)?;
     let mut episodes_csv = String::from("episode,reward,template_distance\n");
     for (i, (episode, distance)) in run.episodes.iter().zip(&distances).enumerate() {
         episodes_csv.push_str(&format!(

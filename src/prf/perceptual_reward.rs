@@ -89,6 +89,15 @@ impl Template {
         top * (1.0 - fy) + bottom * fy
     }
 
+    /// The grey levels of a one-channel observation frame.
+    pub fn from_grey_frame(frame: &perceptual_goals_envs::Frame) -> Self {
+        Self {
+            height: frame.height,
+            width: frame.width,
+            values: frame.pixels.iter().map(|&p| f32::from(p)).collect(),
+        }
+    }
+
     /// The grey levels of a picture.
     pub fn from_gray(image: &image::GrayImage) -> Self {
         Self {

@@ -1,7 +1,7 @@
 //! Replaces an env's reward by a perceptual reward of its observation (the PRF as a reward
 //! wrapper: the motion PRF needs the episode's history, which the observation already holds).
 
-use super::motion_observation::{grey_frame_size, grey_image};
+use super::motion_observation::grey_frame_size;
 use super::{PerceptualReward, Template};
 use crate::{Error, Result};
 use perceptual_goals_envs::{Env, EnvSpec, Observation, RgbImage, Step};
@@ -34,7 +34,10 @@ impl<E: Env> PerceptualRewardEnv<E> {
     }
 
     fn perceptual_reward(&self, observation: &Observation) -> f64 {
-        let template = Template::from_gray(&grey_image(observation));
+        let frame = observation
+            .as_image()
+            .expect("the env's spec declares image observations");
+        let template = Template::from_grey_frame(frame);
         self.reward
             .reward(&template)
             .expect("the observation size was checked against the goal's")
