@@ -8,6 +8,7 @@ mod action_remap;
 mod bc_policy;
 mod bco_networks;
 mod cross_entropy;
+mod embedding_tower;
 mod glorot;
 mod hog;
 mod latent_policy;
@@ -17,11 +18,13 @@ mod observation_batch;
 mod polyak;
 mod q_network;
 mod state_embedding;
+mod twin_towers;
 mod value_network;
 
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
 pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
 pub use latent_policy::{
@@ -34,4 +37,5 @@ pub use observation_batch::ObservationBatch;
 pub use polyak::soft_update;
 pub use q_network::QNetwork;
 pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};
+pub use twin_towers::{GoalPairs, TwinTowers, TwinTowersConfig};
 pub use value_network::{ValueNetwork, ValueNetworkConfig};
