@@ -20,6 +20,7 @@ pub mod dqn;
 mod error;
 pub mod evaluation;
 pub mod experiments;
+pub mod heat_map;
 pub mod ilpo;
 pub mod image_grid;
 pub mod interaction;

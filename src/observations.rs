@@ -65,6 +65,34 @@ pub fn stack<'a>(
     Some(batch_from_f32(values, space, n, device))
 }
 
+/// RGB pictures as a `[n, 3, height, width]` batch in [0, 1]; `None` if they are not all of
+/// one size (or there are none).
+pub fn rgb_batch<'a>(
+    pictures: impl IntoIterator<Item = &'a image::RgbImage>,
+    device: &Device,
+) -> Option<Tensor<4>> {
+    let mut pictures = pictures.into_iter().peekable();
+    let (width, height) = pictures.peek()?.dimensions();
+    let mut pixels = Vec::new();
+    let mut n = 0;
+    for picture in pictures {
+        if picture.dimensions() != (width, height) {
+            return None;
+        }
+        pixels.extend_from_slice(picture.as_raw());
+        n += 1;
+    }
+    let space = ObservationSpace::Image {
+        height: height as usize,
+        width: width as usize,
+        channels: 3,
+    };
+    match batch_from_u8(&pixels, space, n, device) {
+        ObservationBatch::Image(images) => Some(images),
+        ObservationBatch::Vector(_) => unreachable!("an image space gives an image batch"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,6 +110,19 @@ mod tests {
         assert_eq!(t.dims(), [1, 3, 1, 2]);
         let v = t.into_data().try_into_vec::<f32>().unwrap();
         assert_eq!(v, vec![0.0, 1.0, 0.2, 0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn rgb_pictures_of_one_size_batch_and_others_do_not() {
+        let device = crate::device::ndarray();
+        let red = image::RgbImage::from_pixel(2, 1, image::Rgb([255, 0, 0]));
+        let batch = rgb_batch([&red, &red], &device).unwrap();
+        assert_eq!(batch.dims(), [2, 3, 1, 2]);
+        let v = batch.into_data().try_into_vec::<f32>().unwrap();
+        assert_eq!(&v[..6], &[1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        let other = image::RgbImage::new(1, 1);
+        assert!(rgb_batch([&red, &other], &device).is_none());
+        assert!(rgb_batch([], &device).is_none());
     }
 
     #[test]

@@ -125,14 +125,46 @@ where
     O: Clone + std::fmt::Debug + Send + 'static,
     B: Batcher<I, O> + Clone + 'static,
 {
-    let train = DataLoaderBuilder::new(batcher.clone())
+    (
+        train_loader(batcher.clone(), train, batch_size, seed, device),
+        valid_loader(batcher, valid, batch_size, device),
+    )
+}
+
+/// The training half of [`loaders`], for trainings whose two splits batch differently.
+pub fn train_loader<I, O, B>(
+    batcher: B,
+    items: Vec<I>,
+    batch_size: usize,
+    seed: u64,
+    device: &Device,
+) -> Arc<dyn DataLoader<O>>
+where
+    I: Clone + std::fmt::Debug + Send + Sync + 'static,
+    O: Clone + std::fmt::Debug + Send + 'static,
+    B: Batcher<I, O> + 'static,
+{
+    DataLoaderBuilder::new(batcher)
         .batch_size(batch_size)
         .shuffle(seed)
         .set_device(device.clone())
-        .build(InMemDataset::new(train));
-    let valid = DataLoaderBuilder::new(batcher)
+        .build(InMemDataset::new(items))
+}
+
+/// The validation half of [`loaders`]: in order, on the inner device of `device`.
+pub fn valid_loader<I, O, B>(
+    batcher: B,
+    items: Vec<I>,
+    batch_size: usize,
+    device: &Device,
+) -> Arc<dyn DataLoader<O>>
+where
+    I: Clone + std::fmt::Debug + Send + Sync + 'static,
+    O: Clone + std::fmt::Debug + Send + 'static,
+    B: Batcher<I, O> + 'static,
+{
+    DataLoaderBuilder::new(batcher)
         .batch_size(batch_size)
         .set_device(device.clone().inner())
-        .build(InMemDataset::new(valid));
-    (train, valid)
+        .build(InMemDataset::new(items))
 }
