@@ -13,6 +13,7 @@ pub mod adam;
 pub mod atomic;
 pub mod bc;
 pub mod bco;
+pub mod cdpr;
 pub mod config_file;
 pub mod data;
 pub mod device;

@@ -1,0 +1,68 @@
+//! What the rooms experiments need of a learned cross-domain reward, so CDPR and its IFO baseline
+//! share the heat maps, `room_accuracy` and the DQN plug-in.
+
+use crate::observations::rgb_batch;
+use crate::{Error, Result};
+use burn::prelude::*;
+use image::RgbImage;
+use perceptual_goals_models::TwinTowers;
+
+/// A reward of agent states for a goal picture from another domain. The goal is encoded once;
+/// states are then scored against it in batch.
+pub trait GoalReward {
+    /// `(height, width)` of the pictures it takes, states and goals alike.
+    fn picture_size(&self) -> (usize, usize);
+
+    /// The goal's `[1, features]` encoding, from the picture as a `[1, 3, height, width]` batch.
+    fn encode_goal_batch(&self, goal: Tensor<4>) -> Tensor<2>;
+
+    /// `[batch]` rewards of `[batch, 3, height, width]` states for an encoded goal.
+    fn rewards(&self, states: Tensor<4>, goal: &Tensor<2>) -> Tensor<1>;
+
+    /// The goal's encoding; an error naming both sizes when the picture has the wrong size.
+    fn encode_goal(&self, goal: &RgbImage, device: &Device) -> Result<Tensor<2>> {
+        let (height, width) = self.picture_size();
+        if goal.dimensions() != (width as u32, height as u32) {
+            let (w, h) = goal.dimensions();
+            return Err(Error::Config(format!(
+                "the goal picture is {w}x{h} pixels; this reward takes {width}x{height}"
+            )));
+        }
+        let batch = rgb_batch([goal], device).expect("one picture is one size");
+        Ok(self.encode_goal_batch(batch))
+    }
+}
+
+/// A trained CDPR at inference: `R(G, Ĝ) = Φ(G)ᵀ Φ(Ĝ)` (eq. 28), batch norms on their running
+/// statistics.
+#[derive(Debug, Clone)]
+pub struct Cdpr {
+    towers: TwinTowers,
+}
+
+impl Cdpr {
+    pub fn new(towers: &TwinTowers) -> Self {
+        Self {
+            towers: towers.valid(),
+        }
+    }
+
+    pub fn towers(&self) -> &TwinTowers {
+        &self.towers
+    }
+}
+
+impl GoalReward for Cdpr {
+    fn picture_size(&self) -> (usize, usize) {
+        let config = self.towers.tower_config();
+        (config.height, config.width)
+    }
+
+    fn encode_goal_batch(&self, goal: Tensor<4>) -> Tensor<2> {
+        self.towers.embed_goals(goal)
+    }
+
+    fn rewards(&self, states: Tensor<4>, goal: &Tensor<2>) -> Tensor<1> {
+        self.towers.rewards_for_goal(states, goal.clone())
+    }
+}
