@@ -2,6 +2,7 @@
 
 mod bc;
 mod bco;
+mod cdpr;
 mod common;
 mod demos;
 mod dqn;
@@ -40,8 +41,11 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Imitate observation-only demonstrations with ILPO (latent policy, then action remapping).
     Ilpo(ilpo::IlpoArgs),
-    /// PVO: learn values from observation-only demonstrations (mazes, pouring videos, PNG frames).
+    /// CDPR: learn a reward from handshape or speech goals; DQN on unseen mazes with it.
+    Cdpr(cdpr::CdprArgs),
+    /// PRF: teach the robot face an expression from a human video, with DQN.
     Prf(prf::PrfArgs),
+    /// PVO: learn values from observation-only demonstrations (mazes, pouring videos, PNG frames).
     Pvo(pvo::PvoArgs),
     /// Regenerate the dissertation's experiments: figures, a report and summary.json.
     Reproduce(reproduce::ReproduceArgs),
@@ -55,6 +59,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Bco(args) => bco::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Ilpo(args) => ilpo::run(args),
+        Command::Cdpr(args) => cdpr::run(args),
         Command::Prf(args) => prf::run(args),
         Command::Pvo(args) => pvo::run(args),
         Command::Reproduce(args) => reproduce::run(args),

@@ -3,7 +3,7 @@
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_json;
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::experiments::{Report, ilpo, prf, pvo};
+use perceptual_goals::experiments::{Report, cdpr, ilpo, prf, pvo};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -16,6 +16,8 @@ enum Experiment {
     Prf,
     /// Chapter 6: PVO values on unseen mazes and pouring videos.
     Pvo,
+    /// Chapter 5: CDPRs from handshapes and speech on unseen rooms mazes, and DQN with them.
+    Cdpr,
     /// Every experiment implemented so far, in one report.
     All,
 }
@@ -85,6 +87,16 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         };
         chapters.run("prf", &experiment, |e| {
             prf::run(e, &args.out, &device, &mut report)
+        })?;
+    }
+    if matches!(args.experiment, Experiment::Cdpr | Experiment::All) {
+        let experiment = if args.quick {
+            cdpr::CdprExperiment::quick()
+        } else {
+            cdpr::CdprExperiment::full()
+        };
+        chapters.run("cdpr", &experiment, |e| {
+            cdpr::run(e, &args.out, &device, &mut report)
         })?;
     }
     let report_path = args.out.join("report.md");

@@ -1,6 +1,7 @@
 //! The dissertation's experiments, regenerated: each writes figures (PNG), a Markdown report
 //! section and the figures its issue names into a summary (`null` where a figure was not reached).
 
+pub mod cdpr;
 pub mod ilpo;
 mod parallel;
 pub mod prf;

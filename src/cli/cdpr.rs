@@ -1,0 +1,212 @@
+//! `pgs cdpr train`: learn a cross-domain perceptual reward for handshape or speech goals and score
+//! it on unseen mazes; `pgs cdpr rl`: DQN on an unseen maze with that reward or the standard one.
+
+use super::dqn::{METRICS_HEADER, metrics_row};
+use anyhow::Context;
+use clap::{Args, Subcommand, ValueEnum};
+use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, cdpr_towers};
+use perceptual_goals::config_file;
+use perceptual_goals::device::DeviceChoice;
+use perceptual_goals::experiments::Report;
+use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
+use perceptual_goals::module_file::load_module;
+use perceptual_goals::run_output::{RunDir, Summary};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct CdprArgs {
+    #[command(subcommand)]
+    command: CdprCommand,
+}
+
+#[derive(Subcommand)]
+enum CdprCommand {
+    /// Train the twin towers on training mazes and goal samples; score them on unseen ones.
+    Train(TrainArgs),
+    /// DQN on one of the two unseen evaluation mazes, with a learned or the standard reward.
+    Rl(RlArgs),
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum DomainArg {
+    /// Handshapes fingerspelling the room colour's first letter.
+    Handshape,
+    /// Spectrograms of "Go to the [colour] room.".
+    Speech,
+}
+
+impl DomainArg {
+    fn domain(self) -> GoalDomain {
+        match self {
+            DomainArg::Handshape => GoalDomain::Handshape,
+            DomainArg::Speech => GoalDomain::Speech,
+        }
+    }
+}
+
+#[derive(Args)]
+struct TrainArgs {
+    #[arg(long, value_enum)]
+    domain: DomainArg,
+    /// Gradient steps (overrides the config).
+    #[arg(long)]
+    steps: Option<usize>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
+    device: DeviceChoice,
+    /// Output directory: towers, config.json, summary.json, report.md and heat maps.
+    #[arg(long)]
+    out: PathBuf,
+    /// TOML file overriding the CDPR configuration (`[rooms]` for the mazes).
+    #[arg(long)]
+    config: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct RlArgs {
+    /// A `pgs cdpr train` output directory whose reward DQN learns from; without it, the
+    /// standard reward (1 in the goal's room).
+    #[arg(long)]
+    cdpr: Option<PathBuf>,
+    /// Evaluation goal 1 (the green room of an unseen maze) or 2 (the yellow room of another).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+    goal: u8,
+    /// Training interaction.
+    #[arg(long)]
+    env_steps: Option<usize>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
+    device: DeviceChoice,
+    /// Output directory: config.json, metrics.csv, summary.json.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: CdprArgs) -> anyhow::Result<()> {
+    match args.command {
+        CdprCommand::Train(args) => train(args),
+        CdprCommand::Rl(args) => rl(args),
+    }
+}
+
+fn train(args: TrainArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let device = super::common::device(args.device)?;
+    let domain = args.domain.domain();
+    let mut experiment = CdprExperiment::quick();
+    experiment.seed = args.seed;
+    experiment.cdpr = config_file::with_overrides(&experiment.cdpr, args.config.as_deref())?;
+    if let Some(steps) = args.steps {
+        experiment.cdpr.steps = steps;
+    }
+    experiment.cdpr.validate()?;
+    let out = RunDir::create(&args.out)?;
+    out.write_config(&json!({
+        "method": "cdpr", "domain": domain, "seed": args.seed, "device": args.device,
+        "cdpr": experiment.cdpr, "experiment": experiment,
+    }))?;
+    let mut report = Report::default();
+    report.heading(1, &format!("CDPR for {domain} goals"));
+    let result = domain_reward(&experiment, domain, out.dir(), &device, &mut report)?;
+    report.write(&out.path("report.md"))?;
+    out.write_summary(&Summary {
+        method: "cdpr".into(),
+        env: "rooms".into(),
+        seed: args.seed,
+        env_steps: 0,
+        demo_transitions: 0,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        eval_return_mean: None,
+        eval_return_std: None,
+        eval_episodes: 0,
+        extra: serde_json::Map::from_iter([
+            ("domain".to_string(), json!(domain)),
+            ("room_accuracy".to_string(), json!(result.room_accuracy)),
+        ]),
+    })?;
+    println!(
+        "room_accuracy for {domain} goals on unseen mazes: {:.3}",
+        result.room_accuracy
+    );
+    Ok(())
+}
+
+/// The reward and its domain saved by `pgs cdpr train` in `dir`.
+fn load_cdpr(
+    dir: &std::path::Path,
+    device: &burn::prelude::Device,
+) -> anyhow::Result<(Cdpr, GoalDomain, CdprConfig)> {
+    let config_path = dir.join("config.json");
+    let text = std::fs::read_to_string(&config_path)
+        .with_context(|| format!("reading {}", config_path.display()))?;
+    let saved: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not JSON", config_path.display()))?;
+    let domain: GoalDomain = serde_json::from_value(saved["domain"].clone())
+        .with_context(|| format!("{} names no CDPR goal domain", config_path.display()))?;
+    let config: CdprConfig = serde_json::from_value(saved["cdpr"].clone())
+        .with_context(|| format!("{} holds no CDPR configuration", config_path.display()))?;
+    let path = dir.join("cdpr").join(domain.name()).join("towers.bpk");
+    let towers = load_module(cdpr_towers(&config, device)?, &path)?;
+    Ok((Cdpr::new(&towers), domain, config))
+}
+
+fn rl(args: RlArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let device = super::common::device(args.device)?;
+    let mut experiment = CdprExperiment::quick();
+    let learned = match &args.cdpr {
+        Some(dir) => {
+            let (cdpr, domain, config) = load_cdpr(dir, &device)?;
+            experiment.cdpr = config;
+            Some((cdpr, domain))
+        }
+        None => None,
+    };
+    if let Some(steps) = args.env_steps {
+        experiment.dqn.total_env_steps = steps;
+    }
+    experiment.dqn.validate().map_err(anyhow::Error::msg)?;
+    let goal = experiment.goals[usize::from(args.goal) - 1];
+    let reward_name = learned.as_ref().map_or("standard", |(_, d)| d.name());
+    let out = RunDir::create(&args.out)?;
+    out.write_config(&json!({
+        "method": "cdpr-rl", "reward": reward_name, "goal": goal, "seed": args.seed,
+        "device": args.device, "dqn": experiment.dqn, "rooms": experiment.cdpr.rooms,
+    }))?;
+    let outcome = rl_run(
+        &experiment,
+        &goal,
+        learned.as_ref().map(|(c, d)| (c, *d)),
+        args.seed,
+        &device,
+    )?;
+    let rows: Vec<_> = outcome.evaluations.iter().map(metrics_row).collect();
+    out.write_metrics(&METRICS_HEADER, &rows)?;
+    let last = outcome.evaluations.last();
+    let final_success = last.map(|p| success(p.eval_return_mean));
+    out.write_summary(&Summary {
+        method: "cdpr-rl".into(),
+        env: format!("rooms-{}", goal.colour),
+        seed: args.seed,
+        env_steps: outcome.env_steps,
+        demo_transitions: 0,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        eval_return_mean: last.map(|p| p.eval_return_mean),
+        eval_return_std: last.map(|p| p.eval_return_std),
+        eval_episodes: experiment.dqn.eval_episodes,
+        extra: serde_json::Map::from_iter([
+            ("reward".to_string(), json!(reward_name)),
+            ("success".to_string(), json!(final_success)),
+        ]),
+    })?;
+    println!(
+        "{reward_name} reward, goal {}: final greedy success {}",
+        args.goal,
+        final_success.map_or("none".into(), |s| format!("{s:.0}"))
+    );
+    Ok(())
+}

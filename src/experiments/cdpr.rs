@@ -1,0 +1,422 @@
+//! Chapter 5's experiments (`pgs reproduce cdpr`): a CDPR per goal domain learned on training
+//! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
+//! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
+
+use super::{Report, mean_curve, parallel_map};
+use crate::Result;
+use crate::atomic::write_png;
+use crate::cdpr::{
+    Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Start,
+    level_mazes, reward_map, room_accuracy, train_cdpr,
+};
+use crate::dqn::{
+    DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource, TargetUpdate,
+};
+use crate::evaluation::{CurvePoint, mean};
+use crate::heat_map::heat_map;
+use crate::learner::{Dashboard, TrainingPlan};
+use crate::module_file::save_module;
+use crate::plot::{Curve, learning_curves};
+use crate::schedule::LinearSchedule;
+use burn::prelude::*;
+use image::Rgb;
+use perceptual_goals_envs::Env;
+use perceptual_goals_envs::maze::MazeSplit;
+use perceptual_goals_envs::rooms::{RoomColour, RoomsConfig};
+use serde::Serialize;
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// The two evaluation goals of Fig. 15: a goal colour on an unseen maze with all three rooms.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct EvaluationGoal {
+    /// A test-split level index.
+    pub level: u64,
+    pub colour: RoomColour,
+}
+
+/// The scale of a reproduction.
+#[derive(Debug, Clone, Serialize)]
+pub struct CdprExperiment {
+    pub cdpr: CdprConfig,
+    /// Unseen levels `room_accuracy` is measured on (those with two rooms or more count).
+    pub accuracy_mazes: usize,
+    /// Unseen goal samples per colour for `room_accuracy`.
+    pub accuracy_samples: usize,
+    /// The RL goals (section 5.5.2: the green room of one maze, the yellow room of another).
+    pub goals: [EvaluationGoal; 2],
+    pub dqn: DqnConfig,
+    /// DQN runs per (goal, reward).
+    pub seeds: usize,
+    /// Runs trained side by side.
+    pub workers: usize,
+    pub seed: u64,
+}
+
+impl CdprExperiment {
+    /// The dissertation's settings, five RL seeds. Mazes are drawn 3 pixels a cell (45x45
+    /// pictures: the Nature CNN needs 36 or more, handshapes lose their fingers below about 32).
+    /// SGD's step is 1e-3, not appendix A.2's 1e-4: on 30x30 handshape pictures, 1000 steps
+    /// reached a `room_accuracy` of 0.66 at 1e-4 and 0.77 at 1e-3, and 3000 steps at 1e-3 reached
+    /// 1.00 on 45x45 ones.
+    pub fn full() -> Self {
+        let rooms = RoomsConfig {
+            cell_pixels: 3,
+            ..RoomsConfig::default()
+        };
+        Self {
+            cdpr: CdprConfig {
+                learning_rate: 1e-3,
+                steps: 3000,
+                goal_samples: 300,
+                rooms: rooms.clone(),
+                ..CdprConfig::default()
+            },
+            accuracy_mazes: 50,
+            accuracy_samples: 10,
+            goals: [
+                EvaluationGoal {
+                    level: 0,
+                    colour: RoomColour::Green,
+                },
+                EvaluationGoal {
+                    level: 1,
+                    colour: RoomColour::Yellow,
+                },
+            ],
+            dqn: rooms_dqn(30_000),
+            seeds: 5,
+            workers: 2,
+            seed: 0,
+        }
+    }
+
+    /// Fewer RL seeds and unseen mazes, half the CDPR steps (1500 already reached a
+    /// `room_accuracy` of 1.00 on speech goals).
+    pub fn quick() -> Self {
+        let full = Self::full();
+        Self {
+            cdpr: CdprConfig {
+                steps: 1500,
+                ..full.cdpr.clone()
+            },
+            accuracy_mazes: 20,
+            accuracy_samples: 5,
+            seeds: 2,
+            ..full
+        }
+    }
+}
+
+/// DQN on a rooms maze picture: the Nature CNN, Adam 1e-4 and batch 32 (section 5.5).
+pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
+    DqnConfig {
+        total_env_steps,
+        network: NetworkConfig::NatureCnn,
+        learning_rate: 1e-4,
+        max_grad_norm: Some(10.0),
+        batch_size: 32,
+        buffer_capacity: 50_000,
+        learning_starts: 1_000,
+        gamma: 0.99,
+        train_freq: 4,
+        gradient_steps: 1,
+        target_update: TargetUpdate::Hard { every: 500 },
+        double_dqn: true,
+        huber_delta: 1.0,
+        exploration: LinearSchedule {
+            start: 1.0,
+            end: 0.05,
+            fraction: 0.3,
+        },
+        eval_every: 2_000,
+        eval_episodes: 1,
+        stop_at_return: None,
+    }
+}
+
+fn plan(dir: &Path) -> TrainingPlan {
+    TrainingPlan {
+        dir: dir.to_path_buf(),
+        epochs: 1,
+        dashboard: Dashboard::Text,
+        checkpoints: false,
+        resume: false,
+    }
+}
+
+/// A trained CDPR and what it scored on unseen mazes and goal samples.
+pub struct DomainResult {
+    pub domain: GoalDomain,
+    pub cdpr: Cdpr,
+    pub room_accuracy: f64,
+}
+
+/// Trains the CDPR of `domain`, saves it under `out/cdpr/<domain>`, measures `room_accuracy`,
+/// and draws the heat maps of the evaluation goals (Fig. 16) into the report.
+pub fn domain_reward(
+    experiment: &CdprExperiment,
+    domain: GoalDomain,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<DomainResult> {
+    let dir = out.join("cdpr").join(domain.name());
+    let config = &experiment.cdpr;
+    let towers = train_cdpr(
+        domain,
+        config,
+        &plan(&dir.join("learner")),
+        experiment.seed,
+        device,
+    )?;
+    save_module(&towers, &dir.join("towers.bpk"))?;
+    let cdpr = Cdpr::new(&towers);
+    let side = config.rooms.image_side();
+    let unseen_goals = GoalBank::new(domain, MazeSplit::Test, experiment.accuracy_samples, side);
+    let mazes = level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?;
+    let accuracy = room_accuracy(
+        &cdpr,
+        &mazes,
+        &unseen_goals,
+        experiment.accuracy_samples,
+        config.rooms.cell_pixels,
+        device,
+    )?;
+    report.heading(3, &format!("{domain} goals"));
+    report.paragraph(&format!(
+        "`room_accuracy` {accuracy:.3}: the share of (unseen maze with two or more rooms, goal \
+         colour, unseen goal sample) whose room of highest mean reward is the goal's."
+    ));
+    for (i, goal) in experiment.goals.iter().enumerate() {
+        let picture = goal_heat_map(&cdpr, domain, goal, config, device)?;
+        let name = format!("cdpr_heat_map_{domain}_goal{}.png", i + 1);
+        write_png(&out.join(&name), &picture)?;
+        report.figure(
+            &format!(
+                "CDPR reward for goal {} ({}), {domain} goal",
+                i + 1,
+                goal.colour
+            ),
+            &name,
+        );
+    }
+    Ok(DomainResult {
+        domain,
+        cdpr,
+        room_accuracy: accuracy,
+    })
+}
+
+/// The maze of an evaluation goal, with all three rooms.
+fn goal_maze(goal: &EvaluationGoal, rooms: &RoomsConfig, start: Start) -> Result<GoalMaze> {
+    let config = RoomsConfig {
+        split: MazeSplit::Test,
+        ..rooms.clone()
+    };
+    GoalMaze::new(config, goal.level, &RoomColour::ALL, goal.colour, start)
+}
+
+/// The unseen goal picture RL and the heat maps use: test sample 0 of the goal's colour.
+fn goal_picture(domain: GoalDomain, goal: &EvaluationGoal, rooms: &RoomsConfig) -> image::RgbImage {
+    domain.picture(
+        goal.colour,
+        MazeSplit::Test.level_seed(0),
+        rooms.image_side(),
+    )
+}
+
+/// Fig. 16: the reward of every agent position for the goal, the goal's room outlined in white.
+fn goal_heat_map(
+    reward: &dyn GoalReward,
+    domain: GoalDomain,
+    goal: &EvaluationGoal,
+    config: &CdprConfig,
+    device: &Device,
+) -> Result<image::RgbImage> {
+    let env = goal_maze(goal, &config.rooms, Start::Evaluation)?;
+    let maze = env.maze();
+    let encoded = reward.encode_goal(&goal_picture(domain, goal, &config.rooms), device)?;
+    let map = reward_map(reward, maze, &encoded, config.rooms.cell_pixels, device);
+    let room = *maze.room(goal.colour).expect("the maze has every room");
+    let inside = move |row, col| room.contains(perceptual_goals_envs::maze::Cell::new(row, col));
+    Ok(heat_map(
+        map.size,
+        &map.rewards,
+        &inside,
+        Rgb([255, 255, 255]),
+    ))
+}
+
+/// One DQN run to make.
+struct RlJob {
+    goal: usize,
+    reward: RewardChoice,
+    seed: u64,
+}
+
+/// Which reward a DQN run learns from.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum RewardChoice {
+    Standard,
+    Learned(usize),
+}
+
+/// One DQN run on `goal`'s maze: the standard reward, or a learned `reward` for the goal's unseen
+/// picture from its domain. Evaluation always counts the standard reward.
+pub fn rl_run(
+    experiment: &CdprExperiment,
+    goal: &EvaluationGoal,
+    reward: Option<(&Cdpr, GoalDomain)>,
+    seed: u64,
+    device: &Device,
+) -> Result<DqnOutcome> {
+    let rooms = &experiment.cdpr.rooms;
+    let mut env = goal_maze(goal, rooms, Start::Anywhere)?;
+    goal_maze(goal, rooms, Start::Evaluation)?;
+    let make_eval_env = || -> Box<dyn Env> {
+        Box::new(goal_maze(goal, rooms, Start::Evaluation).expect("built above"))
+    };
+    let mut source: Box<dyn RewardSource> = match reward {
+        None => Box::new(EnvReward),
+        Some((cdpr, domain)) => Box::new(GoalRewardSource::new(
+            cdpr.clone(),
+            &goal_picture(domain, goal, rooms),
+            device,
+        )?),
+    };
+    let mut trainer = DqnTrainer::new(experiment.dqn.clone(), env.spec(), seed, device)?;
+    trainer.run(
+        &mut env,
+        &make_eval_env,
+        source.as_mut(),
+        experiment.dqn.bootstrap_target(),
+        &mut (),
+    )
+}
+
+/// Greedy success on a goal: the evaluation episode spent a step in the goal's room (the standard
+/// reward's return is the number of such steps).
+pub fn success(eval_return: f64) -> f64 {
+    f64::from(u8::from(eval_return > 0.0))
+}
+
+/// DQN on both evaluation goals with the standard reward and each learned reward; success rate
+/// curves (Fig. 17) into the report, and `rl.<name>.success`, the final greedy success rate over
+/// seeds and goals, into the returned summary.
+pub fn rl_experiment(
+    experiment: &CdprExperiment,
+    rewards: &[(String, &Cdpr, GoalDomain)],
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let choices: Vec<RewardChoice> = std::iter::once(RewardChoice::Standard)
+        .chain((0..rewards.len()).map(RewardChoice::Learned))
+        .collect();
+    let jobs: Vec<RlJob> = (0..experiment.goals.len())
+        .flat_map(|goal| {
+            choices.iter().flat_map(move |&reward| {
+                (0..experiment.seeds as u64).map(move |seed| RlJob { goal, reward, seed })
+            })
+        })
+        .collect();
+    let runs = parallel_map(&jobs, experiment.workers, |job| {
+        let reward = match job.reward {
+            RewardChoice::Standard => None,
+            RewardChoice::Learned(i) => Some((rewards[i].1, rewards[i].2)),
+        };
+        let outcome = rl_run(
+            experiment,
+            &experiment.goals[job.goal],
+            reward,
+            job.seed,
+            device,
+        )?;
+        Ok(outcome
+            .evaluations
+            .iter()
+            .map(|p| CurvePoint {
+                env_steps: p.env_steps,
+                eval_return_mean: p.eval_return_mean,
+                eval_return_std: p.eval_return_std,
+            })
+            .collect::<Vec<_>>())
+    })?;
+    let name = |choice: RewardChoice| match choice {
+        RewardChoice::Standard => "standard".to_string(),
+        RewardChoice::Learned(i) => rewards[i].0.clone(),
+    };
+    let mut summary = serde_json::Map::new();
+    let mut curves = Vec::new();
+    for &choice in &choices {
+        let successes: Vec<Vec<CurvePoint>> = jobs
+            .iter()
+            .zip(&runs)
+            .filter(|(job, _)| job.reward == choice)
+            .map(|(_, run)| {
+                run.iter()
+                    .map(|p| CurvePoint {
+                        eval_return_mean: success(p.eval_return_mean),
+                        ..p.clone()
+                    })
+                    .collect()
+            })
+            .collect();
+        let finals: Vec<f64> = successes
+            .iter()
+            .filter_map(|run| run.last().map(|p| p.eval_return_mean))
+            .collect();
+        summary.insert(name(choice), json!({ "success": mean(&finals) }));
+        curves.push(Curve {
+            label: name(choice),
+            points: mean_curve(&successes),
+        });
+    }
+    learning_curves(
+        &out.join("cdpr_rl_success.png"),
+        "DQN on two unseen mazes (Fig. 17)",
+        "environment steps",
+        "greedy success rate",
+        &curves,
+        &[],
+    )?;
+    report.heading(3, "DQN with the learned rewards");
+    report.paragraph(&format!(
+        "{} seeds per goal and reward, {} environment steps each; success: the greedy episode \
+         from section 5.5.1's start reaches the goal's room.",
+        experiment.seeds, experiment.dqn.total_env_steps
+    ));
+    report.figure("Greedy success rate over both goals", "cdpr_rl_success.png");
+    Ok(Value::Object(summary))
+}
+
+/// The whole chapter: both domains' rewards, then RL with them; `summary.json`'s `cdpr` object.
+pub fn run(
+    experiment: &CdprExperiment,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
+    let mut accuracy = serde_json::Map::new();
+    let mut trained = Vec::new();
+    for domain in GoalDomain::ALL {
+        let result = domain_reward(experiment, domain, out, device, report)?;
+        accuracy.insert(domain.name().into(), json!(result.room_accuracy));
+        trained.push(result);
+    }
+    let rewards: Vec<(String, &Cdpr, GoalDomain)> = trained
+        .iter()
+        .map(|r| (r.domain.name().to_string(), &r.cdpr, r.domain))
+        .collect();
+    let mut rl = rl_experiment(experiment, &rewards, out, device, report)?;
+    for missing in ["ifo_handshape", "ifo_speech"] {
+        rl[missing] = json!({ "success": null });
+    }
+    Ok(json!({
+        "room_accuracy": accuracy,
+        "ifo_room_accuracy": { "handshape": null, "speech": null },
+        "rl": rl,
+    }))
+}
