@@ -7,6 +7,7 @@
 mod action_remap;
 mod bc_policy;
 mod bco_networks;
+mod context_translator;
 mod cross_entropy;
 mod embedding_tower;
 mod glorot;
@@ -24,6 +25,7 @@ mod value_network;
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
 pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+pub use context_translator::{ContextTranslator, ContextTranslatorConfig, TranslationLosses};
 pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
