@@ -48,7 +48,7 @@ impl GoalReward for OracleReward {
         (side, side)
     }
 
-    fn encode_goal_batch(&self, goal: Tensor<4>) -> Tensor<2> {
+    fn encode_goal_batch(&self, goal: Tensor<4>, _context: Tensor<4>) -> Tensor<2> {
         let pixels: Vec<f32> = goal.clone().into_data().iter().collect();
         let colour = (0..3)
             .find(|&c| {
@@ -116,8 +116,9 @@ fn reward_maps_cover_every_free_cell_and_favour_the_oracle_s_room() {
         sign: 1.0,
     };
     for colour in RoomColour::ALL {
+        let context = maze.render(maze.evaluation_start(colour), rooms.cell_pixels);
         let goal = oracle
-            .encode_goal(bank.picture(colour, 1), &device())
+            .encode_goal(bank.picture(colour, 1), &context, &device())
             .unwrap();
         let map = reward_map(&oracle, &maze, &goal, rooms.cell_pixels, &device());
         let layout = maze.layout();
@@ -166,17 +167,18 @@ fn a_goal_picture_of_the_wrong_size_is_an_error_naming_both_sizes() {
     let cdpr = Cdpr::new(&cdpr_towers(&config, &device()).unwrap());
     let side = config.rooms.image_side();
     let picture = GoalDomain::Handshape.picture(RoomColour::Blue, 0, side + 4);
+    let right = GoalDomain::Handshape.picture(RoomColour::Blue, 0, side);
     let error = cdpr
-        .encode_goal(&picture, &device())
+        .encode_goal(&picture, &right, &device())
         .unwrap_err()
         .to_string();
+    assert!(error.contains("goal picture"), "{error}");
     assert!(error.contains(&format!("{0}x{0}", side + 4)), "{error}");
     assert!(error.contains(&format!("{side}x{side}")), "{error}");
-    let right = GoalDomain::Handshape.picture(RoomColour::Blue, 0, side);
-    assert_eq!(
-        cdpr.encode_goal(&right, &device()).unwrap().dims(),
-        [1, 100]
-    );
+    let context_error = cdpr.encode_goal(&right, &picture, &device()).unwrap_err();
+    assert!(context_error.to_string().contains("context picture"));
+    let encoded = cdpr.encode_goal(&right, &right, &device()).unwrap();
+    assert_eq!(encoded.dims(), [1, 100]);
 }
 
 #[test]
@@ -239,8 +241,9 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
         cell_pixels: rooms.cell_pixels,
         sign: 1.0,
     };
-    let mut source =
-        GoalRewardSource::new(oracle, bank.picture(RoomColour::Green, 0), &device()).unwrap();
+    let context = env.context_picture();
+    let goal = bank.picture(RoomColour::Green, 0);
+    let mut source = GoalRewardSource::new(oracle, goal, &context, &device()).unwrap();
     let mut buffer = ReplayBuffer::new(env.spec().observation, 64).unwrap();
     let mut expected = Vec::new();
     let mut observation = env.reset(3);

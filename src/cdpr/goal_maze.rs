@@ -64,6 +64,15 @@ impl GoalMaze {
     pub fn agent(&self) -> Cell {
         self.rooms.agent()
     }
+
+    /// The maze with the agent at the evaluation start: the context a goal is translated into
+    /// (see [`super::GoalReward::encode_goal`]).
+    pub fn context_picture(&self) -> RgbImage {
+        let start = self.maze().evaluation_start(self.goal());
+        self.rooms
+            .render_with_agent(start)
+            .expect("the evaluation start is a free cell")
+    }
 }
 
 impl Env for GoalMaze {

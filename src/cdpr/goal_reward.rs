@@ -13,23 +13,47 @@ pub trait GoalReward {
     /// `(height, width)` of the pictures it takes, states and goals alike.
     fn picture_size(&self) -> (usize, usize);
 
-    /// The goal's `[1, features]` encoding, from the picture as a `[1, 3, height, width]` batch.
-    fn encode_goal_batch(&self, goal: Tensor<4>) -> Tensor<2>;
+    /// The goal's `[1, features]` encoding, from the goal picture and the context (the agent's
+    /// maze at its start), each a `[1, 3, height, width]` batch. CDPR ignores the context; IFO
+    /// translates the goal into it.
+    fn encode_goal_batch(&self, goal: Tensor<4>, context: Tensor<4>) -> Tensor<2>;
 
     /// `[batch]` rewards of `[batch, 3, height, width]` states for an encoded goal.
     fn rewards(&self, states: Tensor<4>, goal: &Tensor<2>) -> Tensor<1>;
 
-    /// The goal's encoding; an error naming both sizes when the picture has the wrong size.
-    fn encode_goal(&self, goal: &RgbImage, device: &Device) -> Result<Tensor<2>> {
+    /// The goal's encoding in `context`; an error naming both sizes when a picture has the
+    /// wrong size.
+    fn encode_goal(
+        &self,
+        goal: &RgbImage,
+        context: &RgbImage,
+        device: &Device,
+    ) -> Result<Tensor<2>> {
         let (height, width) = self.picture_size();
-        if goal.dimensions() != (width as u32, height as u32) {
-            let (w, h) = goal.dimensions();
-            return Err(Error::Config(format!(
-                "the goal picture is {w}x{h} pixels; this reward takes {width}x{height}"
-            )));
+        for (name, picture) in [("goal", goal), ("context", context)] {
+            if picture.dimensions() != (width as u32, height as u32) {
+                let (w, h) = picture.dimensions();
+                return Err(Error::Config(format!(
+                    "the {name} picture is {w}x{h} pixels; this reward takes {width}x{height}"
+                )));
+            }
         }
-        let batch = rgb_batch([goal], device).expect("one picture is one size");
-        Ok(self.encode_goal_batch(batch))
+        let batch = |picture| rgb_batch([picture], device).expect("one picture is one size");
+        Ok(self.encode_goal_batch(batch(goal), batch(context)))
+    }
+}
+
+impl<R: GoalReward + ?Sized> GoalReward for &R {
+    fn picture_size(&self) -> (usize, usize) {
+        (**self).picture_size()
+    }
+
+    fn encode_goal_batch(&self, goal: Tensor<4>, context: Tensor<4>) -> Tensor<2> {
+        (**self).encode_goal_batch(goal, context)
+    }
+
+    fn rewards(&self, states: Tensor<4>, goal: &Tensor<2>) -> Tensor<1> {
+        (**self).rewards(states, goal)
     }
 }
 
@@ -58,7 +82,7 @@ impl GoalReward for Cdpr {
         (config.height, config.width)
     }
 
-    fn encode_goal_batch(&self, goal: Tensor<4>) -> Tensor<2> {
+    fn encode_goal_batch(&self, goal: Tensor<4>, _context: Tensor<4>) -> Tensor<2> {
         self.towers.embed_goals(goal)
     }
 

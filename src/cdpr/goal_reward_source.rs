@@ -16,9 +16,10 @@ pub struct GoalRewardSource<R: GoalReward> {
 }
 
 impl<R: GoalReward> GoalRewardSource<R> {
-    /// An error if `goal` is not the size the reward takes.
-    pub fn new(reward: R, goal: &RgbImage, device: &Device) -> Result<Self> {
-        let goal = reward.encode_goal(goal, device)?;
+    /// `context` is the agent's maze at its start (see [`GoalReward::encode_goal`]); an error if
+    /// a picture is not the size the reward takes.
+    pub fn new(reward: R, goal: &RgbImage, context: &RgbImage, device: &Device) -> Result<Self> {
+        let goal = reward.encode_goal(goal, context, device)?;
         Ok(Self { reward, goal })
     }
 }

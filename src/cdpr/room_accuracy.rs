@@ -22,7 +22,8 @@ pub fn room_accuracy(
     for maze in mazes.iter().filter(|m| m.rooms().len() >= 2) {
         for colour in maze.rooms_present() {
             for k in 0..samples {
-                let goal = reward.encode_goal(goals.picture(colour, k), device)?;
+                let context = maze.render(maze.evaluation_start(colour), cell_pixels);
+                let goal = reward.encode_goal(goals.picture(colour, k), &context, device)?;
                 let map = reward_map(reward, maze, &goal, cell_pixels, device);
                 right += usize::from(map.best_room(maze) == colour);
                 total += 1;
