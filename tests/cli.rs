@@ -315,3 +315,95 @@ fn pvo_train_learns_from_png_frame_folders_and_names_bad_sources() {
     let error = String::from_utf8_lossy(&run.stderr);
     assert!(error.contains("no-such-videos"), "{error}");
 }
+
+#[test]
+fn cdpr_train_then_rl_write_their_outputs_and_name_a_missing_reward() {
+    let dir = tempfile::tempdir().unwrap();
+    let trained = dir.path().join("cdpr");
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(
+        &config,
+        "accuracy_mazes = 2\naccuracy_samples = 1\n[cdpr]\nsteps = 3\nbatch_size = 4\n\
+         training_mazes = 4\ngoal_samples = 2\nvalidation_mazes = 2\nvalidation_goal_samples = 1\n\
+         validation_pairs = 4\n",
+    )
+    .unwrap();
+    let train = pgs(&[
+        "cdpr",
+        "train",
+        "--domain",
+        "speech",
+        "--device",
+        "ndarray",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        trained.to_str().unwrap(),
+    ]);
+    assert!(
+        train.status.success(),
+        "{}",
+        String::from_utf8_lossy(&train.stderr)
+    );
+    let summary = json(&trained.join("summary.json"));
+    for key in ["room_accuracy", "ifo_room_accuracy"] {
+        let accuracy = summary[key].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&accuracy), "{key} {accuracy}");
+    }
+    for file in [
+        "cdpr/speech/towers.bpk",
+        "cdpr/speech/ifo_translator.bpk",
+        "cdpr_heat_map_speech_goal1.png",
+        "ifo_heat_map_speech_goal2.png",
+        "report.md",
+    ] {
+        assert!(trained.join(file).exists(), "{file}");
+    }
+
+    let rl_config = dir.path().join("rl.toml");
+    std::fs::write(
+        &rl_config,
+        "learning_starts = 50\neval_every = 100\ntrain_freq = 20\n",
+    )
+    .unwrap();
+    let rl_out = dir.path().join("rl");
+    let rl = pgs(&[
+        "cdpr",
+        "rl",
+        "--cdpr",
+        trained.to_str().unwrap(),
+        "--goal",
+        "2",
+        "--env-steps",
+        "200",
+        "--device",
+        "ndarray",
+        "--config",
+        rl_config.to_str().unwrap(),
+        "--out",
+        rl_out.to_str().unwrap(),
+    ]);
+    assert!(
+        rl.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rl.stderr)
+    );
+    let summary = json(&rl_out.join("summary.json"));
+    assert_eq!(summary["reward"], "speech");
+    assert_eq!(summary["env_steps"], 200);
+    let success = summary["success"].as_f64().unwrap();
+    assert!(success == 0.0 || success == 1.0, "{success}");
+    assert!(rl_out.join("metrics.csv").exists());
+
+    let missing = pgs(&[
+        "cdpr",
+        "rl",
+        "--cdpr",
+        dir.path().join("nothing").to_str().unwrap(),
+        "--out",
+        rl_out.to_str().unwrap(),
+    ]);
+    assert!(!missing.status.success());
+    let error = String::from_utf8_lossy(&missing.stderr);
+    assert!(error.contains("config.json"), "{error}");
+}

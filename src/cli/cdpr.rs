@@ -4,7 +4,7 @@
 use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, cdpr_towers};
+use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
 use perceptual_goals::config_file;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::experiments::Report;
@@ -23,7 +23,8 @@ pub struct CdprArgs {
 
 #[derive(Subcommand)]
 enum CdprCommand {
-    /// Train the twin towers on training mazes and goal samples; score them on unseen ones.
+    /// Train the twin towers (and IFO's translator) on training mazes and goal samples; score
+    /// them on unseen ones.
     Train(TrainArgs),
     /// DQN on one of the two unseen evaluation mazes, with a learned or the standard reward.
     Rl(RlArgs),
@@ -60,7 +61,8 @@ struct TrainArgs {
     /// Output directory: towers, config.json, summary.json, report.md and heat maps.
     #[arg(long)]
     out: PathBuf,
-    /// TOML file overriding the CDPR configuration (`[rooms]` for the mazes).
+    /// TOML file overriding the quick reproduction's settings: `[cdpr]` for the training
+    /// (`[cdpr.rooms]` for the mazes), `accuracy_mazes` and `accuracy_samples` for the scoring.
     #[arg(long)]
     config: Option<PathBuf>,
 }
@@ -84,6 +86,9 @@ struct RlArgs {
     /// Output directory: config.json, metrics.csv, summary.json.
     #[arg(long)]
     out: PathBuf,
+    /// TOML file overriding the DQN configuration.
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 pub fn run(args: CdprArgs) -> anyhow::Result<()> {
@@ -99,7 +104,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     let domain = args.domain.domain();
     let mut experiment = CdprExperiment::quick();
     experiment.seed = args.seed;
-    experiment.cdpr = config_file::with_overrides(&experiment.cdpr, args.config.as_deref())?;
+    experiment = config_file::with_overrides(&experiment, args.config.as_deref())?;
     if let Some(steps) = args.steps {
         experiment.cdpr.steps = steps;
     }
@@ -126,11 +131,15 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         extra: serde_json::Map::from_iter([
             ("domain".to_string(), json!(domain)),
             ("room_accuracy".to_string(), json!(result.room_accuracy)),
+            (
+                "ifo_room_accuracy".to_string(),
+                json!(result.ifo_room_accuracy),
+            ),
         ]),
     })?;
     println!(
-        "room_accuracy for {domain} goals on unseen mazes: {:.3}",
-        result.room_accuracy
+        "room_accuracy for {domain} goals on unseen mazes: CDPR {:.3}, IFO {:.3}",
+        result.room_accuracy, result.ifo_room_accuracy
     );
     Ok(())
 }
@@ -166,6 +175,7 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
+    experiment.dqn = config_file::with_overrides(&experiment.dqn, args.config.as_deref())?;
     if let Some(steps) = args.env_steps {
         experiment.dqn.total_env_steps = steps;
     }
@@ -180,7 +190,7 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
     let outcome = rl_run(
         &experiment,
         &goal,
-        learned.as_ref().map(|(c, d)| (c, *d)),
+        learned.as_ref().map(|(c, d)| (c as &dyn GoalReward, *d)),
         args.seed,
         &device,
     )?;

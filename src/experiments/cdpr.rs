@@ -6,8 +6,8 @@ use super::{Report, mean_curve, parallel_map};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::cdpr::{
-    Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Start,
-    level_mazes, reward_map, room_accuracy, train_cdpr,
+    Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
+    level_mazes, reward_map, room_accuracy, train_cdpr, train_ifo,
 };
 use crate::dqn::{
     DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource, TargetUpdate,
@@ -23,12 +23,13 @@ use image::Rgb;
 use perceptual_goals_envs::Env;
 use perceptual_goals_envs::maze::MazeSplit;
 use perceptual_goals_envs::rooms::{RoomColour, RoomsConfig};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
 /// The two evaluation goals of Fig. 15: a goal colour on an unseen maze with all three rooms.
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EvaluationGoal {
     /// A test-split level index.
     pub level: u64,
@@ -36,7 +37,8 @@ pub struct EvaluationGoal {
 }
 
 /// The scale of a reproduction.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CdprExperiment {
     pub cdpr: CdprConfig,
     /// Unseen levels `room_accuracy` is measured on (those with two rooms or more count).
@@ -145,15 +147,18 @@ fn plan(dir: &Path) -> TrainingPlan {
     }
 }
 
-/// A trained CDPR and what it scored on unseen mazes and goal samples.
+/// A domain's trained CDPR and IFO, and what each scored on unseen mazes and goal samples.
 pub struct DomainResult {
     pub domain: GoalDomain,
     pub cdpr: Cdpr,
+    pub ifo: Ifo,
     pub room_accuracy: f64,
+    pub ifo_room_accuracy: f64,
 }
 
-/// Trains the CDPR of `domain`, saves it under `out/cdpr/<domain>`, measures `room_accuracy`,
-/// and draws the heat maps of the evaluation goals (Fig. 16) into the report.
+/// Trains the CDPR and the IFO translator of `domain`, saves them under `out/cdpr/<domain>`,
+/// measures each one's `room_accuracy`, and draws their heat maps of the evaluation goals
+/// (Fig. 16) into the report.
 pub fn domain_reward(
     experiment: &CdprExperiment,
     domain: GoalDomain,
@@ -171,41 +176,70 @@ pub fn domain_reward(
         device,
     )?;
     save_module(&towers, &dir.join("towers.bpk"))?;
-    let cdpr = Cdpr::new(&towers);
+    let translator = train_ifo(
+        domain,
+        config,
+        &plan(&dir.join("ifo_learner")),
+        experiment.seed,
+        device,
+    )?;
+    save_module(&translator, &dir.join("ifo_translator.bpk"))?;
+    let (cdpr, ifo) = (Cdpr::new(&towers), Ifo::new(&translator));
+    report.heading(3, &format!("{domain} goals"));
+    let room_accuracy = score_reward("CDPR", &cdpr, experiment, domain, out, device, report)?;
+    let ifo_room_accuracy = score_reward("IFO", &ifo, experiment, domain, out, device, report)?;
+    Ok(DomainResult {
+        domain,
+        cdpr,
+        ifo,
+        room_accuracy,
+        ifo_room_accuracy,
+    })
+}
+
+/// `room_accuracy` of `reward` and its heat maps of the evaluation goals, into the report.
+fn score_reward(
+    name: &str,
+    reward: &dyn GoalReward,
+    experiment: &CdprExperiment,
+    domain: GoalDomain,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<f64> {
+    let config = &experiment.cdpr;
     let side = config.rooms.image_side();
     let unseen_goals = GoalBank::new(domain, MazeSplit::Test, experiment.accuracy_samples, side);
     let mazes = level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?;
     let accuracy = room_accuracy(
-        &cdpr,
+        reward,
         &mazes,
         &unseen_goals,
         experiment.accuracy_samples,
         config.rooms.cell_pixels,
         device,
     )?;
-    report.heading(3, &format!("{domain} goals"));
     report.paragraph(&format!(
-        "`room_accuracy` {accuracy:.3}: the share of (unseen maze with two or more rooms, goal \
-         colour, unseen goal sample) whose room of highest mean reward is the goal's."
+        "{name}: `room_accuracy` {accuracy:.3}, the share of (unseen maze with two or more rooms,          goal colour, unseen goal sample) whose room of highest mean reward is the goal's."
     ));
     for (i, goal) in experiment.goals.iter().enumerate() {
-        let picture = goal_heat_map(&cdpr, domain, goal, config, device)?;
-        let name = format!("cdpr_heat_map_{domain}_goal{}.png", i + 1);
-        write_png(&out.join(&name), &picture)?;
+        let picture = goal_heat_map(reward, domain, goal, config, device)?;
+        let file = format!(
+            "{}_heat_map_{domain}_goal{}.png",
+            name.to_lowercase(),
+            i + 1
+        );
+        write_png(&out.join(&file), &picture)?;
         report.figure(
             &format!(
-                "CDPR reward for goal {} ({}), {domain} goal",
+                "{name} reward for goal {} (the {} room outlined), {domain} goal",
                 i + 1,
                 goal.colour
             ),
-            &name,
+            &file,
         );
     }
-    Ok(DomainResult {
-        domain,
-        cdpr,
-        room_accuracy: accuracy,
-    })
+    Ok(accuracy)
 }
 
 /// The maze of an evaluation goal, with all three rooms.
@@ -236,7 +270,11 @@ fn goal_heat_map(
 ) -> Result<image::RgbImage> {
     let env = goal_maze(goal, &config.rooms, Start::Evaluation)?;
     let maze = env.maze();
-    let encoded = reward.encode_goal(&goal_picture(domain, goal, &config.rooms), device)?;
+    let encoded = reward.encode_goal(
+        &goal_picture(domain, goal, &config.rooms),
+        &env.context_picture(),
+        device,
+    )?;
     let map = reward_map(reward, maze, &encoded, config.rooms.cell_pixels, device);
     let room = *maze.room(goal.colour).expect("the maze has every room");
     let inside = move |row, col| room.contains(perceptual_goals_envs::maze::Cell::new(row, col));
@@ -267,7 +305,7 @@ enum RewardChoice {
 pub fn rl_run(
     experiment: &CdprExperiment,
     goal: &EvaluationGoal,
-    reward: Option<(&Cdpr, GoalDomain)>,
+    reward: Option<(&dyn GoalReward, GoalDomain)>,
     seed: u64,
     device: &Device,
 ) -> Result<DqnOutcome> {
@@ -279,9 +317,10 @@ pub fn rl_run(
     };
     let mut source: Box<dyn RewardSource> = match reward {
         None => Box::new(EnvReward),
-        Some((cdpr, domain)) => Box::new(GoalRewardSource::new(
-            cdpr.clone(),
+        Some((learned, domain)) => Box::new(GoalRewardSource::new(
+            learned,
             &goal_picture(domain, goal, rooms),
+            &env.context_picture(),
             device,
         )?),
     };
@@ -306,7 +345,7 @@ pub fn success(eval_return: f64) -> f64 {
 /// seeds and goals, into the returned summary.
 pub fn rl_experiment(
     experiment: &CdprExperiment,
-    rewards: &[(String, &Cdpr, GoalDomain)],
+    rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
     out: &Path,
     device: &Device,
     report: &mut Report,
@@ -324,7 +363,7 @@ pub fn rl_experiment(
     let runs = parallel_map(&jobs, experiment.workers, |job| {
         let reward = match job.reward {
             RewardChoice::Standard => None,
-            RewardChoice::Learned(i) => Some((rewards[i].1, rewards[i].2)),
+            RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
         };
         let outcome = rl_run(
             experiment,
@@ -400,23 +439,24 @@ pub fn run(
 ) -> Result<Value> {
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
     let mut accuracy = serde_json::Map::new();
+    let mut ifo_accuracy = serde_json::Map::new();
     let mut trained = Vec::new();
     for domain in GoalDomain::ALL {
         let result = domain_reward(experiment, domain, out, device, report)?;
         accuracy.insert(domain.name().into(), json!(result.room_accuracy));
+        ifo_accuracy.insert(domain.name().into(), json!(result.ifo_room_accuracy));
         trained.push(result);
     }
-    let rewards: Vec<(String, &Cdpr, GoalDomain)> = trained
-        .iter()
-        .map(|r| (r.domain.name().to_string(), &r.cdpr, r.domain))
-        .collect();
-    let mut rl = rl_experiment(experiment, &rewards, out, device, report)?;
-    for missing in ["ifo_handshape", "ifo_speech"] {
-        rl[missing] = json!({ "success": null });
+    let mut rewards: Vec<(String, &(dyn GoalReward + Sync), GoalDomain)> = Vec::new();
+    for result in &trained {
+        let name = result.domain.name();
+        rewards.push((name.to_string(), &result.cdpr, result.domain));
+        rewards.push((format!("ifo_{name}"), &result.ifo, result.domain));
     }
+    let rl = rl_experiment(experiment, &rewards, out, device, report)?;
     Ok(json!({
         "room_accuracy": accuracy,
-        "ifo_room_accuracy": { "handshape": null, "speech": null },
+        "ifo_room_accuracy": ifo_accuracy,
         "rl": rl,
     }))
 }
