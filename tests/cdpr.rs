@@ -149,7 +149,7 @@ fn room_accuracy_is_one_for_the_oracle_and_zero_for_its_opposite() {
         };
         room_accuracy(
             &oracle,
-            &[maze.clone()],
+            std::slice::from_ref(&maze),
             &bank,
             2,
             rooms.cell_pixels,

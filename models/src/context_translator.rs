@@ -83,7 +83,7 @@ impl ContextTranslatorConfig {
                     .with_padding(PaddingConfig2d::Explicit(2, 2, 2, 2))
                     .init(device),
             );
-            (height, width, channels) = ((height + 1) / 2, (width + 1) / 2, self.filters);
+            (height, width, channels) = (height.div_ceil(2), width.div_ceil(2), self.filters);
         }
         Encoder {
             convolutions,
