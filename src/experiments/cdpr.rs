@@ -93,8 +93,8 @@ impl CdprExperiment {
         }
     }
 
-    /// Fewer RL seeds and unseen mazes, half the CDPR steps (1500 already reached a
-    /// `room_accuracy` of 1.00 on speech goals).
+    /// Fewer unseen mazes, half the CDPR steps (1500 already reached a `room_accuracy` of 1.00
+    /// on speech goals), one RL seed of 20,000 steps per goal and reward.
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
@@ -104,7 +104,8 @@ impl CdprExperiment {
             },
             accuracy_mazes: 20,
             accuracy_samples: 5,
-            seeds: 2,
+            seeds: 1,
+            dqn: rooms_dqn(20_000),
             ..full
         }
     }
