@@ -1,12 +1,12 @@
 //! CDPR speed: batched reward inference (256 agent states of 45x45 rooms pictures against one
 //! encoded goal) with appendix A.2's towers on NdArray and Flex; the hinge-loss gradient step of
-//! training (batch 32); and the goal pictures themselves: a speech spectrogram and a handshape.
+//! training (batch 32); and a speech goal's spectrogram.
 
 use burn::optim::momentum::MomentumConfig;
 use burn::optim::{GradientsParams, SgdConfig};
 use burn::prelude::*;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use perceptual_goals::envs::goals::{SpeechCommands, handshape_image};
+use perceptual_goals::envs::goals::SpeechCommands;
 use perceptual_goals::envs::rooms::RoomColour;
 use perceptual_goals_models::{EmbeddingTowerConfig, GoalPairs, TwinTowersConfig};
 
@@ -85,12 +85,6 @@ fn goal_pictures(c: &mut Criterion) {
         b.iter(|| {
             seed += 1;
             speech.spectrogram(RoomColour::Blue, seed, SIDE)
-        })
-    });
-    group.bench_function("handshape", |b| {
-        b.iter(|| {
-            seed += 1;
-            handshape_image(RoomColour::Blue, seed, SIDE)
         })
     });
     group.finish();
