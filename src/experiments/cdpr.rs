@@ -2,7 +2,7 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::{Report, mean_curve, parallel_map};
+use super::{Report, mean_curve, one_epoch_plan, parallel_map};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::cdpr::{
@@ -14,7 +14,6 @@ use crate::dqn::{
 };
 use crate::evaluation::{CurvePoint, mean};
 use crate::heat_map::heat_map;
-use crate::learner::{Dashboard, TrainingPlan};
 use crate::module_file::save_module;
 use crate::plot::{Curve, learning_curves};
 use crate::schedule::LinearSchedule;
@@ -138,16 +137,6 @@ pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
     }
 }
 
-fn plan(dir: &Path) -> TrainingPlan {
-    TrainingPlan {
-        dir: dir.to_path_buf(),
-        epochs: 1,
-        dashboard: Dashboard::Text,
-        checkpoints: false,
-        resume: false,
-    }
-}
-
 /// A domain's trained CDPR and IFO, and what each scored on unseen mazes and goal samples.
 pub struct DomainResult {
     pub domain: GoalDomain,
@@ -172,7 +161,7 @@ pub fn domain_reward(
     let towers = train_cdpr(
         domain,
         config,
-        &plan(&dir.join("learner")),
+        &one_epoch_plan(&dir.join("learner")),
         experiment.seed,
         device,
     )?;
@@ -180,7 +169,7 @@ pub fn domain_reward(
     let translator = train_ifo(
         domain,
         config,
-        &plan(&dir.join("ifo_learner")),
+        &one_epoch_plan(&dir.join("ifo_learner")),
         experiment.seed,
         device,
     )?;

@@ -12,6 +12,20 @@ pub use parallel::parallel_map;
 pub use report::Report;
 
 use crate::evaluation::CurvePoint;
+use crate::learner::{Dashboard, TrainingPlan};
+use std::path::Path;
+
+/// A one-epoch Learner plan in `dir` with text progress and no checkpoints: the experiments'
+/// supervised trainings draw their samples up front, so one epoch is the whole run.
+fn one_epoch_plan(dir: &Path) -> TrainingPlan {
+    TrainingPlan {
+        dir: dir.to_path_buf(),
+        epochs: 1,
+        dashboard: Dashboard::Text,
+        checkpoints: false,
+        resume: false,
+    }
+}
 
 /// Mean over runs at each evaluation point (runs share their evaluation steps), with the
 /// half-width of a normal 95% confidence band.

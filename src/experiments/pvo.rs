@@ -2,12 +2,11 @@
 //! on mazes of sizes 4-20 and scored on unseen 25x25 mazes (Fig. 20, `value_spearman`), and
 //! values learned from 10 pouring videos and scored on unseen ones (Fig. 21).
 
-use super::Report;
+use super::{Report, one_epoch_plan};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::data::Demonstrations;
 use crate::evaluation::mean;
-use crate::learner::{Dashboard, TrainingPlan};
 use crate::plot::{Curve, learning_curves};
 use crate::pvo::{
     CANVAS_CELLS, PvoConfig, heat_map, maze_demonstrations, mean_spearman, pouring_demonstrations,
@@ -84,16 +83,6 @@ impl PvoExperiment {
     }
 }
 
-fn plan(dir: &Path) -> TrainingPlan {
-    TrainingPlan {
-        dir: dir.to_path_buf(),
-        epochs: 1,
-        dashboard: Dashboard::Text,
-        checkpoints: false,
-        resume: false,
-    }
-}
-
 fn family_name(family: MazeFamily) -> &'static str {
     match family {
         MazeFamily::Empty => "empty",
@@ -116,7 +105,7 @@ pub fn maze_values(
     let value = train_value_network(
         &demos,
         &experiment.maze,
-        &plan(&dir.join("learner")),
+        &one_epoch_plan(&dir.join("learner")),
         experiment.seed,
         device,
     )?;
@@ -190,7 +179,13 @@ pub fn video_experiment(
     report: &mut Report,
 ) -> Result<Value> {
     let dir = out.join("pvo").join(name);
-    let value = train_value_network(demos, config, &plan(&dir.join("learner")), seed, device)?;
+    let value = train_value_network(
+        demos,
+        config,
+        &one_epoch_plan(&dir.join("learner")),
+        seed,
+        device,
+    )?;
     save_value_network(&value, &dir)?;
     let mut curves = Vec::new();
     let mut rhos = Vec::new();
