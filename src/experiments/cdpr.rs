@@ -21,7 +21,7 @@ use burn::prelude::*;
 use image::Rgb;
 use perceptual_goals_envs::Env;
 use perceptual_goals_envs::maze::MazeSplit;
-use perceptual_goals_envs::rooms::{RoomColour, RoomsConfig};
+use perceptual_goals_envs::rooms::{RoomColour, RoomsConfig, RoomsMaze};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -176,8 +176,21 @@ pub fn domain_reward(
     save_module(&translator, &dir.join("ifo_translator.bpk"))?;
     let (cdpr, ifo) = (Cdpr::new(&towers), Ifo::new(&translator));
     report.heading(3, &format!("{domain} goals"));
-    let room_accuracy = score_reward("CDPR", &cdpr, experiment, domain, out, device, report)?;
-    let ifo_room_accuracy = score_reward("IFO", &ifo, experiment, domain, out, device, report)?;
+    let unseen = Unseen {
+        goals: GoalBank::new(
+            domain,
+            MazeSplit::Test,
+            experiment.accuracy_samples,
+            config.rooms.image_side(),
+        ),
+        mazes: level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?,
+    };
+    let room_accuracy = score_reward(
+        "CDPR", &cdpr, &unseen, experiment, domain, out, device, report,
+    )?;
+    let ifo_room_accuracy = score_reward(
+        "IFO", &ifo, &unseen, experiment, domain, out, device, report,
+    )?;
     Ok(DomainResult {
         domain,
         cdpr,
@@ -187,10 +200,18 @@ pub fn domain_reward(
     })
 }
 
+/// The unseen mazes and goal samples both rewards of a domain are scored on.
+struct Unseen {
+    goals: GoalBank,
+    mazes: Vec<RoomsMaze>,
+}
+
 /// `room_accuracy` of `reward` and its heat maps of the evaluation goals, into the report.
+#[allow(clippy::too_many_arguments)]
 fn score_reward(
     name: &str,
     reward: &dyn GoalReward,
+    unseen: &Unseen,
     experiment: &CdprExperiment,
     domain: GoalDomain,
     out: &Path,
@@ -198,13 +219,10 @@ fn score_reward(
     report: &mut Report,
 ) -> Result<f64> {
     let config = &experiment.cdpr;
-    let side = config.rooms.image_side();
-    let unseen_goals = GoalBank::new(domain, MazeSplit::Test, experiment.accuracy_samples, side);
-    let mazes = level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?;
     let accuracy = room_accuracy(
         reward,
-        &mazes,
-        &unseen_goals,
+        &unseen.mazes,
+        &unseen.goals,
         experiment.accuracy_samples,
         config.rooms.cell_pixels,
         device,
