@@ -37,6 +37,19 @@ pub struct TransitionBatch {
     pub truncated: Tensor<1>,
 }
 
+/// Sampled n-step transitions (Sutton 1988; Hessel et al. 2018): each one runs from `s_t` for
+/// `m <= n` stored steps, fewer where the episode ends or the buffer holds no later step.
+/// `transitions.rewards` is `sum_{k<m} gamma^k r_{t+k}`, `transitions.next_observations` is
+/// `s_{t+m}` with the termination flags of that last step, and `discounts` is `gamma^m`: the
+/// factor of the value a learner bootstraps from. Value propagates `n` steps per update instead
+/// of one, which matters in sparse mazes where the goal is tens of steps away.
+#[derive(Debug, Clone)]
+pub struct NStepBatch {
+    pub transitions: TransitionBatch,
+    /// `[batch]` `gamma^m`.
+    pub discounts: Tensor<1>,
+}
+
 /// Observations of one space, stored flat.
 #[derive(Debug, Clone)]
 enum Storage {
@@ -110,6 +123,8 @@ pub struct ReplayBuffer {
     rewards: Vec<f32>,
     terminated: Vec<bool>,
     truncated: Vec<bool>,
+    /// The newest transitions whose reward [`ReplayBuffer::label_pending`] has not replaced yet.
+    pending: usize,
 }
 
 impl ReplayBuffer {
@@ -131,6 +146,7 @@ impl ReplayBuffer {
             rewards: Vec::new(),
             terminated: Vec::new(),
             truncated: Vec::new(),
+            pending: 0,
         })
     }
 
@@ -183,7 +199,106 @@ impl ReplayBuffer {
         }
         self.next = (slot + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
+        self.pending = (self.pending + 1).min(self.capacity);
         Ok(())
+    }
+
+    /// Replaces the stored rewards of the transitions pushed since the last call by
+    /// `label(batch of them)`: the rewards a learner trains on when they are not the
+    /// environment's (a learned reward, a shaping term). Each reward is computed once, in one
+    /// batch, and n-step returns can add them up. An error if `label` returns another number of
+    /// rewards or a non-finite one.
+    pub fn label_pending(
+        &mut self,
+        device: &Device,
+        label: impl FnOnce(&TransitionBatch) -> Tensor<1>,
+    ) -> Result<()> {
+        if self.pending == 0 {
+            return Ok(());
+        }
+        let newest_first = self.next + self.capacity - self.pending;
+        let slots: Vec<usize> = (0..self.pending)
+            .map(|k| (newest_first + k) % self.capacity)
+            .collect();
+        let labels: Vec<f32> = label(&self.batch(&slots, device))
+            .into_data()
+            .iter::<f32>()
+            .collect();
+        if labels.len() != slots.len() {
+            return Err(Error::Config(format!(
+                "the reward source gave {} rewards for {} transitions",
+                labels.len(),
+                slots.len()
+            )));
+        }
+        if let Some(bad) = labels.iter().find(|r| !r.is_finite()) {
+            return Err(Error::Diverged(format!(
+                "the reward source gave a reward of {bad}"
+            )));
+        }
+        for (&slot, reward) in slots.iter().zip(labels) {
+            self.rewards[slot] = reward;
+        }
+        self.pending = 0;
+        Ok(())
+    }
+
+    /// How many transitions were stored after the one in `slot`.
+    fn stored_after(&self, slot: usize) -> usize {
+        (self.next + self.capacity - 1 - slot) % self.capacity
+    }
+
+    /// `batch_size` n-step transitions (see [`NStepBatch`]) from uniformly drawn starts; `n = 1`
+    /// gives one-step transitions with `discounts = gamma`. Panics on an empty buffer.
+    pub fn sample_n_step(
+        &self,
+        batch_size: usize,
+        n: usize,
+        gamma: f64,
+        rng: &mut impl RngExt,
+        device: &Device,
+    ) -> NStepBatch {
+        assert!(
+            !self.is_empty(),
+            "cannot sample from an empty replay buffer"
+        );
+        let starts: Vec<usize> = (0..batch_size)
+            .map(|_| rng.random_range(0..self.len))
+            .collect();
+        self.n_step_batch(&starts, n, gamma, device)
+    }
+
+    /// The n-step transitions starting at slots `starts` (see [`NStepBatch`]).
+    pub fn n_step_batch(
+        &self,
+        starts: &[usize],
+        n: usize,
+        gamma: f64,
+        device: &Device,
+    ) -> NStepBatch {
+        let batch_size = starts.len();
+        let mut lasts = Vec::with_capacity(batch_size);
+        let mut returns = Vec::with_capacity(batch_size);
+        let mut discounts = Vec::with_capacity(batch_size);
+        for &start in starts {
+            let steps = n.max(1).min(self.stored_after(start) + 1);
+            let (mut total, mut discount, mut last) = (0.0f64, 1.0f64, start);
+            for k in 0..steps {
+                last = (start + k) % self.capacity;
+                total += discount * f64::from(self.rewards[last]);
+                discount *= gamma;
+                if self.terminated[last] || self.truncated[last] {
+                    break;
+                }
+            }
+            lasts.push(last);
+            returns.push(total as f32);
+            discounts.push(discount as f32);
+        }
+        NStepBatch {
+            transitions: self.assemble(starts, &lasts, returns, device),
+            discounts: Tensor::from_data(TensorData::new(discounts, [batch_size]), device),
+        }
     }
 
     /// `batch_size` transitions drawn uniformly with replacement, as tensors on `device`.
@@ -206,23 +321,33 @@ impl ReplayBuffer {
 
     /// The transitions at `indices` (slot numbers, `0..len`), as tensors on `device`.
     pub fn batch(&self, indices: &[usize], device: &Device) -> TransitionBatch {
+        let rewards = indices.iter().map(|&i| self.rewards[i]).collect();
+        self.assemble(indices, indices, rewards, device)
+    }
+
+    /// Transitions from `s` of slots `firsts` (with their actions) to `s'` of slots `lasts`
+    /// (with their termination flags), rewarded `rewards`.
+    fn assemble(
+        &self,
+        firsts: &[usize],
+        lasts: &[usize],
+        rewards: Vec<f32>,
+        device: &Device,
+    ) -> TransitionBatch {
+        let n = firsts.len();
         let flags = |v: &[bool]| -> Tensor<1> {
-            let f: Vec<f32> = indices
+            let f: Vec<f32> = lasts
                 .iter()
                 .map(|&i| if v[i] { 1.0 } else { 0.0 })
                 .collect();
-            Tensor::from_data(TensorData::new(f, [indices.len()]), device)
+            Tensor::from_data(TensorData::new(f, [n]), device)
         };
-        let actions: Vec<i64> = indices
-            .iter()
-            .map(|&i| i64::from(self.actions[i]))
-            .collect();
-        let rewards: Vec<f32> = indices.iter().map(|&i| self.rewards[i]).collect();
+        let actions: Vec<i64> = firsts.iter().map(|&i| i64::from(self.actions[i])).collect();
         TransitionBatch {
-            observations: self.observations.gather(indices, self.space, device),
-            actions: Tensor::from_data(TensorData::new(actions, [indices.len()]), device),
-            rewards: Tensor::from_data(TensorData::new(rewards, [indices.len()]), device),
-            next_observations: self.next_observations.gather(indices, self.space, device),
+            observations: self.observations.gather(firsts, self.space, device),
+            actions: Tensor::from_data(TensorData::new(actions, [n]), device),
+            rewards: Tensor::from_data(TensorData::new(rewards, [n]), device),
+            next_observations: self.next_observations.gather(lasts, self.space, device),
             terminated: flags(&self.terminated),
             truncated: flags(&self.truncated),
         }
@@ -276,6 +401,80 @@ mod tests {
         let next = next.into_data().try_into_vec::<f32>().unwrap();
         assert_eq!(next, vec![3.5, -3.5, 4.5, -4.5, 2.5, -2.5]);
         assert_eq!(buffer.actions().collect::<Vec<_>>(), vec![0, 1, 2]);
+    }
+
+    fn floats(t: Tensor<1>) -> Vec<f32> {
+        t.into_data().try_into_vec::<f32>().unwrap()
+    }
+
+    #[test]
+    fn n_step_returns_stop_at_episode_ends_and_the_newest_step() {
+        let device = crate::device::ndarray();
+        let mut buffer = ReplayBuffer::new(ObservationSpace::Vector { dim: 2 }, 8).unwrap();
+        for x in 0..5 {
+            push(&mut buffer, x as f32, x == 2, false);
+        }
+        let batch = buffer.n_step_batch(&[0, 1, 3, 4], 3, 0.5, &device);
+        // 0 + 0.5 * 1 + 0.25 * 2 (ends at the terminal step 2); 1 + 0.5 * 2; 3 + 0.5 * 4 (step 4
+        // is the newest); 4.
+        assert_eq!(floats(batch.transitions.rewards), vec![1.0, 2.0, 5.0, 4.0]);
+        assert_eq!(floats(batch.discounts), vec![0.125, 0.25, 0.25, 0.5]);
+        assert_eq!(
+            floats(batch.transitions.terminated),
+            vec![1.0, 1.0, 0.0, 0.0]
+        );
+        let ObservationBatch::Vector(next) = batch.transitions.next_observations else {
+            panic!()
+        };
+        let next = next.into_data().try_into_vec::<f32>().unwrap();
+        assert_eq!(next, vec![2.5, -2.5, 2.5, -2.5, 4.5, -4.5, 4.5, -4.5]);
+        assert_eq!(
+            floats(batch.transitions.actions.float()),
+            vec![0.0, 1.0, 0.0, 1.0]
+        );
+
+        let one_step = buffer.n_step_batch(&[0, 1, 3], 1, 0.5, &device);
+        assert_eq!(floats(one_step.transitions.rewards), vec![0.0, 1.0, 3.0]);
+        assert_eq!(floats(one_step.discounts), vec![0.5; 3]);
+    }
+
+    #[test]
+    fn n_step_returns_follow_the_ring_past_its_end() {
+        let device = crate::device::ndarray();
+        let mut buffer = ReplayBuffer::new(ObservationSpace::Vector { dim: 2 }, 3).unwrap();
+        for x in 0..5 {
+            push(&mut buffer, x as f32, false, x == 4);
+        }
+        // Slots hold 3, 4, 2: slot 2 is the oldest and is followed by slots 0 and 1.
+        let batch = buffer.n_step_batch(&[2, 1], 3, 0.5, &device);
+        assert_eq!(floats(batch.transitions.rewards), vec![4.5, 4.0]);
+        assert_eq!(floats(batch.discounts), vec![0.125, 0.5]);
+        assert_eq!(floats(batch.transitions.truncated), vec![1.0, 1.0]);
+    }
+
+    #[test]
+    fn labels_each_new_transition_once() {
+        let device = crate::device::ndarray();
+        let mut buffer = ReplayBuffer::new(ObservationSpace::Vector { dim: 2 }, 8).unwrap();
+        for x in 1..4 {
+            push(&mut buffer, x as f32, false, false);
+        }
+        buffer
+            .label_pending(&device, |batch| batch.rewards.clone() * 10.0)
+            .unwrap();
+        push(&mut buffer, 4.0, false, false);
+        buffer
+            .label_pending(&device, |batch| batch.rewards.clone().neg())
+            .unwrap();
+        buffer.label_pending(&device, |_| unreachable!()).unwrap();
+        let rewards = floats(buffer.batch(&[0, 1, 2, 3], &device).rewards);
+        assert_eq!(rewards, vec![10.0, 20.0, 30.0, -4.0]);
+
+        push(&mut buffer, 5.0, false, false);
+        let short = buffer.label_pending(&device, |_| Tensor::zeros([2], &device));
+        assert!(short.unwrap_err().to_string().contains("2 rewards for 1"));
+        let nan = buffer.label_pending(&device, |_| Tensor::full([1], f32::NAN, &device));
+        assert!(nan.unwrap_err().to_string().contains("NaN"));
     }
 
     #[test]

@@ -64,7 +64,7 @@ fn td_target_bootstraps_through_truncation_but_not_termination() {
         batch.rewards.clone(),
         batch.terminated.clone(),
         next,
-        0.9,
+        Tensor::full([2], 0.9, &device),
     ));
     assert!((y[0] - 0.5).abs() < 1e-6, "terminal: y = r, got {}", y[0]);
     assert!(
@@ -160,6 +160,13 @@ fn bad_configs_are_refused_with_the_field_named() {
         .unwrap()
         .to_string();
     assert!(err.contains("batch_size"), "{err}");
+    let mut config = DqnConfig::for_env("cartpole");
+    config.n_step = 0;
+    let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("n_step"), "{err}");
     let mut config = DqnConfig::for_env("cartpole");
     config.network = NetworkConfig::NatureCnn;
     let err = DqnTrainer::new(config, spec, 0, &ndarray())

@@ -1,4 +1,4 @@
-//! A learned cross-domain reward as the foundation DQN's reward plug-in: every sampled
+//! A learned cross-domain reward as the foundation DQN's reward plug-in: every stored
 //! transition is rewarded by the state it arrives in, in batch on the device.
 
 use super::GoalReward;

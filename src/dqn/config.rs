@@ -40,6 +40,10 @@ pub struct DqnConfig {
     /// Environment steps of pure exploration before the first update.
     pub learning_starts: usize,
     pub gamma: f64,
+    /// Rewards summed before the target bootstraps (1: the DQN paper's one-step target; see
+    /// [`crate::replay::NStepBatch`]).
+    #[serde(default = "one_step")]
+    pub n_step: usize,
     /// Run a training round every `train_freq` environment steps...
     pub train_freq: usize,
     /// ...of this many gradient steps.
@@ -58,6 +62,11 @@ pub struct DqnConfig {
     pub stop_at_return: Option<f64>,
 }
 
+/// The one-step target, for configurations written before `n_step` existed.
+fn one_step() -> usize {
+    1
+}
+
 impl DqnConfig {
     /// Defaults tuned for `env` (CartPole and Acrobot follow the rl-zoo settings); other envs get
     /// the CartPole settings.
@@ -74,6 +83,7 @@ impl DqnConfig {
                 buffer_capacity: 50_000,
                 learning_starts: 0,
                 gamma: 0.99,
+                n_step: 1,
                 train_freq: 4,
                 gradient_steps: 4,
                 target_update: TargetUpdate::Hard { every: 250 },
@@ -99,6 +109,7 @@ impl DqnConfig {
                 buffer_capacity: 100_000,
                 learning_starts: 1_000,
                 gamma: 0.99,
+                n_step: 1,
                 train_freq: 256,
                 gradient_steps: 128,
                 target_update: TargetUpdate::Hard { every: 128 },
@@ -130,6 +141,7 @@ impl DqnConfig {
         let positive = [
             ("total_env_steps", self.total_env_steps),
             ("batch_size", self.batch_size),
+            ("n_step", self.n_step),
             ("buffer_capacity", self.buffer_capacity),
             ("train_freq", self.train_freq),
             ("eval_every", self.eval_every),

@@ -3,7 +3,10 @@
 use crate::replay::TransitionBatch;
 use burn::prelude::*;
 
-/// Computes the reward of each sampled transition, in batch, on the batch's device.
+/// Computes the reward of each transition the learner stores, in batch, on the batch's device.
+/// The trainer asks once per transition, before its next gradient step, and keeps the answer in
+/// the replay buffer (see [`crate::replay::ReplayBuffer::label_pending`]), so n-step returns can
+/// sum learned rewards and no reward is computed twice.
 ///
 /// Rewards that are a function of `(s, s')` (CDPR, IFO, PVO shaping) implement this; rewards that
 /// need an episode's history (motion-template PRF) are added by an env wrapper at step time and

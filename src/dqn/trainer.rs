@@ -4,7 +4,7 @@ use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdat
 use crate::evaluation::{EvalStats, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::{Greedy, Policy};
-use crate::replay::{ReplayBuffer, Transition};
+use crate::replay::{NStepBatch, ReplayBuffer, Transition};
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
@@ -60,15 +60,16 @@ pub struct DqnOutcome {
     pub reached_target: bool,
 }
 
-/// `y = r + gamma * (1 - terminated) * V(s')`: a time-limit truncation still bootstraps, a
-/// terminal state does not (eq. 23 with the terminal case made explicit).
+/// `y = r + discount * (1 - terminated) * V(s')`: a time-limit truncation still bootstraps, a
+/// terminal state does not (eq. 23 with the terminal case made explicit). `discount` is gamma
+/// for one-step transitions and `gamma^m` for n-step ones (see [`NStepBatch`]).
 pub fn td_targets(
     rewards: Tensor<1>,
     terminated: Tensor<1>,
     next_values: Tensor<1>,
-    gamma: f64,
+    discounts: Tensor<1>,
 ) -> Tensor<1> {
-    rewards + (terminated.neg() + 1.0) * next_values * gamma
+    rewards + (terminated.neg() + 1.0) * next_values * discounts
 }
 
 /// A DQN run's whole state; [`super::DqnCheckpoint`] saves and restores it.
@@ -275,24 +276,34 @@ impl DqnTrainer {
         self.buffer.push(transition)
     }
 
-    /// One Adam step on the Huber loss between `Q(s, a)` and the TD target, on a batch sampled
-    /// from the replay buffer (which must not be empty); returns the loss.
+    /// One Adam step on the Huber loss between `Q(s, a)` and the n-step TD target, on a batch
+    /// sampled from the replay buffer (which must not be empty); returns the loss. Transitions
+    /// stored since the last step get their rewards from `rewards` first.
     pub fn gradient_step(
         &mut self,
         rewards: &mut dyn RewardSource,
         bootstrap: &dyn BootstrapTarget,
     ) -> Result<f64> {
         let inner = self.device.clone().inner();
-        let batch = self
-            .buffer
-            .sample(self.config.batch_size, &mut self.rng, &inner);
+        self.buffer
+            .label_pending(&inner, |batch| rewards.rewards(batch))?;
+        let NStepBatch {
+            transitions: batch,
+            discounts,
+        } = self.buffer.sample_n_step(
+            self.config.batch_size,
+            self.config.n_step,
+            self.config.gamma,
+            &mut self.rng,
+            &inner,
+        );
         let online_inference = self.online.valid();
         let next_values = bootstrap.next_state_values(&batch, &online_inference, &self.target);
         let y = td_targets(
-            rewards.rewards(&batch),
+            batch.rewards.clone(),
             batch.terminated.clone(),
             next_values,
-            self.config.gamma,
+            discounts,
         );
 
         let actions = batch.actions.autodiff().unsqueeze_dim(1);

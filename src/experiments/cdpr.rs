@@ -121,6 +121,7 @@ pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
         buffer_capacity: 50_000,
         learning_starts: 1_000,
         gamma: 0.99,
+        n_step: 1,
         train_freq: 4,
         gradient_steps: 1,
         target_update: TargetUpdate::Hard { every: 500 },

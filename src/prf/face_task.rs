@@ -113,6 +113,7 @@ impl FaceTaskConfig {
                 buffer_capacity: 50_000,
                 learning_starts: 500,
                 gamma: 0.99,
+                n_step: 1,
                 train_freq: 1,
                 gradient_steps: 1,
                 target_update: TargetUpdate::Hard { every: 500 },

@@ -1,5 +1,6 @@
 //! PVO step 2 (§6.3.2): the learned values inside the foundation's DQN, as its two plug-ins.
-//! Both compute values in batch on the device, from the sampled replay batch.
+//! Both compute values in batch on the device: the target from the sampled replay batch, the
+//! shaping once per stored transition.
 
 use super::network_values::input_space;
 use crate::dqn::{BootstrapTarget, RewardSource};
