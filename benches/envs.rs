@@ -1,5 +1,6 @@
-//! Environment steps per second (CartPole-v1, Acrobot-v1, 10x10 mazes with their images), random
-//! actions, resets (maze generation) included.
+//! Environment steps per second (CartPole-v1, Acrobot-v1, 10x10 mazes with their images, the
+//! easy and hard platformers with their 64-pixel views), cycling through the actions, resets
+//! (level generation) included.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use perceptual_goals::envs::make;
@@ -8,7 +9,14 @@ fn env_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("env_steps");
     const STEPS: u64 = 1_000;
     group.throughput(Throughput::Elements(STEPS));
-    for name in ["cartpole", "acrobot", "maze", "maze-obstacles"] {
+    for name in [
+        "cartpole",
+        "acrobot",
+        "maze",
+        "maze-obstacles",
+        "platformer-easy",
+        "platformer-hard",
+    ] {
         let mut env = make(name).unwrap();
         let actions = env.spec().num_actions();
         let mut episode = 0;

@@ -11,6 +11,13 @@ pub enum EnvError {
     /// The agent can only be placed on a free cell inside the maze.
     #[error("cell (row {row}, column {col}) is not a free cell of the {size}x{size} maze")]
     NotAFreeCell { row: usize, col: usize, size: usize },
+    /// A level was asked for by an index its configured set does not hold.
+    #[error("level {index} is not one of the {levels} {split} levels (indices 0..{levels})")]
+    LevelOutOfSet {
+        index: u64,
+        levels: u64,
+        split: &'static str,
+    },
     #[error("unknown room colour '{name}'; known colours: {known}")]
     UnknownRoomColour { name: String, known: String },
     /// A speech recording is missing, is not a WAV file, or is cut short.

@@ -3,7 +3,8 @@
 //! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`]), and the
 //! simulators of the dissertation's experiments (classic control, the robot face of [`face`]
 //! with its human goal videos, the grid mazes of [`maze`], the coloured-room mazes of [`rooms`]
-//! with their handshape and speech goals in [`goals`], and the pouring videos of [`pouring`]).
+//! with their handshape and speech goals in [`goals`], the pouring videos of [`pouring`], and the
+//! CoinRun-like side-scroller of [`platformer`]).
 //! This crate knows nothing of learning and has no burn dependency, so it compiles fast and is
 //! usable on its own.
 
@@ -16,6 +17,7 @@ pub mod face;
 mod frame;
 pub mod goals;
 pub mod maze;
+pub mod platformer;
 pub mod pouring;
 mod raster;
 mod registry;
@@ -33,6 +35,7 @@ pub use face::{
 pub use frame::Frame;
 pub use image::RgbImage;
 pub use maze::{Maze, MazeConfig};
+pub use platformer::{Difficulty, Platformer, PlatformerConfig};
 pub use pouring::{PouringConfig, PouringVideo, render_pouring_video};
 pub use registry::{ENV_NAMES, make};
 pub use rooms::{RoomColour, Rooms, RoomsConfig, RoomsMaze};
