@@ -21,8 +21,9 @@ fn main() -> anyhow::Result<()> {
         with_overrides(&rooms_dqn(20_000), Some(std::path::Path::new(&args[1])))?;
     let level: u64 = args.get(2).map_or(Ok(1), |v| v.parse())?;
     let colour: RoomColour = args.get(3).map_or(Ok(RoomColour::Yellow), |v| v.parse())?;
+    let cell_pixels: usize = std::env::var("CELL_PIXELS").map_or(Ok(3), |v| v.parse())?;
     let rooms = RoomsConfig {
-        cell_pixels: 3,
+        cell_pixels,
         split: MazeSplit::Test,
         ..RoomsConfig::default()
     };
@@ -59,7 +60,7 @@ fn main() -> anyhow::Result<()> {
                 values.push_str("   . ");
                 continue;
             }
-            let picture = layout.render(cell, 3);
+            let picture = layout.render(cell, cell_pixels);
             let obs = Observation::Image(perceptual_goals::envs::Frame::from_rgb(&picture));
             let batch = stack([&obs], env.spec().observation, &device).unwrap();
             let q: Vec<f32> = q_net.forward(batch).into_data().iter().collect();

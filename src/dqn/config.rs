@@ -20,8 +20,12 @@ pub enum TargetUpdate {
 pub enum NetworkConfig {
     /// Fully connected, for vector states.
     Mlp { hidden: Vec<usize> },
-    /// The Nature CNN, for images.
+    /// The Nature CNN, for images of 36 pixels or more.
     NatureCnn,
+    /// The Nature CNN with a 6x6 stride-3 first convolution, for small pictures (27 pixels or
+    /// more) such as the 45x45 rooms mazes, where the paper's 8x8 stride-4 one leaves a 2x2 last
+    /// feature map that blurs which cell the agent is on.
+    SmallImageCnn,
 }
 
 /// Everything a DQN run needs besides the environment, the seed and the device.

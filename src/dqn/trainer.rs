@@ -102,26 +102,28 @@ pub fn build_network(network: &NetworkConfig, spec: &EnvSpec, device: &Device) -
                 .init(device),
         )),
         (
-            NetworkConfig::NatureCnn,
+            NetworkConfig::NatureCnn | NetworkConfig::SmallImageCnn,
             ObservationSpace::Image {
                 height,
                 width,
                 channels,
             },
         ) => {
-            if height < 36 || width < 36 {
+            let mut cnn = NatureCnnConfig::new(actions)
+                .with_channels(channels)
+                .with_height(height)
+                .with_width(width);
+            if *network == NetworkConfig::SmallImageCnn {
+                cnn = cnn.with_first_kernel(6).with_first_stride(3);
+            }
+            let min = cnn.min_side();
+            if height < min || width < min {
                 return Err(Error::Config(format!(
-                    "the Nature CNN needs images of at least 36x36, {} has {height}x{width}",
+                    "the {network:?} network needs images of at least {min}x{min}, {} has {height}x{width}",
                     spec.name
                 )));
             }
-            Ok(QNetwork::Cnn(
-                NatureCnnConfig::new(actions)
-                    .with_channels(channels)
-                    .with_height(height)
-                    .with_width(width)
-                    .init(device),
-            ))
+            Ok(QNetwork::Cnn(cnn.init(device)))
         }
         (network, space) => Err(Error::Config(format!(
             "network {network:?} does not fit the observations of {} ({space:?})",

@@ -110,21 +110,27 @@ impl CdprExperiment {
     }
 }
 
-/// DQN on a rooms maze picture: the Nature CNN, Adam 1e-4 and batch 32 (section 5.5).
+/// DQN on a rooms maze picture: Adam and batch 32 as in section 5.5, but the Nature CNN's first
+/// convolution is 6x6 at stride 3 (one maze cell per step), lr 5e-4, gamma 0.95 and a target
+/// copied every 25 gradient steps. With the paper's 8x8 stride 4 on these 45x45 pictures the last
+/// feature map is 2x2 and, with the standard reward, values stopped spreading a few cells out of
+/// the goal room (0 successes in 40,000 steps, at lr 1e-4 to 5e-4, targets every 25 to 500
+/// steps, 1- to 10-step returns); with 6x6 stride 3 the greedy policy reached the goal room from
+/// goal 2's start by 12,000 steps (`examples/rooms_dqn_probe.rs`).
 pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
     DqnConfig {
         total_env_steps,
-        network: NetworkConfig::NatureCnn,
-        learning_rate: 1e-4,
+        network: NetworkConfig::SmallImageCnn,
+        learning_rate: 5e-4,
         max_grad_norm: Some(10.0),
         batch_size: 32,
         buffer_capacity: 50_000,
         learning_starts: 1_000,
-        gamma: 0.99,
+        gamma: 0.95,
         n_step: 1,
         train_freq: 4,
         gradient_steps: 1,
-        target_update: TargetUpdate::Hard { every: 500 },
+        target_update: TargetUpdate::Hard { every: 25 },
         double_dqn: true,
         huber_delta: 1.0,
         exploration: LinearSchedule {
