@@ -5,7 +5,7 @@
 use burn::prelude::*;
 use perceptual_goals::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Start,
-    cdpr_towers, level_mazes, reward_map, room_accuracy,
+    cdpr_towers, level_mazes, random_walk_pictures, reward_map, room_accuracy,
 };
 use perceptual_goals::dqn::RewardSource;
 use perceptual_goals::envs::Env;
@@ -243,7 +243,7 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
     };
     let context = env.context_picture();
     let goal = bank.picture(RoomColour::Green, 0);
-    let mut source = GoalRewardSource::new(oracle, goal, &context, &device()).unwrap();
+    let mut source = GoalRewardSource::new(&oracle, goal, &context, &device()).unwrap();
     let mut buffer = ReplayBuffer::new(env.spec().observation, 64).unwrap();
     let mut expected = Vec::new();
     let mut observation = env.reset(3);
@@ -266,4 +266,38 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
     let batch = buffer.batch(&(0..40).collect::<Vec<_>>(), &device());
     let rewards: Vec<f32> = source.rewards(&batch).into_data().iter().collect();
     assert_eq!(rewards, expected);
+
+    // Standardised on a random walk: the walk's raw rewards give the shift and the scale.
+    let side = rooms.image_side();
+    let walk = random_walk_pictures(&mut env, 1000, 1, &device()).unwrap();
+    assert_eq!(walk.dims(), [1000, 3, side, side]);
+    let encoded = oracle.encode_goal(goal, &context, &device()).unwrap();
+    let raw: Vec<f32> = oracle
+        .rewards(walk.clone(), &encoded)
+        .into_data()
+        .iter()
+        .collect();
+    let mean = raw.iter().sum::<f32>() / raw.len() as f32;
+    let spread = (raw.iter().map(|r| (r - mean).powi(2)).sum::<f32>() / raw.len() as f32).sqrt();
+    assert!(
+        spread > 0.1,
+        "the walk visits the goal room and other cells"
+    );
+    let mut standardised = GoalRewardSource::new(&oracle, goal, &context, &device())
+        .unwrap()
+        .standardised(walk.clone())
+        .unwrap();
+    let rewards: Vec<f32> = standardised.rewards(&batch).into_data().iter().collect();
+    for (got, raw) in rewards.iter().zip(&expected) {
+        assert!((got - (raw - mean) / spread).abs() < 1e-4, "{got} vs {raw}");
+    }
+
+    // One state has no spread to standardise by.
+    let err = GoalRewardSource::new(&oracle, goal, &context, &device())
+        .unwrap()
+        .standardised(walk.slice([0..1]))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("cannot be standardised"), "{err}");
 }

@@ -23,7 +23,7 @@ pub use goal_domain::GoalDomain;
 pub use goal_maze::{GoalMaze, Start};
 pub use goal_pairs::level_mazes;
 pub use goal_reward::{Cdpr, GoalReward};
-pub use goal_reward_source::GoalRewardSource;
+pub use goal_reward_source::{GoalRewardSource, random_walk_pictures};
 pub use ifo::Ifo;
 pub use ifo_training::{ifo_translator, train_ifo};
 pub use reward_map::{RewardMap, reward_map};

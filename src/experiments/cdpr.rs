@@ -7,7 +7,7 @@ use crate::Result;
 use crate::atomic::write_png;
 use crate::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
-    level_mazes, reward_map, room_accuracy, train_cdpr, train_ifo,
+    level_mazes, random_walk_pictures, reward_map, room_accuracy, train_cdpr, train_ifo,
 };
 use crate::dqn::{
     DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource, TargetUpdate,
@@ -332,12 +332,18 @@ pub fn rl_run(
     };
     let mut source: Box<dyn RewardSource> = match reward {
         None => Box::new(EnvReward),
-        Some((learned, domain)) => Box::new(GoalRewardSource::new(
-            learned,
-            &goal_picture(domain, goal, rooms),
-            &env.context_picture(),
-            device,
-        )?),
+        Some((learned, domain)) => {
+            let chance_states = random_walk_pictures(&mut env, CALIBRATION_STEPS, seed, device)?;
+            Box::new(
+                GoalRewardSource::new(
+                    learned,
+                    &goal_picture(domain, goal, rooms),
+                    &env.context_picture(),
+                    device,
+                )?
+                .standardised(chance_states)?,
+            )
+        }
     };
     let mut trainer = DqnTrainer::new(experiment.dqn.clone(), env.spec(), seed, device)?;
     trainer.run(
@@ -348,6 +354,10 @@ pub fn rl_run(
         &mut (),
     )
 }
+
+/// Random moves whose pictures standardise a learned reward before RL (see
+/// [`GoalRewardSource::standardised`]): 20 episodes' worth.
+const CALIBRATION_STEPS: usize = 1_000;
 
 /// Greedy success on a goal: the evaluation episode spent a step in the goal's room (the standard
 /// reward's return is the number of such steps).
