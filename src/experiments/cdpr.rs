@@ -55,8 +55,8 @@ pub struct CdprExperiment {
 }
 
 impl CdprExperiment {
-    /// The dissertation's settings, five RL seeds. Mazes are drawn 3 pixels a cell (45x45
-    /// pictures: the Nature CNN needs 36 or more, handshapes lose their fingers below about 32).
+    /// The dissertation's settings, five RL seeds of 40,000 steps. Mazes are drawn 3 pixels a
+    /// cell (45x45 pictures: handshapes lose their fingers below about 32).
     /// SGD's step is 1e-3, not appendix A.2's 1e-4: on 30x30 handshape pictures, 1000 steps
     /// reached a `room_accuracy` of 0.66 at 1e-4 and 0.77 at 1e-3, and 3000 steps at 1e-3 reached
     /// 1.00 on 45x45 ones.
@@ -85,7 +85,7 @@ impl CdprExperiment {
                     colour: RoomColour::Yellow,
                 },
             ],
-            dqn: rooms_dqn(30_000),
+            dqn: rooms_dqn(40_000),
             seeds: 5,
             workers: 2,
             seed: 0,
@@ -93,7 +93,8 @@ impl CdprExperiment {
     }
 
     /// Fewer unseen mazes, half the CDPR steps (1500 already reached a `room_accuracy` of 1.00
-    /// on speech goals), one RL seed of 20,000 steps per goal and reward.
+    /// on speech goals), one RL seed of 30,000 steps per goal and reward (with the standard
+    /// reward, goal 1's room, 27 steps from its start, was first reached at 18,000 steps).
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
@@ -104,7 +105,7 @@ impl CdprExperiment {
             accuracy_mazes: 20,
             accuracy_samples: 5,
             seeds: 1,
-            dqn: rooms_dqn(20_000),
+            dqn: rooms_dqn(30_000),
             ..full
         }
     }
