@@ -134,6 +134,13 @@ fn handshapes_are_the_same_for_a_seed_and_differ_between_seeds() {
 }
 
 #[test]
+fn a_mid_grey_hand_on_a_saturated_backdrop_is_still_drawn() {
+    // Seed 699's green hand once made the backdrop search loop for ever.
+    let picture = handshape_image(RoomColour::Green, 699, SIDE);
+    assert_eq!(picture.dimensions(), (SIDE as u32, SIDE as u32));
+}
+
+#[test]
 fn handshape_letters_differ_more_than_samples_of_one_letter() {
     assert_colours_separate(
         |colour, seed| handshape_image(colour, seed, SIDE),

@@ -14,6 +14,11 @@ const WARM_HUES: std::ops::Range<f64> = 12.0..48.0;
 /// the hand always stands out.
 const MIN_CONTRAST: f64 = 70.0;
 const BLOTCHES: usize = 6;
+/// The saturations and values a backdrop's base tone is drawn from.
+const SATURATIONS: std::ops::Range<f64> = 0.2..0.7;
+const VALUES: std::ops::Range<f64> = 0.12..0.97;
+/// Values drawn before falling back to a sure contrast.
+const VALUE_DRAWS: usize = 1_000;
 
 /// The pattern over the backdrop's two tones.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,13 +50,27 @@ impl Backdrop {
     /// A backdrop drawn from `rng` whose brightness is far from `hand_luma`'s.
     pub fn draw(rng: &mut StdRng, hand_luma: f64) -> Self {
         let hue = rng.random_range(WARM_HUES);
-        let saturation = rng.random_range(0.2..0.7);
-        let value = loop {
-            let value: f64 = rng.random_range(0.12..0.97);
-            if (luma(hsv(hue, saturation, value)) - hand_luma).abs() >= MIN_CONTRAST {
-                break value;
-            }
-        };
+        let saturation = rng.random_range(SATURATIONS);
+        let contrast = |saturation, value| (luma(hsv(hue, saturation, value)) - hand_luma).abs();
+        let drawn = (0..VALUE_DRAWS)
+            .map(|_| rng.random_range(VALUES))
+            .find(|&value| contrast(saturation, value) >= MIN_CONTRAST);
+        // A mid-grey hand can sit within MIN_CONTRAST of every value of a strongly saturated
+        // tone; the palest tone's darkest and brightest values span more than twice
+        // MIN_CONTRAST, so one of them always stands out.
+        let (saturation, value) = drawn.map_or_else(
+            || {
+                let palest = SATURATIONS.start;
+                let (dark, bright) = (VALUES.start, VALUES.end);
+                let value = if contrast(palest, dark) > contrast(palest, bright) {
+                    dark
+                } else {
+                    bright
+                };
+                (palest, value)
+            },
+            |value| (saturation, value),
+        );
         let base = hsv(hue, saturation, value);
         let accent_value = (value + rng.random_range(-0.18..0.18)).clamp(0.08, 1.0);
         let accent = hsv(
@@ -135,6 +154,20 @@ mod tests {
             for (u, v) in [(0.1, 0.2), (0.5, 0.5), (0.9, 0.7)] {
                 let [r, g, b] = backdrop.colour_at(u, v).0;
                 assert!(r >= g && g >= b, "seed {seed}: {r} {g} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn mid_grey_hands_still_get_a_contrasting_backdrop() {
+        for hand in [80.0, 90.0, 100.0, 110.0, 120.0, 130.0] {
+            for seed in 0..300 {
+                let backdrop = Backdrop::draw(&mut StdRng::seed_from_u64(seed), hand);
+                let contrast = (luma(backdrop.base) - hand).abs();
+                assert!(
+                    contrast >= MIN_CONTRAST,
+                    "hand {hand}, seed {seed}: {contrast}"
+                );
             }
         }
     }
