@@ -295,7 +295,7 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
     // One state has no spread to standardise by.
     let err = GoalRewardSource::new(&oracle, goal, &context, &device())
         .unwrap()
-        .standardised(walk.slice([0..1]))
+        .standardised(walk.narrow(0, 0, 1))
         .err()
         .unwrap()
         .to_string();
