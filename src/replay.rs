@@ -258,14 +258,16 @@ impl ReplayBuffer {
         rng: &mut impl RngExt,
         device: &Device,
     ) -> NStepBatch {
+        self.n_step_batch(&self.draw_slots(batch_size, rng), n, gamma, device)
+    }
+
+    /// `count` slots drawn uniformly with replacement; panics on an empty buffer.
+    fn draw_slots(&self, count: usize, rng: &mut impl RngExt) -> Vec<usize> {
         assert!(
             !self.is_empty(),
             "cannot sample from an empty replay buffer"
         );
-        let starts: Vec<usize> = (0..batch_size)
-            .map(|_| rng.random_range(0..self.len))
-            .collect();
-        self.n_step_batch(&starts, n, gamma, device)
+        (0..count).map(|_| rng.random_range(0..self.len)).collect()
     }
 
     /// The n-step transitions starting at slots `starts` (see [`NStepBatch`]).
@@ -309,14 +311,7 @@ impl ReplayBuffer {
         rng: &mut impl RngExt,
         device: &Device,
     ) -> TransitionBatch {
-        assert!(
-            !self.is_empty(),
-            "cannot sample from an empty replay buffer"
-        );
-        let indices: Vec<usize> = (0..batch_size)
-            .map(|_| rng.random_range(0..self.len))
-            .collect();
-        self.batch(&indices, device)
+        self.batch(&self.draw_slots(batch_size, rng), device)
     }
 
     /// The transitions at `indices` (slot numbers, `0..len`), as tensors on `device`.
