@@ -1,9 +1,14 @@
 //! What DQN learned on a rooms maze with the standard reward: after training, the greedy action
-//! and the max Q-value on every free cell, beside the maze's rooms.
+//! (`^ v < >`, upper case in the goal room, `*` at the evaluation start) and the max Q-value on
+//! every free cell. It showed that with the paper's first convolution on 45x45 pictures values
+//! stop spreading a few cells out of the goal room.
 //!
 //! ```text
-//! cargo run --release --example rooms_dqn_probe -- DQN_CONFIG.toml [LEVEL] [COLOUR]
+//! CELL_PIXELS=3 cargo run --release --example rooms_dqn_probe -- DQN_KEYS.toml [LEVEL] [COLOUR]
 //! ```
+//!
+//! The TOML file overrides the CDPR experiment's rooms DQN settings; the maze is test level
+//! LEVEL (default 1) with the goal COLOUR (default yellow): goal 2 of the experiment.
 
 use perceptual_goals::cdpr::{GoalMaze, Start};
 use perceptual_goals::config_file::with_overrides;
@@ -17,8 +22,10 @@ use perceptual_goals::observations::stack;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
-    let config: DqnConfig =
-        with_overrides(&rooms_dqn(20_000), Some(std::path::Path::new(&args[1])))?;
+    let Some(keys) = args.get(1) else {
+        anyhow::bail!("usage: rooms_dqn_probe DQN_KEYS.toml [LEVEL] [COLOUR]");
+    };
+    let config: DqnConfig = with_overrides(&rooms_dqn(20_000), Some(std::path::Path::new(keys)))?;
     let level: u64 = args.get(2).map_or(Ok(1), |v| v.parse())?;
     let colour: RoomColour = args.get(3).map_or(Ok(RoomColour::Yellow), |v| v.parse())?;
     let cell_pixels: usize = std::env::var("CELL_PIXELS").map_or(Ok(3), |v| v.parse())?;
