@@ -1,6 +1,6 @@
 //! Environments for perceptual-goals.
 //!
-//! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`]), and the
+//! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`], [`FixedReset`]), and the
 //! simulators of the dissertation's experiments (classic control, the robot face of [`face`]
 //! with its human goal videos, the grid mazes of [`maze`], the coloured-room mazes of [`rooms`]
 //! with their handshape and speech goals in [`goals`], the pouring videos of [`pouring`], and the
@@ -14,6 +14,7 @@ mod colour;
 mod env;
 mod error;
 pub mod face;
+mod fixed_reset;
 mod frame;
 pub mod goals;
 pub mod maze;
@@ -32,6 +33,7 @@ pub use face::{
     ActionUnit, Expression, FaceConfig, FaceState, HumanStyle, RobotFace, human_expression_video,
     render_human_face, render_robot_face,
 };
+pub use fixed_reset::FixedReset;
 pub use frame::Frame;
 pub use image::RgbImage;
 pub use maze::{Maze, MazeConfig};
