@@ -7,8 +7,12 @@ use image::Rgb;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
-const FREE_COLOR: Rgb<u8> = Rgb([255, 255, 255]);
-const OBSTACLE_COLOR: Rgb<u8> = Rgb([0, 0, 0]);
+/// Free cells are dark and obstacles red, so the agent (blue) and the goal (green) are the only
+/// lit pixels of their channels: drawn on a white floor, a value network did not learn where
+/// they are relative to each other in 20,000 steps; on a dark one it did in about 6,000.
+const FREE_COLOR: Rgb<u8> = Rgb([0, 0, 0]);
+/// Obstacles, and the canvas around a maze smaller than it.
+pub const OBSTACLE_COLOR: Rgb<u8> = Rgb([192, 0, 0]);
 /// The agent's colour in observations, by which image code can find it.
 pub const AGENT_COLOR: Rgb<u8> = Rgb([0, 0, 255]);
 /// The goal's colour in observations (hidden under the agent once it arrives).
@@ -21,7 +25,7 @@ const GOAL_REWARD: f64 = 1.0;
 /// +1; the episode is truncated at the configured step limit.
 ///
 /// The observation is the whole maze as an RGB image, `cell_pixels` per cell side: free cells
-/// white, obstacles black, the agent blue and the goal green (the agent hides the goal once on
+/// black, obstacles red, the agent blue and the goal green (the agent hides the goal once on
 /// it).
 #[derive(Debug, Clone)]
 pub struct Maze {
