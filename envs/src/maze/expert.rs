@@ -18,7 +18,9 @@ pub struct ExpertOptions {
     /// Probability, at each step, of a uniformly random action (of all four) instead of A*'s.
     pub random_action_share: f64,
     /// Probability that an episode is cut, after a number of steps drawn uniformly from
-    /// `0..d` where `d` is the shortest distance from the start, so before the goal.
+    /// `1..d` where `d` is the shortest distance from the start, so before the goal but after
+    /// at least one step (an observer learns nothing from a lone picture). Starts next to the
+    /// goal are never cut.
     pub cut_probability: f64,
 }
 
@@ -82,8 +84,8 @@ impl MazeExpert {
     pub fn start_episode(&mut self, maze: &Maze) {
         let distance =
             maze.shortest_path_lengths_to_goal()[maze.layout().index(maze.agent())].unwrap_or(0);
-        self.cut_at = (self.rng.random_bool(self.options.cut_probability) && distance > 0)
-            .then(|| self.rng.random_range(0..distance));
+        self.cut_at = (self.rng.random_bool(self.options.cut_probability) && distance > 1)
+            .then(|| self.rng.random_range(1..distance));
     }
 
     /// The action to take in `maze` now; `None` when the expert stops, on the goal or at the
@@ -199,7 +201,10 @@ mod tests {
         assert_eq!(success_rate(&mut maze, options(0.3, 0.0), 100), 1.0);
         let half = success_rate(&mut maze, options(0.0, 0.5), 200);
         assert!((0.4..=0.6).contains(&half), "{half}");
-        assert_eq!(success_rate(&mut maze, options(0.0, 1.0), 100), 0.0);
+        // Every episode is cut but those starting beside the goal, which have no step to cut.
+        let beside = (0..100).filter(|&seed| start_distance(&mut maze, seed) == 1);
+        let beside = beside.count() as f64 / 100.0;
+        assert_eq!(success_rate(&mut maze, options(0.0, 1.0), 100), beside);
 
         let (mut optimal_steps, mut noisy_steps) = (0, 0);
         for seed in 0..100 {
@@ -216,7 +221,7 @@ mod tests {
     }
 
     #[test]
-    fn cut_episodes_stop_before_the_goal() {
+    fn cut_episodes_stop_before_the_goal_after_at_least_one_step() {
         let mut maze = obstacle_maze(10);
         for seed in 0..50 {
             let distance = start_distance(&mut maze, seed);
@@ -229,8 +234,16 @@ mod tests {
                 },
             )
             .unwrap();
-            assert!(!demo.reached_goal);
-            assert!(demo.observations.len() <= distance, "seed {seed}");
+            if distance > 1 {
+                assert!(!demo.reached_goal, "seed {seed}");
+                let len = demo.observations.len();
+                assert!((2..=distance).contains(&len), "seed {seed}: {len} pictures");
+            } else {
+                assert!(
+                    demo.reached_goal,
+                    "seed {seed}: a start beside the goal is never cut"
+                );
+            }
         }
     }
 
