@@ -1,4 +1,5 @@
-//! The Q-network a DQN trains: an MLP for vector states, the Nature CNN for images.
+//! The Q-network a DQN trains: an MLP for vector states (or small images, read as their
+//! flattened pixels), the Nature CNN for images.
 
 use crate::{MlpQNetwork, NatureCnn, ObservationBatch};
 use burn::prelude::*;
@@ -13,15 +14,13 @@ pub enum QNetwork {
 }
 
 impl QNetwork {
-    /// Q-values `[batch, num_actions]`; panics if the batch kind does not match the network
-    /// (vector batch for the MLP, images for the CNN), which the trainer rules out up front.
+    /// Q-values `[batch, num_actions]`; the MLP reads images as their flattened pixels. Panics
+    /// if the CNN gets vectors, which the trainer rules out up front.
     pub fn forward(&self, observations: ObservationBatch) -> Tensor<2> {
         match (self, observations) {
             (QNetwork::Mlp(net), ObservationBatch::Vector(x)) => net.forward(x),
             (QNetwork::Cnn(net), ObservationBatch::Image(x)) => net.forward(x),
-            (QNetwork::Mlp(_), ObservationBatch::Image(_)) => {
-                panic!("the MLP Q-network takes vector observations, got images")
-            }
+            (QNetwork::Mlp(net), ObservationBatch::Image(x)) => net.forward(x.flatten(1, 3)),
             (QNetwork::Cnn(_), ObservationBatch::Vector(_)) => {
                 panic!("the CNN Q-network takes images, got vector observations")
             }

@@ -18,7 +18,7 @@ pub enum TargetUpdate {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum NetworkConfig {
-    /// Fully connected, for vector states.
+    /// Fully connected, for vector states or small images (their pixels flattened).
     Mlp { hidden: Vec<usize> },
     /// The Nature CNN, for images of 36 pixels or more.
     NatureCnn,

@@ -24,3 +24,13 @@ impl RewardSource for EnvReward {
         batch.rewards.clone()
     }
 }
+
+/// The environment's reward times a positive constant. The greedy policy is unchanged, while
+/// the differences between actions' Q-values, which the network must resolve, grow with it.
+pub struct ScaledReward(pub f64);
+
+impl RewardSource for ScaledReward {
+    fn rewards(&mut self, batch: &TransitionBatch) -> Tensor<1> {
+        batch.rewards.clone().mul_scalar(self.0)
+    }
+}

@@ -1,7 +1,7 @@
 //! The DQN interaction loop: act epsilon-greedily, store, sample, regress on TD targets.
 
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
-use crate::evaluation::{EvalStats, evaluate};
+use crate::evaluation::{CurvePoint, EvalStats, evaluate};
 use crate::interaction::Interaction;
 use crate::policy::{Greedy, Policy};
 use crate::replay::{NStepBatch, ReplayBuffer, Transition};
@@ -32,6 +32,17 @@ pub struct EvalPoint {
     pub loss: Option<f64>,
     /// Wall time since the run started (resumed runs add to it).
     pub wall_seconds: f64,
+}
+
+impl EvalPoint {
+    /// The learning-curve point of this evaluation.
+    pub fn curve_point(&self) -> CurvePoint {
+        CurvePoint {
+            env_steps: self.env_steps,
+            eval_return_mean: self.eval_return_mean,
+            eval_return_std: self.eval_return_std,
+        }
+    }
 }
 
 /// Observes a run from the outside: progress and checkpoints. Both methods default to doing
@@ -96,8 +107,8 @@ pub struct DqnTrainer {
 pub fn build_network(network: &NetworkConfig, spec: &EnvSpec, device: &Device) -> Result<QNetwork> {
     let actions = spec.num_actions();
     match (network, spec.observation) {
-        (NetworkConfig::Mlp { hidden }, ObservationSpace::Vector { dim }) => Ok(QNetwork::Mlp(
-            MlpQNetworkConfig::new(dim, actions)
+        (NetworkConfig::Mlp { hidden }, space) => Ok(QNetwork::Mlp(
+            MlpQNetworkConfig::new(space.len(), actions)
                 .with_hidden(hidden.clone())
                 .init(device),
         )),

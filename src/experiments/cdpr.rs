@@ -401,11 +401,7 @@ pub fn rl_experiment(
         Ok(outcome
             .evaluations
             .iter()
-            .map(|p| CurvePoint {
-                env_steps: p.env_steps,
-                eval_return_mean: p.eval_return_mean,
-                eval_return_std: p.eval_return_std,
-            })
+            .map(|p| p.curve_point())
             .collect::<Vec<_>>())
     })?;
     let name = |choice: RewardChoice| match choice {
