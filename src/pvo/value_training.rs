@@ -2,7 +2,7 @@
 //! `t` in it, and regress `V(s_t)` on `gamma^(T-t-1)` (eq. 32).
 
 use super::PvoConfig;
-use super::shift_augmentation::shift_content;
+use super::shift_augmentation::{MAZE_MARGIN, shift_content};
 use super::targets::value_targets;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
@@ -51,7 +51,7 @@ impl ValueBatcher {
         let observation = &self.episodes[sample.episode][sample.step];
         match (sample.shift_seed, observation) {
             (Some(seed), Observation::Image(frame)) => {
-                Cow::Owned(Observation::Image(shift_content(frame, seed)))
+                Cow::Owned(Observation::Image(shift_content(frame, MAZE_MARGIN, seed)))
             }
             _ => Cow::Borrowed(observation),
         }
@@ -231,9 +231,9 @@ mod tests {
 
     #[test]
     fn the_batcher_shows_shifted_pictures_only_when_asked() {
-        // One white pixel in a black 8x8 picture, so shifting has room.
-        let mut pixels = vec![0u8; 8 * 8 * 3];
-        pixels[..3].copy_from_slice(&[255, 255, 255]);
+        // One dark pixel in an 8x8 picture of the margin colour, so shifting has room.
+        let mut pixels = MAZE_MARGIN.repeat(8 * 8);
+        pixels[..3].copy_from_slice(&[0, 0, 0]);
         let picture = Observation::Image(Frame::new(8, 8, 3, pixels).unwrap());
         let batcher = ValueBatcher {
             episodes: Arc::new(vec![vec![picture.clone(), picture.clone()]]),
