@@ -120,6 +120,7 @@ fn bad_inputs_are_clear_errors() {
 
 #[test]
 fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
+    use burn::module::Module;
     use perceptual_goals::dqn::{BootstrapTarget, RewardSource};
     use perceptual_goals::pvo::{PvoShaping, PvoValueTarget};
     use perceptual_goals::replay::{ReplayBuffer, Transition};
@@ -161,6 +162,11 @@ fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     let target = PvoValueTarget::new(&value, demos.space).unwrap();
     let bootstrapped = target.next_state_values(&batch, &q, &q);
     assert!(bootstrapped.all_close(v_next.clone(), None, None));
+    // The same task in other units: values and rewards scaled alike.
+    let doubled = target.scaled(2.0).next_state_values(&batch, &q, &q);
+    assert!(doubled.all_close(v_next.clone().mul_scalar(2.0), None, None));
+    let rewards = perceptual_goals::dqn::ScaledReward(2.0).rewards(&batch);
+    assert!(rewards.all_close(batch.rewards.clone().mul_scalar(2.0), None, None));
 
     let mut shaping = PvoShaping::new(&value, demos.space, 0.9).unwrap();
     let expected = v_next.mul_scalar(0.9) - v_now + 0.5;
@@ -174,6 +180,29 @@ fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     let error = PvoValueTarget::new(&value, other).unwrap_err().to_string();
     assert!(error.contains("10x10x3"), "{error}");
     assert!(PvoShaping::new(&value, demos.space, 0.0).is_err());
+
+    // The potential is the value in units of the targets' spread the network learned.
+    let spread = 0.25;
+    let scaled = ValueNetworkConfig::new(3, 10, 10)
+        .with_value_scale(spread)
+        .try_init(&device)
+        .unwrap()
+        .load_record(value.clone().into_record());
+    let (v_now, v_next) = (
+        images(&frames[..n]).mul_scalar(spread),
+        images(&frames[1..=n]).mul_scalar(spread),
+    );
+    let mut shaping = PvoShaping::new(&scaled, demos.space, 0.9).unwrap();
+    let expected = (v_next.mul_scalar(0.9) - v_now).div_scalar(spread) + 0.5;
+    assert!(shaping.rewards(&batch).all_close(expected, None, None));
+    let flat = ValueNetworkConfig::new(3, 10, 10)
+        .with_value_scale(0.0)
+        .try_init(&device)
+        .unwrap();
+    let error = PvoShaping::new(&flat, demos.space, 0.9)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("value_scale"), "{error}");
 }
 
 #[test]

@@ -1,15 +1,18 @@
 //! `pgs pvo train`: learn values from observation-only demonstrations (PVO step 1) and score
-//! them on unseen mazes or videos.
+//! them on unseen mazes or videos. `pgs pvo rl`: DQN on an unseen maze with the sparse reward,
+//! with those values as its bootstrap target, or with them as a shaping reward (PVO step 2).
 
-use clap::{Args, Subcommand};
+use super::dqn::{METRICS_HEADER, metrics_row};
+use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::config_file;
 use perceptual_goals::data::{self, Demonstrations, Episode};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::MazeFamily;
 use perceptual_goals::experiments::Report;
 use perceptual_goals::experiments::pvo::{
-    PvoExperiment, maze_values, pouring_values, video_experiment,
+    MazeExpert, PvoExperiment, maze_values, pouring_values, video_experiment,
 };
+use perceptual_goals::pvo::{PvoRlMethod, load_value_network, maze_rl_run};
 use perceptual_goals::run_output::{RunDir, Summary};
 use serde_json::json;
 use std::path::PathBuf;
@@ -25,6 +28,52 @@ pub struct PvoArgs {
 enum PvoCommand {
     /// Learn a value network from demonstrations and score it on unseen ones.
     Train(TrainArgs),
+    /// DQN on an unseen maze: sparse reward, PVO value or PVO shaping.
+    Rl(RlArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FamilyChoice {
+    Empty,
+    Obstacles,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodChoice {
+    Sparse,
+    Value,
+    Shaping,
+}
+
+#[derive(Args)]
+struct RlArgs {
+    /// sparse (the +1 goal reward alone), value (bootstrap from the learned value, eq. 35-36)
+    /// or shaping (the potential-based reward of eq. 37).
+    #[arg(long, value_enum)]
+    method: MethodChoice,
+    /// The value network `pgs pvo train --demos maze` saved (its `pvo/empty` or
+    /// `pvo/obstacles` folder); needed by value and shaping.
+    #[arg(long)]
+    values: Option<PathBuf>,
+    /// Maze family: `empty` or `obstacles` (the quick reproduction's by default).
+    #[arg(long, value_enum)]
+    family: Option<FamilyChoice>,
+    /// Which unseen (test-split) maze to play.
+    #[arg(long, default_value_t = 0)]
+    level: u64,
+    /// Training interaction.
+    #[arg(long)]
+    env_steps: Option<usize>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
+    device: DeviceChoice,
+    /// Output directory: config.json, metrics.csv, summary.json.
+    #[arg(long)]
+    out: PathBuf,
+    /// TOML file overriding the maze RL settings (`size`, `max_steps`, `[dqn]`).
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -63,7 +112,71 @@ struct TrainArgs {
 pub fn run(args: PvoArgs) -> anyhow::Result<()> {
     match args.command {
         PvoCommand::Train(args) => train(args),
+        PvoCommand::Rl(args) => rl(args),
     }
+}
+
+fn rl(args: RlArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let device = super::common::device(args.device)?;
+    let method = match args.method {
+        MethodChoice::Sparse => PvoRlMethod::Sparse,
+        MethodChoice::Value => PvoRlMethod::Value,
+        MethodChoice::Shaping => PvoRlMethod::Shaping,
+    };
+    let mut maze =
+        config_file::with_overrides(&PvoExperiment::quick().rl.maze, args.config.as_deref())?;
+    if let Some(family) = args.family {
+        maze.family = match family {
+            FamilyChoice::Empty => MazeFamily::Empty,
+            FamilyChoice::Obstacles => MazeFamily::Obstacles,
+        };
+    }
+    if let Some(steps) = args.env_steps {
+        maze.dqn.total_env_steps = steps;
+    }
+    maze.dqn.validate().map_err(anyhow::Error::msg)?;
+    let value = match (&args.values, method) {
+        (Some(dir), _) => Some(load_value_network(dir, &device)?),
+        (None, PvoRlMethod::Sparse) => None,
+        (None, _) => anyhow::bail!("--method {} needs --values DIR", method.name()),
+    };
+    let out = RunDir::create(&args.out)?;
+    out.write_config(&json!({
+        "method": format!("pvo-{}", method.name()), "values": args.values, "level": args.level,
+        "seed": args.seed, "device": args.device, "maze": maze,
+    }))?;
+    let outcome = maze_rl_run(
+        &maze,
+        method,
+        value.as_ref(),
+        args.level,
+        args.seed,
+        &device,
+    )?;
+    let rows: Vec<_> = outcome.evaluations.iter().map(metrics_row).collect();
+    out.write_metrics(&METRICS_HEADER, &rows)?;
+    let last = outcome.evaluations.last();
+    let reached = last.map(|p| maze.reached_goal(p.eval_return_mean));
+    out.write_summary(&Summary {
+        method: format!("pvo-{}", method.name()),
+        env: format!("maze-{:?}-{}", maze.family, maze.size).to_lowercase(),
+        seed: args.seed,
+        env_steps: outcome.env_steps,
+        demo_transitions: 0,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        eval_return_mean: last.map(|p| p.eval_return_mean),
+        eval_return_std: last.map(|p| p.eval_return_std),
+        eval_episodes: maze.dqn.eval_episodes,
+        extra: serde_json::Map::from_iter([("reached_goal".to_string(), json!(reached))]),
+    })?;
+    println!(
+        "PVO {} on unseen level {}: final greedy return {}",
+        method.name(),
+        args.level,
+        last.map_or("none".into(), |p| format!("{:.0}", p.eval_return_mean))
+    );
+    Ok(())
 }
 
 fn train(args: TrainArgs) -> anyhow::Result<()> {
@@ -110,7 +223,14 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     report.heading(1, &format!("PVO values learned from {source}"));
     let (result, transitions) = match (maze_family, source) {
         (Some(family), _) => {
-            let result = maze_values(&experiment, family, out.dir(), &device, &mut report)?;
+            let (result, _) = maze_values(
+                &experiment,
+                family,
+                MazeExpert::Optimal,
+                out.dir(),
+                &device,
+                &mut report,
+            )?;
             let transitions = result["demo_transitions"].as_u64().unwrap_or(0) as usize;
             (result, transitions)
         }

@@ -6,6 +6,7 @@ pub mod ilpo;
 mod parallel;
 pub mod prf;
 pub mod pvo;
+pub mod pvo_rl;
 mod report;
 
 pub use parallel::parallel_map;

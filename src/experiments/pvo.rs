@@ -1,7 +1,9 @@
 //! Chapter 6's value experiments (`pgs reproduce pvo`): values learned from A* demonstrations
 //! on mazes of sizes 4-20 and scored on unseen 25x25 mazes (Fig. 20, `value_spearman`), and
-//! values learned from 10 pouring videos and scored on unseen ones (Fig. 21).
+//! values learned from 10 pouring videos and scored on unseen ones (Fig. 21); then DQN with the
+//! maze values on unseen mazes (as Fig. 23, in `pvo_rl`).
 
+use super::pvo_rl::{self, PvoRlExperiment, RlValues};
 use super::{Report, one_epoch_plan};
 use crate::Result;
 use crate::atomic::write_png;
@@ -9,12 +11,14 @@ use crate::data::Demonstrations;
 use crate::evaluation::mean;
 use crate::plot::{Curve, learning_curves};
 use crate::pvo::{
-    CANVAS_CELLS, PvoConfig, heat_map, maze_demonstrations, mean_spearman, pouring_demonstrations,
-    save_value_network, train_value_network, unseen_value_maps, video_values,
+    CANVAS_CELLS, MazeRlConfig, PvoConfig, goal_reached_share, heat_map, maze_demonstrations,
+    maze_dqn, mean_spearman, pouring_demonstrations, save_value_network, train_value_network,
+    unseen_value_maps, video_values,
 };
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{ExpertOptions, MazeFamily};
 use perceptual_goals_envs::pouring::PouringConfig;
+use perceptual_goals_models::ValueNetwork;
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -32,17 +36,22 @@ pub struct PvoExperiment {
     pub unseen_videos: usize,
     pub pouring_video: PouringConfig,
     pub pouring: PvoConfig,
+    /// DQN on unseen mazes with the maze values (Fig. 23's comparison).
+    pub rl: PvoRlExperiment,
     pub seed: u64,
 }
 
 impl PvoExperiment {
     /// The dissertation's scale: appendix A.3's network and 100,000 steps, with the shift
-    /// augmentation on mazes (without it the network memorises the demonstrated paths).
+    /// augmentation on mazes (without it the network memorises the demonstrated paths) and Adam
+    /// 1e-3 there (the appendix's 2e-5 is far below the 1e-3 the narrowed network needed to
+    /// leave its plateau; not yet run at full width); RL with 5 seeds of 20,000 env steps.
     pub fn full() -> Self {
         Self {
             maze_episodes: 1000,
             unseen_mazes: 20,
             maze: PvoConfig {
+                learning_rate: 1e-3,
                 shift_augmentation: true,
                 ..PvoConfig::default()
             },
@@ -53,21 +62,34 @@ impl PvoExperiment {
                 validation_share: 0.0,
                 ..PvoConfig::default()
             },
+            rl: PvoRlExperiment {
+                maze: MazeRlConfig {
+                    family: MazeFamily::Empty,
+                    size: CANVAS_CELLS,
+                    max_steps: 100,
+                    dqn: maze_dqn(20_000),
+                },
+                seeds: 5,
+                workers: 2,
+            },
             seed: 0,
         }
     }
 
     /// A narrowed network (filters 16-32-32-32-32) and fewer steps, for two CPU cores; on the
-    /// 25x25 maze pictures also smaller kernels (5-3-3-2-1), four times faster a step.
+    /// 25x25 maze pictures also smaller kernels (5-3-3-2-1), four times faster a step, and Adam
+    /// 1e-3 (at 3e-4 the maze values had not left their plateau by 8,000 steps); RL with 3
+    /// seeds of 6,000 env steps.
     pub fn quick() -> Self {
+        let full = Self::full();
         let narrow = PvoConfig {
             filters: [16, 32, 32, 32, 32],
             ..PvoConfig::default()
         };
         Self {
             maze: PvoConfig {
-                steps: 10_000,
-                learning_rate: 3e-4,
+                steps: 15_000,
+                learning_rate: 1e-3,
                 kernels: [5, 3, 3, 2, 1],
                 shift_augmentation: true,
                 ..narrow.clone()
@@ -78,7 +100,15 @@ impl PvoExperiment {
                 validation_share: 0.0,
                 ..narrow
             },
-            ..Self::full()
+            rl: PvoRlExperiment {
+                maze: MazeRlConfig {
+                    dqn: maze_dqn(6_000),
+                    ..full.rl.maze.clone()
+                },
+                seeds: 3,
+                ..full.rl.clone()
+            },
+            ..full
         }
     }
 }
@@ -90,18 +120,36 @@ fn family_name(family: MazeFamily) -> &'static str {
     }
 }
 
-/// Trains on one maze family, saves the network and four heat maps under `out/pvo/<family>`,
-/// and returns the family's summary: `value_spearman` and each unseen maze's.
+/// Which demonstrations a maze value network learns from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MazeExpert {
+    /// A*: every episode a shortest path to the goal.
+    Optimal,
+    /// A* with random actions and cut episodes, reaching the goal about two times in three.
+    Suboptimal,
+}
+
+/// Trains on one maze family's demonstrations, saves the network and four heat maps under
+/// `out/pvo/<family>` (`<family>_suboptimal` for the sub-optimal expert), and returns the
+/// family's summary (`value_spearman`, each unseen maze's, the demonstrations' success rate)
+/// with the network.
 pub fn maze_values(
     experiment: &PvoExperiment,
     family: MazeFamily,
+    expert: MazeExpert,
     out: &Path,
     device: &Device,
     report: &mut Report,
-) -> Result<Value> {
-    let name = family_name(family);
-    let dir = out.join("pvo").join(name);
-    let demos = maze_demonstrations(family, experiment.maze_episodes, ExpertOptions::OPTIMAL)?;
+) -> Result<(Value, ValueNetwork)> {
+    let (name, options) = match expert {
+        MazeExpert::Optimal => (family_name(family).to_string(), ExpertOptions::OPTIMAL),
+        MazeExpert::Suboptimal => (
+            format!("{}_suboptimal", family_name(family)),
+            ExpertOptions::TWO_THIRDS_SUCCESS,
+        ),
+    };
+    let dir = out.join("pvo").join(&name);
+    let demos = maze_demonstrations(family, experiment.maze_episodes, options)?;
     let value = train_value_network(
         &demos,
         &experiment.maze,
@@ -129,11 +177,13 @@ pub fn maze_values(
         );
     }
     let spearman = mean_spearman(&maps);
-    Ok(json!({
+    let summary = json!({
         "value_spearman": spearman,
         "per_maze": maps.iter().map(|m| m.spearman).collect::<Vec<_>>(),
         "demo_transitions": demos.transitions(),
-    }))
+        "demo_success": goal_reached_share(&demos),
+    });
+    Ok((summary, value))
 }
 
 /// Trains on the pouring videos, scores the unseen ones, and plots their values (Fig. 21),
@@ -227,9 +277,35 @@ pub fn run(
     report: &mut Report,
 ) -> Result<Value> {
     report.heading(2, "PVO: values from observation (chapter 6)");
-    let empty = maze_values(experiment, MazeFamily::Empty, out, device, report)?;
-    let obstacles = maze_values(experiment, MazeFamily::Obstacles, out, device, report)?;
+    let optimal = MazeExpert::Optimal;
+    let (empty, empty_value) =
+        maze_values(experiment, MazeFamily::Empty, optimal, out, device, report)?;
+    let (obstacles, obstacles_value) = maze_values(
+        experiment,
+        MazeFamily::Obstacles,
+        optimal,
+        out,
+        device,
+        report,
+    )?;
     let pouring = pouring_values(experiment, out, device, report)?;
+    let rl_family = experiment.rl.maze.family;
+    let (suboptimal, suboptimal_value) = maze_values(
+        experiment,
+        rl_family,
+        MazeExpert::Suboptimal,
+        out,
+        device,
+        report,
+    )?;
+    let values = RlValues {
+        optimal: match rl_family {
+            MazeFamily::Empty => &empty_value,
+            MazeFamily::Obstacles => &obstacles_value,
+        },
+        suboptimal: Some(&suboptimal_value),
+    };
+    let rl = pvo_rl::run(&experiment.rl, &values, out, device, report)?;
     let figure = |v: &Value| v["value_spearman"].as_f64();
     let three = |v: &Value| figure(v).map_or("undefined".into(), |r| format!("{r:.3}"));
     report.table(
@@ -258,7 +334,9 @@ pub fn run(
             "obstacles": figure(&obstacles),
             "pouring": figure(&pouring),
         },
-        "mazes": { "empty": empty, "obstacles": obstacles },
+        "rl": rl["rl"],
+        "rl_suboptimal": rl["rl_suboptimal"],
+        "mazes": { "empty": empty, "obstacles": obstacles, "suboptimal": suboptimal },
         "pouring": pouring,
         "config": experiment,
     }))

@@ -37,10 +37,23 @@ impl Values {
     }
 }
 
+/// The spread of the targets `value` was trained on (its `value_scale`), checked to be positive.
+pub fn value_spread(value: &ValueNetwork) -> Result<f64> {
+    let spread = value.config().value_scale;
+    if spread.is_finite() && spread > 0.0 {
+        Ok(f64::from(spread))
+    } else {
+        Err(Error::Config(format!(
+            "the value network's value_scale (its targets' spread) must be positive, got {spread}"
+        )))
+    }
+}
+
 /// Eq. 35-36: `y = r + gamma * V(s')`, the learned value in place of `max_a Q_target(s', a)`.
 #[derive(Debug, Clone)]
 pub struct PvoValueTarget {
     values: Values,
+    scale: f64,
 }
 
 impl PvoValueTarget {
@@ -48,7 +61,17 @@ impl PvoValueTarget {
     pub fn new(value: &ValueNetwork, space: ObservationSpace) -> Result<Self> {
         Ok(Self {
             values: Values::new(value, space)?,
+            scale: 1.0,
         })
+    }
+
+    /// Bootstraps from `factor * V(s')`, for a run whose rewards are scaled by the same
+    /// `factor` ([`crate::dqn::ScaledReward`]): the same task in other units.
+    pub fn scaled(self, factor: f64) -> Self {
+        Self {
+            scale: factor,
+            ..self
+        }
     }
 }
 
@@ -59,25 +82,34 @@ impl BootstrapTarget for PvoValueTarget {
         _online: &QNetwork,
         _target: &QNetwork,
     ) -> Tensor<1> {
-        self.values.of(&batch.next_observations)
+        self.values
+            .of(&batch.next_observations)
+            .mul_scalar(self.scale)
     }
 }
 
-/// Eq. 37: the potential-based shaping reward `r + gamma * V(s') - V(s)` (Ng et al. 1999), which
-/// keeps the optimal policy of the task reward `r`.
+/// Eq. 37: the potential-based shaping reward `r + gamma * Phi(s') - Phi(s)` (Ng et al. 1999),
+/// which keeps the optimal policy of the task reward `r` for any potential. The potential is the
+/// value in units of its training targets' spread, `Phi = V / spread`: with `V = gamma^d` a
+/// step towards the goal changes `V` by about 1% while a 25x25 maze's values spread over about
+/// 7%, and at that raw scale DQN's greedy policy lost the goal again after finding it.
 #[derive(Debug, Clone)]
 pub struct PvoShaping {
     values: Values,
     gamma: f64,
+    /// `1 / spread`, the targets' standard deviation the network was trained with.
+    potential_scale: f64,
 }
 
 impl PvoShaping {
     /// `gamma` must be the DQN's discount for the shaping to leave the optimal policy unchanged.
     pub fn new(value: &ValueNetwork, space: ObservationSpace, gamma: f64) -> Result<Self> {
         super::check_gamma(gamma)?;
+        let spread = value_spread(value)?;
         Ok(Self {
             values: Values::new(value, space)?,
             gamma,
+            potential_scale: 1.0 / spread,
         })
     }
 }
@@ -86,6 +118,7 @@ impl RewardSource for PvoShaping {
     fn rewards(&mut self, batch: &TransitionBatch) -> Tensor<1> {
         let next = self.values.of(&batch.next_observations);
         let now = self.values.of(&batch.observations);
-        batch.rewards.clone() + next.mul_scalar(self.gamma) - now
+        let shaping = (next.mul_scalar(self.gamma) - now).mul_scalar(self.potential_scale);
+        batch.rewards.clone() + shaping
     }
 }

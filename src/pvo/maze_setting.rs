@@ -9,7 +9,10 @@ use crate::data::{Demonstrations, record_maze_episode};
 use crate::evaluation::mean;
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
-use perceptual_goals_envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
+use perceptual_goals_envs::Observation;
+use perceptual_goals_envs::maze::{
+    ExpertOptions, GOAL_COLOR, Maze, MazeConfig, MazeFamily, MazeSplit,
+};
 use perceptual_goals_models::ValueNetwork;
 use std::ops::RangeInclusive;
 
@@ -46,6 +49,20 @@ pub fn maze_demonstrations(
         .collect::<Result<Vec<_>>>()?;
     let name = mazes[0].spec().name;
     Demonstrations::new(recorded, Some(name), &|i| format!("A* episode {i}").into())
+}
+
+/// The share of maze demonstrations that end on their goal: their last picture no longer shows
+/// the goal, which the agent hides once on it.
+pub fn goal_reached_share(demos: &Demonstrations) -> f64 {
+    let reached = demos
+        .episodes
+        .iter()
+        .filter(|episode| match episode.observations.last() {
+            Some(Observation::Image(frame)) => !frame.pixels.chunks(3).any(|p| p == GOAL_COLOR.0),
+            _ => false,
+        })
+        .count();
+    reached as f64 / demos.episodes.len().max(1) as f64
 }
 
 /// Value maps of the first `count` unseen (test-split) levels of `size`.

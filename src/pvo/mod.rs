@@ -7,6 +7,7 @@
 
 mod dqn_plugins;
 mod heat_map;
+mod maze_rl;
 mod maze_setting;
 mod network_values;
 mod shift_augmentation;
@@ -16,11 +17,12 @@ mod value_map;
 mod value_training;
 mod video_values;
 
-pub use dqn_plugins::{PvoShaping, PvoValueTarget};
+pub use dqn_plugins::{PvoShaping, PvoValueTarget, value_spread};
 pub use heat_map::heat_map;
+pub use maze_rl::{MazeRlConfig, PvoRlMethod, maze_dqn, maze_rl_run};
 pub use maze_setting::{
-    CANVAS_CELLS, TRAINING_SIZES, maze_config, maze_demonstrations, mean_spearman,
-    unseen_value_maps,
+    CANVAS_CELLS, TRAINING_SIZES, goal_reached_share, maze_config, maze_demonstrations,
+    mean_spearman, unseen_value_maps,
 };
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
@@ -48,8 +50,9 @@ pub struct PvoConfig {
     /// size of the dissertation's; smaller images want them scaled down.
     #[serde(default = "appendix_kernels")]
     pub kernels: [usize; 5],
-    /// Shows each sampled picture with its non-black content moved to a random place where it
-    /// fits (see `shift_augmentation`): mazes on a larger canvas, not video frames.
+    /// Shows each sampled picture with its content moved to a random place where it fits, on a
+    /// margin of the maze's obstacle colour (see `shift_augmentation`): for mazes on a larger
+    /// canvas, not video frames.
     #[serde(default)]
     pub shift_augmentation: bool,
 }

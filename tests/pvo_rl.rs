@@ -1,0 +1,56 @@
+//! PVO step 2 on unseen mazes: the runs `pgs pvo rl` and `pgs reproduce pvo` make.
+
+use perceptual_goals::device::ndarray;
+use perceptual_goals::envs::maze::MazeFamily;
+use perceptual_goals::pvo::{MazeRlConfig, PvoRlMethod, maze_dqn, maze_rl_run};
+use perceptual_goals_models::ValueNetworkConfig;
+
+/// A 3x3 unseen maze on the 25x25 canvas, short episodes and a short run.
+fn small_maze(env_steps: usize) -> MazeRlConfig {
+    let mut dqn = maze_dqn(env_steps);
+    dqn.learning_starts = 200;
+    dqn.eval_every = 250;
+    MazeRlConfig {
+        family: MazeFamily::Empty,
+        size: 3,
+        max_steps: 12,
+        dqn,
+    }
+}
+
+#[test]
+fn sparse_dqn_learns_a_small_unseen_maze_and_evaluates_with_a_step_cost() {
+    let config = small_maze(3_000);
+    let outcome = maze_rl_run(&config, PvoRlMethod::Sparse, None, 0, 0, &ndarray()).unwrap();
+    assert_eq!(outcome.evaluations.len(), 3_000 / 250);
+    for point in &outcome.evaluations {
+        let r = point.eval_return_mean;
+        // Reached at step k: 1 - k (k <= 4 on a 3x3 grid would be a shortest path); missed: -12.
+        assert!(r == -12.0 || (-11.0..=0.0).contains(&r), "return {r}");
+        assert_eq!(config.reached_goal(r), r > -12.0);
+        assert_eq!(r.fract(), 0.0, "one unit of cost a step");
+    }
+    let last = outcome.evaluations.last().unwrap().eval_return_mean;
+    assert!(
+        config.reached_goal(last),
+        "greedy return {last} after 3000 steps"
+    );
+}
+
+#[test]
+fn pvo_value_and_shaping_need_a_value_network_for_the_maze_pictures() {
+    let config = small_maze(300);
+    for method in [PvoRlMethod::Value, PvoRlMethod::Shaping] {
+        let error = maze_rl_run(&config, method, None, 0, 0, &ndarray())
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("needs a value network"), "{error}");
+    }
+    let wrong = ValueNetworkConfig::new(3, 10, 10)
+        .try_init(&ndarray())
+        .unwrap();
+    let error = maze_rl_run(&config, PvoRlMethod::Value, Some(&wrong), 0, 0, &ndarray())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("10x10x3"), "{error}");
+}
