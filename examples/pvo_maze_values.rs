@@ -21,6 +21,7 @@ use perceptual_goals::pvo::{
     CANVAS_CELLS, PvoConfig, TRAINING_SIZES, maze_config, maze_demonstrations, mean_spearman,
     train_value_network, unseen_value_maps, value_map, video_values,
 };
+use perceptual_goals::rank_correlation::spearman;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -107,6 +108,32 @@ fn main() -> anyhow::Result<()> {
             "value_spearman on 20 unseen {size}x{size} mazes: mean {:.3}, per maze {rhos:.2?}",
             mean_spearman(&maps)
         );
+        println!(
+            "  a value that ignores obstacles (minus the Manhattan distance) would score {:.3}",
+            manhattan_spearman(family, size)?
+        );
     }
     Ok(())
+}
+
+/// The mean `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen
+/// mazes: the reference a value blind to obstacles reaches.
+fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<f64> {
+    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    let rhos = (0..20u64)
+        .map(|level| {
+            maze.reset(level);
+            let layout = maze.layout();
+            let distances = maze.shortest_path_lengths_to_goal();
+            let (manhattan, path): (Vec<f64>, Vec<f64>) = layout
+                .free_cells()
+                .map(|cell| {
+                    let path = distances[layout.index(cell)].unwrap_or(0) as f64;
+                    (-(cell.manhattan_distance(maze.goal()) as f64), -path)
+                })
+                .unzip();
+            spearman(&manhattan, &path).unwrap_or(0.0)
+        })
+        .collect::<Vec<_>>();
+    Ok(perceptual_goals::evaluation::mean(&rhos))
 }
