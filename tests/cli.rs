@@ -407,3 +407,71 @@ fn cdpr_train_then_rl_write_their_outputs_and_name_a_missing_reward() {
     let error = String::from_utf8_lossy(&missing.stderr);
     assert!(error.contains("config.json"), "{error}");
 }
+
+#[test]
+fn pvo_rl_runs_with_saved_values_and_names_missing_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let trained = dir.path().join("values");
+    let train = pgs(&[
+        "pvo",
+        "train",
+        "--demos",
+        "maze",
+        "--episodes",
+        "20",
+        "--steps",
+        "3",
+        // Scoring values every cell of 20 unseen 25x25 mazes: Flex does it 3x faster.
+        "--device",
+        "flex",
+        "--out",
+        trained.to_str().unwrap(),
+    ]);
+    assert!(
+        train.status.success(),
+        "{}",
+        String::from_utf8_lossy(&train.stderr)
+    );
+    let config = dir.path().join("rl.toml");
+    std::fs::write(
+        &config,
+        "max_steps = 20\n[dqn]\nlearning_starts = 50\neval_every = 100\ntrain_freq = 10\n",
+    )
+    .unwrap();
+    let out = dir.path().join("shaping");
+    let rl = pgs(&[
+        "pvo",
+        "rl",
+        "--method",
+        "shaping",
+        "--values",
+        trained.join("pvo/empty").to_str().unwrap(),
+        "--env-steps",
+        "200",
+        "--device",
+        "ndarray",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(rl.status.success(), "{}", String::from_utf8_lossy(&rl.stderr));
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["method"], "pvo-shaping");
+    assert_eq!(summary["env_steps"], 200);
+    let greedy = summary["eval_return_mean"].as_f64().unwrap();
+    assert!((-20.0..=0.0).contains(&greedy), "step-cost return {greedy}");
+    assert!(out.join("metrics.csv").exists());
+
+    let run = pgs(&[
+        "pvo",
+        "rl",
+        "--method",
+        "value",
+        "--out",
+        dir.path().join("bad").to_str().unwrap(),
+    ]);
+    assert!(!run.status.success());
+    let error = String::from_utf8_lossy(&run.stderr);
+    assert!(error.contains("--values"), "{error}");
+}
