@@ -117,6 +117,7 @@ pub fn maze_rl_run(
     device: &Device,
 ) -> Result<DqnOutcome> {
     let mut env = FixedReset::new(Maze::new(config.training_maze())?, level);
+    // Built once here so that a bad configuration is an error, not a panic in the closure.
     Maze::new(config.evaluation_maze())?;
     let make_eval_env = || -> Box<dyn Env> {
         let maze = Maze::new(config.evaluation_maze()).expect("checked above");
@@ -139,8 +140,8 @@ pub fn maze_rl_run(
         ),
         PvoRlMethod::Value => {
             // In units of the values' spread, as the shaping is: at the raw scale neighbouring
-            // cells' targets differ by about 1%, and the greedy policy of one seed in three
-            // lost the goal it had found.
+            // cells' targets differ by about 1%, and (with a gradient step every four env
+            // steps) one seed in three ended its run off the goal.
             let value = needs_value()?;
             let units = 1.0 / value_spread(value)?;
             let target = PvoValueTarget::new(value, space)?.scaled(units);
