@@ -455,7 +455,11 @@ fn pvo_rl_runs_with_saved_values_and_names_missing_ones() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(rl.status.success(), "{}", String::from_utf8_lossy(&rl.stderr));
+    assert!(
+        rl.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rl.stderr)
+    );
     let summary = json(&out.join("summary.json"));
     assert_eq!(summary["method"], "pvo-shaping");
     assert_eq!(summary["env_steps"], 200);
