@@ -4,7 +4,7 @@
 //! maze values on unseen mazes (as Fig. 23, in `pvo_rl`).
 
 use super::pvo_rl::{self, PvoRlExperiment, RlValues};
-use super::{Report, one_epoch_plan};
+use super::{Report, one_epoch_plan, parallel_map};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::data::Demonstrations;
@@ -38,6 +38,8 @@ pub struct PvoExperiment {
     pub pouring: PvoConfig,
     /// DQN on unseen mazes with the maze values (Fig. 23's comparison).
     pub rl: PvoRlExperiment,
+    /// Trainings run at once: the three maze value networks, then the DQN runs.
+    pub workers: usize,
     pub seed: u64,
 }
 
@@ -70,8 +72,8 @@ impl PvoExperiment {
                     dqn: maze_dqn(20_000),
                 },
                 seeds: 5,
-                workers: 2,
             },
+            workers: 2,
             seed: 0,
         }
     }
@@ -106,7 +108,6 @@ impl PvoExperiment {
                     ..full.rl.maze.clone()
                 },
                 seeds: 3,
-                ..full.rl.clone()
             },
             ..full
         }
@@ -277,27 +278,27 @@ pub fn run(
     report: &mut Report,
 ) -> Result<Value> {
     report.heading(2, "PVO: values from observation (chapter 6)");
-    let optimal = MazeExpert::Optimal;
-    let (empty, empty_value) =
-        maze_values(experiment, MazeFamily::Empty, optimal, out, device, report)?;
-    let (obstacles, obstacles_value) = maze_values(
-        experiment,
-        MazeFamily::Obstacles,
-        optimal,
-        out,
-        device,
-        report,
-    )?;
-    let pouring = pouring_values(experiment, out, device, report)?;
     let rl_family = experiment.rl.maze.family;
-    let (suboptimal, suboptimal_value) = maze_values(
-        experiment,
-        rl_family,
-        MazeExpert::Suboptimal,
-        out,
-        device,
-        report,
-    )?;
+    let trainings = [
+        (MazeFamily::Empty, MazeExpert::Optimal),
+        (MazeFamily::Obstacles, MazeExpert::Optimal),
+        (rl_family, MazeExpert::Suboptimal),
+    ];
+    let mut trained = parallel_map(&trainings, experiment.workers, |&(family, expert)| {
+        let mut section = Report::default();
+        let (summary, value) = maze_values(experiment, family, expert, out, device, &mut section)?;
+        Ok((summary, value, section))
+    })?
+    .into_iter();
+    let mut next = || {
+        let (summary, value, section) = trained.next().expect("one result per training");
+        report.append(section);
+        (summary, value)
+    };
+    let (empty, empty_value) = next();
+    let (obstacles, obstacles_value) = next();
+    let (suboptimal, suboptimal_value) = next();
+    let pouring = pouring_values(experiment, out, device, report)?;
     let values = RlValues {
         optimal: match rl_family {
             MazeFamily::Empty => &empty_value,
@@ -305,7 +306,14 @@ pub fn run(
         },
         suboptimal: Some(&suboptimal_value),
     };
-    let rl = pvo_rl::run(&experiment.rl, &values, out, device, report)?;
+    let rl = pvo_rl::run(
+        &experiment.rl,
+        &values,
+        experiment.workers,
+        out,
+        device,
+        report,
+    )?;
     let figure = |v: &Value| v["value_spearman"].as_f64();
     let three = |v: &Value| figure(v).map_or("undefined".into(), |r| format!("{r:.3}"));
     report.table(

@@ -20,8 +20,6 @@ pub struct PvoRlExperiment {
     pub maze: MazeRlConfig,
     /// Runs per method, seed `i` on unseen level `i`.
     pub seeds: usize,
-    /// Runs trained at once.
-    pub workers: usize,
 }
 
 /// One run's learning curve: greedy return (negative step cost) at each evaluation.
@@ -36,9 +34,11 @@ pub struct RlValues<'a> {
 
 /// Runs every method (and shaping with the sub-optimal values), draws success and return
 /// curves into `out/pvo/`, and returns the summary's `rl` and `rl_suboptimal` objects.
+/// `workers` runs train at once.
 pub fn run(
     experiment: &PvoRlExperiment,
     values: &RlValues,
+    workers: usize,
     out: &Path,
     device: &Device,
     report: &mut Report,
@@ -54,7 +54,7 @@ pub fn run(
     let runs_to_make: Vec<(usize, u64)> = (0..jobs.len())
         .flat_map(|job| (0..experiment.seeds as u64).map(move |seed| (job, seed)))
         .collect();
-    let finished = parallel_map(&runs_to_make, experiment.workers, |&(job, seed)| {
+    let finished = parallel_map(&runs_to_make, workers, |&(job, seed)| {
         let (_, method, value) = jobs[job];
         let outcome = maze_rl_run(&experiment.maze, method, value, seed, seed, device)?;
         Ok(outcome

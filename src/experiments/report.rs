@@ -11,6 +11,11 @@ pub struct Report {
 }
 
 impl Report {
+    /// Adds `section`'s text after this report's (a part built on another thread).
+    pub fn append(&mut self, section: Report) {
+        self.text.push_str(&section.text);
+    }
+
     pub fn heading(&mut self, level: usize, title: &str) {
         self.text
             .push_str(&format!("{} {title}\n\n", "#".repeat(level)));
