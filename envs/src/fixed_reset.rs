@@ -13,11 +13,6 @@ impl<E: Env> FixedReset<E> {
     pub fn new(inner: E, seed: u64) -> Self {
         Self { inner, seed }
     }
-
-    /// The wrapped environment (e.g. to read its layout).
-    pub fn inner(&self) -> &E {
-        &self.inner
-    }
 }
 
 impl<E: Env> Env for FixedReset<E> {

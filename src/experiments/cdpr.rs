@@ -2,7 +2,7 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::{Report, mean_curve, one_epoch_plan, parallel_map};
+use super::{Report, mean_curve, one_epoch_plan, parallel_map, success_curve};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::cdpr::{
@@ -415,14 +415,7 @@ pub fn rl_experiment(
             .iter()
             .zip(&runs)
             .filter(|(job, _)| job.reward == choice)
-            .map(|(_, run)| {
-                run.iter()
-                    .map(|p| CurvePoint {
-                        eval_return_mean: success(p.eval_return_mean),
-                        ..p.clone()
-                    })
-                    .collect()
-            })
+            .map(|(_, run)| success_curve(run, success))
             .collect();
         let finals: Vec<f64> = successes
             .iter()

@@ -28,6 +28,17 @@ fn one_epoch_plan(dir: &Path) -> TrainingPlan {
     }
 }
 
+/// `run` with each greedy return replaced by `success_of(return)`, 1 or 0: a success-rate curve
+/// once averaged over runs.
+pub fn success_curve(run: &[CurvePoint], success_of: impl Fn(f64) -> f64) -> Vec<CurvePoint> {
+    run.iter()
+        .map(|p| CurvePoint {
+            eval_return_mean: success_of(p.eval_return_mean),
+            ..p.clone()
+        })
+        .collect()
+}
+
 /// Mean over runs at each evaluation point (runs share their evaluation steps), with the
 /// half-width of a normal 95% confidence band.
 pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {

@@ -2,7 +2,7 @@
 //! and PVO shaping, one unseen maze per seed, with values learned from the A* expert; then
 //! shaping again with values learned from the sub-optimal expert (robustness).
 
-use super::{Report, mean_curve, parallel_map};
+use super::{Report, mean_curve, parallel_map, success_curve};
 use crate::Result;
 use crate::evaluation::{CurvePoint, mean};
 use crate::plot::{Curve, learning_curves};
@@ -73,26 +73,20 @@ pub fn run(
     };
     let maze = &experiment.maze;
     let successes = |runs: &[Run]| -> Vec<Run> {
-        runs.iter()
-            .map(|run| {
-                run.iter()
-                    .map(|p| CurvePoint {
-                        eval_return_mean: f64::from(u8::from(
-                            maze.reached_goal(p.eval_return_mean),
-                        )),
-                        ..p.clone()
-                    })
-                    .collect()
-            })
-            .collect()
+        let reached = |r: f64| f64::from(u8::from(maze.reached_goal(r)));
+        runs.iter().map(|run| success_curve(run, reached)).collect()
     };
     let mut rl = serde_json::Map::new();
     let mut rows = Vec::new();
+    let mut sparse_returns = Vec::new();
     let (mut success_curves, mut return_curves) = (Vec::new(), Vec::new());
     for name in ["sparse", "value", "shaping"] {
         let runs = runs_of(name);
         let success = mean_curve(&successes(&runs));
         let returns = mean_curve(&runs);
+        if name == "sparse" {
+            sparse_returns = returns.clone();
+        }
         let (steps_to_90, final_success, final_return) = (
             steps_to(&success, 0.9),
             success.last().map(|p| p.1),
@@ -161,11 +155,9 @@ pub fn run(
     );
     report.figure("Greedy success rate", "pvo/rl_success.png");
     report.figure("Greedy return", "pvo/rl_return.png");
-    let suboptimal = values.suboptimal.map(|_| {
-        let sparse = mean_curve(&runs_of("sparse"));
-        let shaping = mean_curve(&runs_of("shaping_suboptimal"));
-        (sparse, shaping)
-    });
+    let suboptimal = values
+        .suboptimal
+        .map(|_| (sparse_returns, mean_curve(&runs_of("shaping_suboptimal"))));
     let rl_suboptimal = match suboptimal {
         None => Value::Null,
         Some((sparse, shaping)) => {
