@@ -1,15 +1,16 @@
-//! ILPO's action remapping network (§7.2.3, appendix A.4.1.1): `pi_xi(a | z, E_a(s))`, which
-//! turns the latent policy's choice into an action of the real environment.
+//! ILPO's action remapping network (§7.2.3, appendices A.4.1.1 and A.4.2.1):
+//! `pi_xi(a | z, E_a(s))`, which turns the latent policy's choice into an action of the real
+//! environment.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
+use crate::{ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`ActionRemapNetwork`].
 #[derive(Config, Debug)]
 pub struct ActionRemapNetworkConfig {
-    /// Size of the state vector.
+    /// Size of the state vector (of the flat picture, for pictures).
     pub state_dim: usize,
     /// Number of latent actions |Z|.
     pub num_latents: usize,
@@ -24,13 +25,15 @@ pub struct ActionRemapNetworkConfig {
     /// Leak of every leaky ReLU.
     #[config(default = 0.2)]
     pub negative_slope: f64,
+    /// For pictures: the convolutional `E_a`; `None` for vector states.
+    pub image: Option<ConvEncoderConfig>,
 }
 
 /// `pi_xi(a|z, s) = softmax(FC_|A|(FC_32(lrelu(FC_64(lrelu([FC_256(onehot z), E_a(s)]))))))`, with its
 /// own state embedding `E_a` shaped like `E_p`.
 #[derive(Module, Debug)]
 pub struct ActionRemapNetwork {
-    embedding: StateEmbedding,
+    embedding: ObservationEncoder,
     latent_encoder: Linear,
     fc1: Linear,
     fc2: Linear,
@@ -40,19 +43,40 @@ pub struct ActionRemapNetwork {
 }
 
 impl ActionRemapNetworkConfig {
+    /// The A.4.2.1 network for pictures: `E_a` as `encoder` (the same layers as `E_p`) and
+    /// hidden layers of 64 and 64.
+    pub fn image(encoder: ConvEncoderConfig, num_latents: usize, num_actions: usize) -> Self {
+        Self::new(
+            encoder.channels * encoder.height * encoder.width,
+            num_latents,
+            num_actions,
+        )
+        .with_hidden([64, 64])
+        .with_image(Some(encoder))
+    }
+
+    /// Panics for pictures the encoder's layers do not fit (callers check).
     pub fn init(&self, device: &Device) -> ActionRemapNetwork {
-        let embedding =
-            StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let (embedding, embedding_dim): (ObservationEncoder, usize) = match &self.image {
+            Some(encoder) => {
+                let encoder = encoder.clone().with_negative_slope(self.negative_slope);
+                let dim = encoder
+                    .output_dim()
+                    .unwrap_or_else(|reason| panic!("{reason}"));
+                (encoder.init(device).into(), dim)
+            }
+            None => {
+                let embedding = StateEmbeddingConfig::new(self.state_dim)
+                    .with_negative_slope(self.negative_slope);
+                (embedding.init(device).into(), embedding.output_dim)
+            }
+        };
         ActionRemapNetwork {
             latent_encoder: glorot_linear(self.num_latents, self.latent_width, device),
-            fc1: glorot_linear(
-                self.latent_width + embedding.output_dim,
-                self.hidden[0],
-                device,
-            ),
+            fc1: glorot_linear(self.latent_width + embedding_dim, self.hidden[0], device),
             fc2: glorot_linear(self.hidden[0], self.hidden[1], device),
             output: glorot_linear(self.hidden[1], self.num_actions, device),
-            embedding: embedding.init(device),
+            embedding,
             activation: LeakyReluConfig::new()
                 .with_negative_slope(self.negative_slope)
                 .init(),

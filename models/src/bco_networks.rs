@@ -1,15 +1,15 @@
-//! BCO's two networks (appendix A.4.1.3): an inverse dynamics model that labels expert
-//! transitions with actions, and the policy cloned from those labels.
+//! BCO's two networks (appendices A.4.1.3 and A.4.2.2): an inverse dynamics model that labels
+//! expert transitions with actions, and the policy cloned from those labels.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
+use crate::{ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
 /// Configuration of [`InverseDynamics`] and [`BcoPolicy`].
 #[derive(Config, Debug)]
 pub struct BcoNetworksConfig {
-    /// Size of the state vector.
+    /// Size of the state vector (of the flat picture, for pictures).
     pub state_dim: usize,
     /// Number of discrete actions.
     pub num_actions: usize,
@@ -19,12 +19,14 @@ pub struct BcoNetworksConfig {
     /// Leak of every leaky ReLU.
     #[config(default = 0.2)]
     pub negative_slope: f64,
+    /// For pictures: the convolutional embedding; `None` for vector states.
+    pub image: Option<ConvEncoderConfig>,
 }
 
 /// `f(a|s, s') = softmax(FC_|A|(lrelu([E_p(s), E_p(s')])))`: one embedding for both states.
 #[derive(Module, Debug)]
 pub struct InverseDynamics {
-    embedding: StateEmbedding,
+    embedding: ObservationEncoder,
     output: Linear,
     activation: LeakyRelu,
 }
@@ -32,7 +34,7 @@ pub struct InverseDynamics {
 /// `pi(a|s) = softmax(FC_|A|(FC_32(lrelu(FC_64(E_p(s))))))`.
 #[derive(Module, Debug)]
 pub struct BcoPolicy {
-    embedding: StateEmbedding,
+    embedding: ObservationEncoder,
     fc1: Linear,
     fc2: Linear,
     output: Linear,
@@ -40,8 +42,35 @@ pub struct BcoPolicy {
 }
 
 impl BcoNetworksConfig {
-    fn embedding(&self) -> StateEmbeddingConfig {
-        StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope)
+    /// The A.4.2.2 networks for pictures: a small embedding `Conv_15 -> lrelu -> Conv_30`
+    /// (BCO overfit with ILPO's), policy layers of 64 and 64.
+    pub fn image(channels: usize, height: usize, width: usize, num_actions: usize) -> Self {
+        Self::new(channels * height * width, num_actions)
+            .with_policy_hidden([64, 64])
+            .with_image(Some(ConvEncoderConfig::new(
+                channels,
+                height,
+                width,
+                vec![15, 30],
+            )))
+    }
+
+    /// The embedding and its output size; panics for pictures the layers do not fit.
+    fn embedding(&self, device: &Device) -> (ObservationEncoder, usize) {
+        match &self.image {
+            Some(encoder) => {
+                let encoder = encoder.clone().with_negative_slope(self.negative_slope);
+                let dim = encoder
+                    .output_dim()
+                    .unwrap_or_else(|reason| panic!("{reason}"));
+                (encoder.init(device).into(), dim)
+            }
+            None => {
+                let embedding = StateEmbeddingConfig::new(self.state_dim)
+                    .with_negative_slope(self.negative_slope);
+                (embedding.init(device).into(), embedding.output_dim)
+            }
+        }
     }
 
     fn activation(&self) -> LeakyRelu {
@@ -51,22 +80,22 @@ impl BcoNetworksConfig {
     }
 
     pub fn init_inverse(&self, device: &Device) -> InverseDynamics {
-        let embedding = self.embedding();
+        let (embedding, dim) = self.embedding(device);
         InverseDynamics {
-            output: glorot_linear(2 * embedding.output_dim, self.num_actions, device),
-            embedding: embedding.init(device),
+            output: glorot_linear(2 * dim, self.num_actions, device),
+            embedding,
             activation: self.activation(),
         }
     }
 
     pub fn init_policy(&self, device: &Device) -> BcoPolicy {
-        let embedding = self.embedding();
+        let (embedding, dim) = self.embedding(device);
         let [h1, h2] = self.policy_hidden;
         BcoPolicy {
-            fc1: glorot_linear(embedding.output_dim, h1, device),
+            fc1: glorot_linear(dim, h1, device),
             fc2: glorot_linear(h1, h2, device),
             output: glorot_linear(h2, self.num_actions, device),
-            embedding: embedding.init(device),
+            embedding,
             activation: self.activation(),
         }
     }

@@ -39,6 +39,16 @@ pub fn glorot_part(
     linear
 }
 
+/// TF-slim's convolution initialiser: Glorot-uniform over `k x k` receptive fields. burn's
+/// Xavier initialisers need a fan-out that its convolutions do not pass.
+pub(crate) fn glorot_conv(c_in: usize, c_out: usize, kernel: usize) -> Initializer {
+    let bound = glorot_bound(c_in * kernel * kernel, c_out * kernel * kernel);
+    Initializer::Uniform {
+        min: -bound,
+        max: bound,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

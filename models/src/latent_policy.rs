@@ -1,7 +1,10 @@
-//! ILPO's latent policy network (dissertation §7.2.2, appendix A.4.1.1): a latent forward model
-//! `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
+//! ILPO's latent policy network (dissertation §7.2.2, appendices A.4.1.1 and A.4.2.1): a latent
+//! forward model `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
 
-use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear, glorot_part};
+use crate::image_generator::{ImageGeneratorShape, ImageLatentGenerator};
+use crate::{
+    ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear, glorot_part,
+};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
@@ -9,7 +12,7 @@ use burn::tensor::activation::softmax;
 /// Configuration of [`LatentPolicyNetwork`].
 #[derive(Config, Debug)]
 pub struct LatentPolicyNetworkConfig {
-    /// Size of the state vector.
+    /// Size of the state vector (of the flat picture, for pictures).
     pub state_dim: usize,
     /// Number of latent actions |Z| (independent of the number of real actions).
     pub num_latents: usize,
@@ -22,6 +25,9 @@ pub struct LatentPolicyNetworkConfig {
     /// Leak of every leaky ReLU.
     #[config(default = 0.2)]
     pub negative_slope: f64,
+    /// For pictures: the convolutional `E_p`, mirrored by the generator's transposed
+    /// convolutions; `None` for vector states.
+    pub image: Option<ConvEncoderConfig>,
 }
 
 /// `G(s, z) = FC_dim(lrelu(FC_128(lrelu(FC_256([lrelu(FC_256(onehot z)), lrelu(E_p(s))])))))`,
@@ -73,14 +79,24 @@ pub(crate) fn one_hot(indices: Tensor<1, Int>, n: usize) -> Tensor<2> {
     }
 }
 
-/// The latent policy network: embedding `E_p`, generator `G` and prior `pi(z|s)`.
+/// The generator that fits the observations.
+#[derive(Module, Debug)]
+#[allow(clippy::large_enum_variant)] // built once per network; no boxing needed
+enum Generator {
+    Vector(LatentGenerator),
+    Image(ImageLatentGenerator),
+}
+
+/// The latent policy network: embedding `E_p`, generator `G` and prior `pi(z|s)`. For pictures
+/// every tensor of states is flat, `[batch, C * H * W]`, and so are the predicted differences.
 #[derive(Module, Debug)]
 pub struct LatentPolicyNetwork {
-    embedding: StateEmbedding,
-    generator: LatentGenerator,
+    embedding: ObservationEncoder,
+    generator: Generator,
     prior: Linear,
     activation: LeakyRelu,
     num_latents: usize,
+    state_dim: usize,
 }
 
 /// What the network predicts for a batch of states.
@@ -103,19 +119,34 @@ pub struct LatentPolicyLosses {
 }
 
 impl LatentPolicyNetworkConfig {
+    /// The A.4.2.1 network for pictures: `E_p` as [`ConvEncoderConfig::ilpo`], a 120-wide
+    /// latent code, and transposed convolutions mirroring `E_p` back to the picture's size.
+    pub fn image(encoder: ConvEncoderConfig, num_latents: usize) -> Self {
+        Self::new(
+            encoder.channels * encoder.height * encoder.width,
+            num_latents,
+        )
+        .with_latent_width(120)
+        .with_image(Some(encoder))
+    }
+
+    /// Panics for |Z| = 0 or pictures the encoder's layers do not fit (callers check both).
     pub fn init(&self, device: &Device) -> LatentPolicyNetwork {
         assert!(
             self.num_latents > 0,
             "ILPO needs at least one latent action"
         );
-        let embedding =
-            StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
-        let concatenated = self.latent_width + embedding.output_dim;
         let activation = LeakyReluConfig::new()
             .with_negative_slope(self.negative_slope)
             .init();
+        if let Some(encoder) = &self.image {
+            return self.init_image(encoder, activation, device);
+        }
+        let embedding =
+            StateEmbeddingConfig::new(self.state_dim).with_negative_slope(self.negative_slope);
+        let concatenated = self.latent_width + embedding.output_dim;
         LatentPolicyNetwork {
-            generator: LatentGenerator {
+            generator: Generator::Vector(LatentGenerator {
                 latent_encoder: glorot_linear(self.num_latents, self.latent_width, device),
                 fc1_latent: glorot_part(
                     self.latent_width,
@@ -134,11 +165,38 @@ impl LatentPolicyNetworkConfig {
                 fc2: glorot_linear(self.latent_width, self.generator_hidden, device),
                 output: glorot_linear(self.generator_hidden, self.state_dim, device),
                 activation: activation.clone(),
-            },
+            }),
             prior: glorot_linear(embedding.output_dim, self.num_latents, device),
-            embedding: embedding.init(device),
+            embedding: embedding.init(device).into(),
             activation,
             num_latents: self.num_latents,
+            state_dim: self.state_dim,
+        }
+    }
+
+    fn init_image(
+        &self,
+        encoder: &ConvEncoderConfig,
+        activation: LeakyRelu,
+        device: &Device,
+    ) -> LatentPolicyNetwork {
+        let encoder = encoder.clone().with_negative_slope(self.negative_slope);
+        let dim = encoder
+            .output_dim()
+            .unwrap_or_else(|reason| panic!("{reason}"));
+        let shape = ImageGeneratorShape {
+            num_latents: self.num_latents,
+            latent_width: self.latent_width,
+            encoder_widths: encoder.widths.clone(),
+            channels: encoder.channels,
+        };
+        LatentPolicyNetwork {
+            generator: Generator::Image(shape.init(activation.clone(), device)),
+            prior: glorot_linear(dim, self.num_latents, device),
+            embedding: encoder.init(device).into(),
+            activation,
+            num_latents: self.num_latents,
+            state_dim: self.state_dim,
         }
     }
 }
@@ -148,12 +206,33 @@ impl LatentPolicyNetwork {
         self.num_latents
     }
 
+    /// Size of the (flat) states it takes.
+    pub fn state_dim(&self) -> usize {
+        self.state_dim
+    }
+
     /// Generator outputs and prior logits for `[batch, dim]` states.
     pub fn forward(&self, states: Tensor<2>) -> LatentPrediction {
-        let embedded = self.activation.forward(self.embedding.forward(states));
-        LatentPrediction {
-            deltas: self.generator.forward(embedded.clone(), self.num_latents),
-            prior_logits: self.prior.forward(embedded),
+        match (&self.embedding, &self.generator) {
+            (ObservationEncoder::Image(encoder), Generator::Image(generator)) => {
+                let maps = encoder.feature_maps(encoder.unflatten(states));
+                let last = maps.last().expect("at least one layer").clone();
+                let embedded = self.activation.forward(last.flatten(1, 3));
+                LatentPrediction {
+                    deltas: generator.forward(maps, self.num_latents),
+                    prior_logits: self.prior.forward(embedded),
+                }
+            }
+            (_, Generator::Vector(generator)) => {
+                let embedded = self.activation.forward(self.embedding.forward(states));
+                LatentPrediction {
+                    deltas: generator.forward(embedded.clone(), self.num_latents),
+                    prior_logits: self.prior.forward(embedded),
+                }
+            }
+            (ObservationEncoder::Vector(_), Generator::Image(_)) => {
+                unreachable!("the config builds an image generator with an image encoder")
+            }
         }
     }
 
@@ -236,6 +315,60 @@ mod tests {
             );
             assert_eq!(net.closest_latent(s, next, true).dims(), [5]);
         }
+    }
+
+    /// 3x8x8 pictures with one lit pixel on row 4 at `column`.
+    fn dot_picture(column: usize) -> Vec<f32> {
+        let mut picture = vec![0.0; 3 * 8 * 8];
+        picture[4 * 8 + column] = 1.0;
+        picture
+    }
+
+    #[test]
+    fn picture_networks_predict_frame_differences_of_the_picture_size() {
+        let device = device();
+        let encoder = ConvEncoderConfig::new(3, 8, 8, vec![4, 8, 8]);
+        let net = LatentPolicyNetworkConfig::image(encoder, 3).init(&device);
+        let p = net.forward(Tensor::zeros([2, 3 * 8 * 8], &device));
+        assert_eq!(p.deltas.dims(), [2, 3, 3 * 8 * 8]);
+        assert_eq!(p.prior_logits.dims(), [2, 3]);
+        assert_eq!(net.embed(Tensor::zeros([2, 192], &device)).dims(), [2, 8]);
+    }
+
+    #[test]
+    fn a_picture_network_learns_where_a_dot_moves() {
+        // A dot left of the middle steps left, one right of it steps right.
+        let device = device();
+        device.seed(2);
+        let columns = [1usize, 2, 3, 4, 5, 6];
+        let next_column = |c: usize| if c < 4 { c - 1 } else { c + 1 };
+        let stack = |f: &dyn Fn(usize) -> Vec<f32>| {
+            let values: Vec<f32> = columns.iter().flat_map(|&c| f(c)).collect();
+            Tensor::<1>::from_floats(values.as_slice(), &device).reshape([6, 192])
+        };
+        let states = stack(&dot_picture);
+        let next = stack(&|c| dot_picture(next_column(c)));
+        let encoder = ConvEncoderConfig::new(3, 8, 8, vec![8, 16, 16]);
+        let mut net = LatentPolicyNetworkConfig::image(encoder, 2).init(&device);
+        let mut optim = AdamConfig::new().with_beta_1(0.5).init();
+        for _ in 0..300 {
+            let losses = net.losses(states.clone(), next.clone());
+            let grads =
+                GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+            net = optim.step(2e-3, net, grads);
+        }
+        let net = net.valid();
+        let (s, next) = (states.inner(), next.inner());
+        // Predicting "the dot leaves" without where it goes would leave an error of 1.
+        let losses = net.losses(s.clone(), next.clone());
+        assert!(losses.min.into_scalar::<f32>() < 0.1);
+        assert!(losses.expectation.into_scalar::<f32>() < 0.2);
+        let picked: Vec<i64> = net.greedy_latent(s.clone()).try_to_vec_as::<i64>().unwrap();
+        let closest: Vec<i64> = net
+            .closest_latent(s, next, true)
+            .try_to_vec_as::<i64>()
+            .unwrap();
+        assert_eq!(picked, closest);
     }
 
     #[test]

@@ -30,6 +30,15 @@ impl ObservationBatch {
         }
     }
 
+    /// Every observation as one row `[batch, dim]`; pictures channel by channel (`C * H * W`),
+    /// the layout [`crate::ConvEncoder::forward`] reads.
+    pub fn flatten(self) -> Tensor<2> {
+        match self {
+            ObservationBatch::Vector(t) => t,
+            ObservationBatch::Image(t) => t.flatten(1, 3),
+        }
+    }
+
     /// The `[batch, dim]` tensor of a vector batch; `None` for images.
     pub fn into_vectors(self) -> Option<Tensor<2>> {
         match self {
