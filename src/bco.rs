@@ -4,7 +4,7 @@
 
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
-use crate::evaluation::{CurvePoint, evaluate};
+use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows};
@@ -14,7 +14,7 @@ use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, Observation, ObservationSpace};
-use perceptual_goals_models::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+use perceptual_goals_models::{BcoNetworksConfig, BcoPolicy, InverseDynamics, ObservationBatch};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -32,6 +32,14 @@ pub struct BcoConfig {
     pub batch_size: usize,
     pub learning_rate: f64,
     pub eval_episodes: usize,
+    /// Evaluate after the iterations that end on a multiple of this many environment steps,
+    /// and after the last; `None` after every iteration.
+    #[serde(default)]
+    pub eval_every: Option<usize>,
+    /// Share of random actions while collecting with the policy (A.4.2 takes 0.2).
+    pub exploration: f64,
+    /// Share of random actions in evaluations (0: greedy; A.4.2 takes 0.1).
+    pub eval_exploration: f64,
 }
 
 impl Default for BcoConfig {
@@ -43,6 +51,9 @@ impl Default for BcoConfig {
             batch_size: 32,
             learning_rate: 2e-4,
             eval_episodes: 10,
+            eval_every: None,
+            exploration: 0.0,
+            eval_exploration: 0.0,
         }
     }
 }
@@ -57,8 +68,8 @@ pub struct BcoAgent {
 impl Policy for BcoAgent {
     fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
         let states = stack(observations.iter().copied(), self.space, &self.device)
-            .and_then(|b| b.into_vectors())
-            .expect("BCO here takes vector states of the environment's space");
+            .map(ObservationBatch::flatten)
+            .expect("observations of the space BCO was trained on");
         argmax_rows(self.policy.forward(states))
     }
 }
@@ -70,15 +81,56 @@ pub struct BcoOutcome {
     pub curve: Vec<CurvePoint>,
 }
 
-/// `(s, s')` of the demonstrations as two `[n, dim]` tensors on `device`.
-fn expert_pairs(demos: &Demonstrations, device: &Device) -> Result<(Tensor<2>, Tensor<2>)> {
-    let (states, next): (Vec<&Observation>, Vec<&Observation>) = demos.pairs().unzip();
-    let batch =
-        |obs: Vec<&Observation>| stack(obs, demos.space, device).and_then(|b| b.into_vectors());
-    match (batch(states), batch(next)) {
-        (Some(s), Some(n)) => Ok((s, n)),
-        _ => Err(Error::Config("BCO here takes vector states".into())),
+/// Flat `[n, dim]` observations of `space` on `device`.
+fn flat_batch(
+    observations: &[&Observation],
+    space: ObservationSpace,
+    device: &Device,
+) -> Tensor<2> {
+    stack(observations.iter().copied(), space, device)
+        .map(ObservationBatch::flatten)
+        .expect("demonstrations checked to be of the environment's space")
+}
+
+/// BCO's networks for observations of `space` (A.4.1.3 for vectors, A.4.2.2 for pictures).
+fn networks_config(space: ObservationSpace, num_actions: usize) -> Result<BcoNetworksConfig> {
+    match space {
+        ObservationSpace::Vector { dim } => Ok(BcoNetworksConfig::new(dim, num_actions)),
+        ObservationSpace::Image {
+            height,
+            width,
+            channels,
+        } => {
+            let config = BcoNetworksConfig::image(channels, height, width, num_actions);
+            if let Some(Err(reason)) = config.image.as_ref().map(|e| e.output_side()) {
+                return Err(Error::Config(format!("image BCO: {reason}")));
+            }
+            Ok(config)
+        }
     }
+}
+
+/// The inverse model's action for every demonstrated transition, in chunks that bound memory.
+fn label_expert(
+    inverse: &InverseDynamics,
+    pairs: &[(&Observation, &Observation)],
+    space: ObservationSpace,
+    device: &Device,
+) -> Vec<i64> {
+    let chunk = if space.len() > 1024 { 256 } else { 8192 };
+    pairs
+        .chunks(chunk)
+        .flat_map(|chunk| {
+            let (s, n): (Vec<&Observation>, Vec<&Observation>) = chunk.iter().copied().unzip();
+            let logits =
+                inverse.forward(flat_batch(&s, space, device), flat_batch(&n, space, device));
+            logits
+                .argmax(1)
+                .into_data()
+                .iter::<i64>()
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }
 
 /// Runs BCO(alpha) in `env` against observation-only `demos`.
@@ -92,17 +144,28 @@ pub fn train_bco(
 ) -> Result<BcoOutcome> {
     let spec = env.spec();
     demos.check_space(spec.observation, &spec.name)?;
-    let ObservationSpace::Vector { dim } = spec.observation else {
-        return Err(Error::Config("BCO here takes vector states".into()));
-    };
-    if config.steps_per_iteration == 0 || config.batch_size == 0 || config.eval_episodes == 0 {
+    if config.steps_per_iteration == 0
+        || config.batch_size == 0
+        || config.eval_episodes == 0
+        || config.eval_every == Some(0)
+    {
         return Err(Error::Config(
-            "BCO needs steps_per_iteration, batch_size and eval_episodes >= 1".into(),
+            "BCO needs steps_per_iteration, batch_size, eval_episodes and eval_every >= 1".into(),
         ));
+    }
+    for (name, share) in [
+        ("exploration", config.exploration),
+        ("eval_exploration", config.eval_exploration),
+    ] {
+        if !(0.0..=1.0).contains(&share) {
+            return Err(Error::Config(format!(
+                "BCO's {name} must be in [0, 1], got {share}"
+            )));
+        }
     }
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
-    let networks = BcoNetworksConfig::new(dim, spec.num_actions());
+    let networks = networks_config(spec.observation, spec.num_actions())?;
     let (mut inverse, mut policy): (InverseDynamics, BcoPolicy) = initialise_seeded(
         (
             networks.init_inverse(&train_device),
@@ -113,8 +176,7 @@ pub fn train_bco(
     );
     let (mut inverse_optim, mut policy_optim) =
         (tensorflow_adam().init(), tensorflow_adam().init());
-    let (expert_states, expert_next) = expert_pairs(demos, &inner)?;
-    let n_expert = expert_states.dims()[0];
+    let expert: Vec<(&Observation, &Observation)> = demos.pairs().collect();
     let mut buffer = ReplayBuffer::new(spec.observation, config.env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
     let mut curve = Vec::new();
@@ -129,7 +191,9 @@ pub fn train_bco(
         };
         let steps = config.steps_per_iteration.min(config.env_steps - env_steps);
         for _ in 0..steps {
-            let action = if env_steps < config.steps_per_iteration {
+            // (No draw at all when exploration is 0, so vector runs keep their random stream.)
+            let explore = config.exploration > 0.0 && rng.random_bool(config.exploration);
+            let action = if env_steps < config.steps_per_iteration || explore {
                 rng.random_range(0..spec.num_actions())
             } else {
                 agent.act(&[play.observation()])[0]
@@ -140,34 +204,24 @@ pub fn train_bco(
         // Inverse dynamics on all the agent's experience so far.
         for _ in 0..config.gradient_steps {
             let batch = buffer.sample(config.batch_size, &mut rng, &inner);
-            let s = batch
-                .observations
-                .into_vectors()
-                .expect("vector states")
-                .autodiff();
-            let n = batch
-                .next_observations
-                .into_vectors()
-                .expect("vector states")
-                .autodiff();
+            let s = batch.observations.flatten().autodiff();
+            let n = batch.next_observations.flatten().autodiff();
             let loss = inverse.loss(s, n, batch.actions.autodiff());
             let grads = GradientsParams::from_grads(loss.backward(), &inverse);
             inverse = inverse_optim.step(config.learning_rate, inverse, grads);
         }
         // Label the expert's transitions, then clone the labels.
-        let labels: Tensor<1, Int> = inverse
-            .valid()
-            .forward(expert_states.clone(), expert_next.clone())
-            .argmax(1)
-            .squeeze_dim(1);
+        let labels = label_expert(&inverse.valid(), &expert, spec.observation, &inner);
         for _ in 0..config.gradient_steps {
-            let picks: Vec<i64> = (0..config.batch_size)
-                .map(|_| rng.random_range(0..n_expert) as i64)
+            let picks: Vec<usize> = (0..config.batch_size)
+                .map(|_| rng.random_range(0..expert.len()))
                 .collect();
-            let picks =
-                Tensor::<1, Int>::from_data(TensorData::new(picks, [config.batch_size]), &inner);
-            let s = expert_states.clone().select(0, picks.clone()).autodiff();
-            let a = labels.clone().select(0, picks).autodiff();
+            let states: Vec<&Observation> = picks.iter().map(|&i| expert[i].0).collect();
+            let s = flat_batch(&states, spec.observation, &inner).autodiff();
+            let actions: Vec<i64> = picks.iter().map(|&i| labels[i]).collect();
+            let a =
+                Tensor::<1, Int>::from_data(TensorData::new(actions, [config.batch_size]), &inner)
+                    .autodiff();
             let loss = policy.loss(s, a);
             let grads = GradientsParams::from_grads(loss.backward(), &policy);
             policy = policy_optim.step(config.learning_rate, policy, grads);
@@ -177,9 +231,23 @@ pub fn train_bco(
             space: spec.observation,
             device: inner.clone(),
         };
+        let last = env_steps >= config.env_steps;
+        if !last
+            && config
+                .eval_every
+                .is_some_and(|every| env_steps % every != 0)
+        {
+            continue;
+        }
         curve.push(CurvePoint::new(
             env_steps,
-            &evaluate(make_eval_env, &mut agent, config.eval_episodes, seed),
+            &evaluate_exploring(
+                make_eval_env,
+                &mut agent,
+                config.eval_episodes,
+                seed,
+                config.eval_exploration,
+            ),
         ));
     }
     Ok(BcoOutcome {

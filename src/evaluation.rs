@@ -1,7 +1,10 @@
-//! Greedy evaluation: whole episodes on fresh environments, never counted as training interaction.
+//! Evaluation: whole episodes on fresh environments, never counted as training interaction;
+//! greedy, or with a share of random actions where a protocol asks for it.
 
-use crate::policy::Policy;
+use crate::policy::{EpsilonGreedy, Policy};
 use perceptual_goals_envs::{Env, Observation};
+use rand::SeedableRng;
+use rand::rngs::StdRng;
 use serde::{Deserialize, Serialize};
 
 /// Returns of a set of evaluation episodes.
@@ -60,6 +63,27 @@ pub fn std(values: &[f64]) -> f64 {
 pub fn eval_seed(base: u64, episode: usize) -> u64 {
     base.wrapping_mul(1_000_003)
         .wrapping_add(10_000_000 + episode as u64)
+}
+
+/// [`evaluate`] with a share `epsilon` of uniformly random actions (0 is greedy), drawn from
+/// `seed`.
+pub fn evaluate_exploring(
+    make_env: &dyn Fn() -> Box<dyn Env>,
+    policy: &mut dyn Policy,
+    episodes: usize,
+    seed: u64,
+    epsilon: f64,
+) -> EvalStats {
+    if epsilon <= 0.0 {
+        return evaluate(make_env, policy, episodes, seed);
+    }
+    let mut exploring = EpsilonGreedy {
+        policy,
+        epsilon: epsilon.min(1.0),
+        num_actions: make_env().spec().num_actions(),
+        rng: StdRng::seed_from_u64(eval_seed(seed, usize::MAX)),
+    };
+    evaluate(make_env, &mut exploring, episodes, seed)
 }
 
 /// Runs `episodes` episodes side by side (one batched policy call per step) until each ends by

@@ -68,6 +68,27 @@ impl<N: ActionScorer> Policy for Greedy<N> {
     }
 }
 
+/// Another policy's action, or with probability `epsilon` a uniformly random one: the
+/// dissertation's evaluations on the platformer take 10% random actions.
+pub struct EpsilonGreedy<'p> {
+    pub policy: &'p mut dyn Policy,
+    pub epsilon: f64,
+    pub num_actions: usize,
+    pub rng: StdRng,
+}
+
+impl Policy for EpsilonGreedy<'_> {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        let mut actions = self.policy.act(observations);
+        for action in &mut actions {
+            if self.rng.random_bool(self.epsilon) {
+                *action = self.rng.random_range(0..self.num_actions);
+            }
+        }
+        actions
+    }
+}
+
 /// Uniformly random actions.
 pub struct RandomPolicy {
     pub num_actions: usize,

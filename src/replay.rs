@@ -261,8 +261,9 @@ impl ReplayBuffer {
         self.n_step_batch(&self.draw_slots(batch_size, rng), n, gamma, device)
     }
 
-    /// `count` slots drawn uniformly with replacement; panics on an empty buffer.
-    fn draw_slots(&self, count: usize, rng: &mut impl RngExt) -> Vec<usize> {
+    /// `count` slots drawn uniformly with replacement, for [`Self::batch`] (what
+    /// [`Self::sample`] draws). Panics on an empty buffer.
+    pub fn draw_slots(&self, count: usize, rng: &mut impl RngExt) -> Vec<usize> {
         assert!(
             !self.is_empty(),
             "cannot sample from an empty replay buffer"

@@ -1,26 +1,27 @@
 //! ILPO step 1 through burn's Learner: the latent policy network trained on `(s, s')` pairs
 //! with `L_min + L_exp` (eq. 42), Adam with beta1 = 0.5.
 
-use super::IlpoConfig;
+use super::{IlpoConfig, latent_network_config};
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
 use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::observations::stack;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
 use burn::train::Learner;
 use perceptual_goals_envs::{Observation, ObservationSpace};
-use perceptual_goals_models::{LatentPolicyNetwork, LatentPolicyNetworkConfig};
+use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
 
-/// One observed transition, without its action.
+/// One observed transition, without its action (pictures stay u8 until batched).
 #[derive(Debug, Clone)]
 pub struct TransitionPair {
-    pub state: Vec<f32>,
-    pub next_state: Vec<f32>,
+    pub state: Observation,
+    pub next_state: Observation,
 }
 
-/// A batch of transitions as `[batch, dim]` tensors.
+/// A batch of transitions as flat `[batch, dim]` tensors.
 #[derive(Debug, Clone)]
 pub struct PairBatch {
     pub states: Tensor<2>,
@@ -29,20 +30,19 @@ pub struct PairBatch {
 
 #[derive(Debug, Clone)]
 struct PairBatcher {
-    dim: usize,
+    space: ObservationSpace,
 }
 
 impl Batcher<TransitionPair, PairBatch> for PairBatcher {
     fn batch(&self, items: Vec<TransitionPair>, device: &Device) -> PairBatch {
-        let n = items.len();
-        let states: Vec<f32> = items.iter().flat_map(|i| i.state.iter().copied()).collect();
-        let next: Vec<f32> = items
-            .iter()
-            .flat_map(|i| i.next_state.iter().copied())
-            .collect();
+        let flat = |observations: Vec<&Observation>| {
+            stack(observations, self.space, device)
+                .map(ObservationBatch::flatten)
+                .expect("demonstrations checked to share one space")
+        };
         PairBatch {
-            states: Tensor::from_data(TensorData::new(states, [n, self.dim]), device),
-            next_states: Tensor::from_data(TensorData::new(next, [n, self.dim]), device),
+            states: flat(items.iter().map(|i| &i.state).collect()),
+            next_states: flat(items.iter().map(|i| &i.next_state).collect()),
         }
     }
 }
@@ -62,17 +62,16 @@ impl LatentPolicyModel {
 
 crate::loss_only_steps!(LatentPolicyModel, PairBatch, total_loss);
 
-/// Every `(s, s')` of `episodes` as flat vectors.
-pub(crate) fn transition_pairs<'a>(
+/// Every `(s, s')` of `episodes`.
+fn transition_pairs<'a>(
     episodes: impl IntoIterator<Item = &'a crate::data::Episode>,
 ) -> Vec<TransitionPair> {
-    let vector = |o: &Observation| o.as_vector().expect("checked to be vector states").to_vec();
     episodes
         .into_iter()
         .flat_map(|e| e.observations.windows(2))
         .map(|w| TransitionPair {
-            state: vector(&w[0]),
-            next_state: vector(&w[1]),
+            state: w[0].clone(),
+            next_state: w[1].clone(),
         })
         .collect()
 }
@@ -87,17 +86,7 @@ pub fn train_latent_policy(
     seed: u64,
     device: &Device,
 ) -> Result<LatentPolicyNetwork> {
-    let ObservationSpace::Vector { dim } = demos.space else {
-        return Err(Error::Config(
-            "ILPO here takes vector states; image ILPO is the platformer's".into(),
-        ));
-    };
-    let num_latents = config.num_latents.unwrap_or(num_actions);
-    if num_latents == 0 {
-        return Err(Error::Config(
-            "ILPO needs at least one latent action (num_latents = 0)".into(),
-        ));
-    }
+    let network = latent_network_config(demos.space, config.num_latents.unwrap_or(num_actions))?;
     if config.epochs == 0 || config.batch_size == 0 {
         return Err(Error::Config(
             "ILPO step 1 needs epochs >= 1 and batch_size >= 1".into(),
@@ -120,7 +109,7 @@ pub fn train_latent_policy(
     };
     let device = device.clone().autodiff();
     let (train_loader, valid_loader) = loaders(
-        PairBatcher { dim },
+        PairBatcher { space: demos.space },
         train,
         valid,
         config.batch_size,
@@ -128,11 +117,7 @@ pub fn train_latent_policy(
         &device,
     );
     let model = LatentPolicyModel {
-        network: initialise_seeded(
-            LatentPolicyNetworkConfig::new(dim, num_latents).init(&device),
-            &device,
-            seed,
-        ),
+        network: initialise_seeded(network.init(&device), &device, seed),
     };
     let optimizer = tensorflow_adam().with_beta_1(0.5).init();
     let result = supervised_training::<LatentPolicyModel>(plan, train_loader, valid_loader)

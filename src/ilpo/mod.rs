@@ -13,10 +13,61 @@ pub use remapping::{RemapOutcome, remap_actions};
 
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows};
+use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Observation, ObservationSpace};
-use perceptual_goals_models::{ActionRemapNetwork, LatentPolicyNetwork};
+use perceptual_goals_models::{
+    ActionRemapNetwork, ActionRemapNetworkConfig, ConvEncoderConfig, LatentPolicyNetwork,
+    LatentPolicyNetworkConfig, ObservationBatch,
+};
 use serde::{Deserialize, Serialize};
+
+/// A.4.2's convolutional embedding for pictures of `space`, or `None` for vector states; an
+/// error for pictures its stride-2 layers do not halve evenly.
+fn image_encoder(space: ObservationSpace) -> Result<Option<ConvEncoderConfig>> {
+    let ObservationSpace::Image {
+        height,
+        width,
+        channels,
+    } = space
+    else {
+        return Ok(None);
+    };
+    let encoder = ConvEncoderConfig::ilpo(channels, height, width);
+    encoder
+        .output_side()
+        .map_err(|reason| Error::Config(format!("image ILPO: {reason}")))?;
+    Ok(Some(encoder))
+}
+
+/// The latent policy network for observations of `space`: A.4.1.1's for vectors, A.4.2.1's
+/// for pictures.
+fn latent_network_config(
+    space: ObservationSpace,
+    num_latents: usize,
+) -> Result<LatentPolicyNetworkConfig> {
+    if num_latents == 0 {
+        return Err(Error::Config(
+            "ILPO needs at least one latent action (num_latents = 0)".into(),
+        ));
+    }
+    Ok(match image_encoder(space)? {
+        Some(encoder) => LatentPolicyNetworkConfig::image(encoder, num_latents),
+        None => LatentPolicyNetworkConfig::new(space.len(), num_latents),
+    })
+}
+
+/// The action remapping network for observations of `space` (A.4.1.1 or A.4.2.1).
+fn remap_network_config(
+    space: ObservationSpace,
+    num_latents: usize,
+    num_actions: usize,
+) -> Result<ActionRemapNetworkConfig> {
+    Ok(match image_encoder(space)? {
+        Some(encoder) => ActionRemapNetworkConfig::image(encoder, num_latents, num_actions),
+        None => ActionRemapNetworkConfig::new(space.len(), num_latents, num_actions),
+    })
+}
 
 /// Where step 2 measures which latent a transition looks like.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -45,6 +96,8 @@ pub struct IlpoConfig {
     pub remap_learning_rate: f64,
     /// Step 2: share of random actions while interacting.
     pub exploration: f64,
+    /// Share of random actions in evaluations (0: greedy; A.4.2 takes 0.1 on the platformer).
+    pub eval_exploration: f64,
     pub latent_distance: LatentDistance,
     /// Step 2: greedy evaluation every this many environment steps (never counted).
     pub eval_every: usize,
@@ -62,6 +115,7 @@ impl Default for IlpoConfig {
             remap_batch_size: 32,
             remap_learning_rate: 2e-3,
             exploration: 0.2,
+            eval_exploration: 0.0,
             latent_distance: LatentDistance::State,
             eval_every: 50,
             eval_episodes: 10,
@@ -78,7 +132,7 @@ pub struct LatentUsage {
     pub prior: Vec<f64>,
 }
 
-/// [`LatentUsage`] over every transition of `demos` (vector states).
+/// [`LatentUsage`] over every transition of `demos`.
 pub fn latent_usage(
     latent: &LatentPolicyNetwork,
     demos: &crate::data::Demonstrations,
@@ -89,11 +143,12 @@ pub fn latent_usage(
     let z = latent.num_latents();
     let (mut closest, mut prior) = (vec![0usize; z], vec![0usize; z]);
     let pairs: Vec<_> = demos.pairs().collect();
-    for chunk in pairs.chunks(4096) {
+    let chunk_size = if demos.space.len() > 1024 { 64 } else { 4096 };
+    for chunk in pairs.chunks(chunk_size) {
         let states =
-            stack(chunk.iter().map(|p| p.0), demos.space, &device).and_then(|b| b.into_vectors());
+            stack(chunk.iter().map(|p| p.0), demos.space, &device).map(ObservationBatch::flatten);
         let next =
-            stack(chunk.iter().map(|p| p.1), demos.space, &device).and_then(|b| b.into_vectors());
+            stack(chunk.iter().map(|p| p.1), demos.space, &device).map(ObservationBatch::flatten);
         let (Some(states), Some(next)) = (states, next) else {
             continue;
         };
@@ -147,8 +202,8 @@ impl IlpoPolicy {
     /// The latent the prior picks for each state, and the action the remapping gives it.
     pub fn latents_and_actions(&self, observations: &[&Observation]) -> (Vec<usize>, Vec<usize>) {
         let states = stack(observations.iter().copied(), self.space, &self.device)
-            .and_then(|b| b.into_vectors())
-            .expect("ILPO here takes vector states of the environment's space");
+            .map(ObservationBatch::flatten)
+            .expect("observations of the space ILPO was trained on");
         let latents = self.latent.greedy_latent(states.clone());
         let chosen = latents
             .clone()

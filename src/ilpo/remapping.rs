@@ -1,18 +1,19 @@
 //! ILPO step 2 (§7.2.3): interact, label each transition with the latent it looks like, and
 //! learn `pi_xi(a | z, s)` by cross-entropy, with the latent network frozen.
 
-use super::{IlpoConfig, IlpoPolicy, LatentDistance};
+use super::{IlpoConfig, IlpoPolicy, LatentDistance, remap_network_config};
 use crate::adam::tensorflow_adam;
-use crate::evaluation::{CurvePoint, evaluate};
+use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
+use crate::observations::stack;
 use crate::policy::Policy;
 use crate::replay::ReplayBuffer;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
-use perceptual_goals_envs::{Env, ObservationSpace};
-use perceptual_goals_models::{ActionRemapNetworkConfig, LatentPolicyNetwork};
+use perceptual_goals_envs::Env;
+use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -34,29 +35,34 @@ pub fn remap_actions(
     device: &Device,
 ) -> Result<RemapOutcome> {
     let spec = env.spec();
-    let ObservationSpace::Vector { dim } = spec.observation else {
-        return Err(Error::Config("ILPO here takes vector states".into()));
-    };
     if config.remap_batch_size == 0 || config.eval_every == 0 || config.eval_episodes == 0 {
         return Err(Error::Config(
             "remap_batch_size, eval_every and eval_episodes must be at least 1".into(),
         ));
     }
-    if !(0.0..=1.0).contains(&config.exploration) {
+    for (name, share) in [
+        ("exploration", config.exploration),
+        ("eval_exploration", config.eval_exploration),
+    ] {
+        if !(0.0..=1.0).contains(&share) {
+            return Err(Error::Config(format!(
+                "{name} must be in [0, 1], got {share}"
+            )));
+        }
+    }
+    if latent.state_dim() != spec.observation.len() {
         return Err(Error::Config(format!(
-            "exploration must be in [0, 1], got {}",
-            config.exploration
+            "the latent policy network takes states of {} values but {} observes {:?}",
+            latent.state_dim(),
+            spec.name,
+            spec.observation
         )));
     }
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
     let latent = latent.valid();
-    let num_latents = latent.num_latents();
-    let mut remap = initialise_seeded(
-        ActionRemapNetworkConfig::new(dim, num_latents, spec.num_actions()).init(&train_device),
-        &train_device,
-        seed,
-    );
+    let network = remap_network_config(spec.observation, latent.num_latents(), spec.num_actions())?;
+    let mut remap = initialise_seeded(network.init(&train_device), &train_device, seed);
     let mut optimizer = tensorflow_adam().init();
     let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
     let mut rng = StdRng::seed_from_u64(seed);
@@ -66,10 +72,20 @@ pub fn remap_actions(
     let evaluate_now = |agent: &mut IlpoPolicy, steps: usize| {
         CurvePoint::new(
             steps,
-            &evaluate(make_eval_env, agent, config.eval_episodes, seed),
+            &evaluate_exploring(
+                make_eval_env,
+                agent,
+                config.eval_episodes,
+                seed,
+                config.eval_exploration,
+            ),
         )
     };
     let mut curve = vec![evaluate_now(&mut agent, 0)];
+    // The latent network is frozen, so each transition's latent is computed once, when it is
+    // stored (`labels[slot]`), rather than again every time it is sampled.
+    let in_embedding = config.latent_distance == LatentDistance::Embedding;
+    let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
     let mut play = Interaction::start(env, seed, 0);
     for step in 1..=config.remap_env_steps {
         let action = if rng.random_bool(config.exploration) {
@@ -77,23 +93,31 @@ pub fn remap_actions(
         } else {
             agent.act(&[play.observation()])[0]
         };
-        play.step(action, &mut buffer)?;
+        let state = play.observation().clone();
+        let next = play.step(action, &mut buffer)?.observation;
+        let flat = |o: &_| {
+            stack([o], spec.observation, &inner)
+                .map(ObservationBatch::flatten)
+                .expect("the environment's own observations")
+        };
+        let label = latent.closest_latent(flat(&state), flat(&next), in_embedding);
+        labels.push(
+            label
+                .into_data()
+                .iter::<i64>()
+                .next()
+                .expect("one transition"),
+        );
 
         if buffer.len() >= config.remap_batch_size {
-            let batch = buffer.sample(config.remap_batch_size, &mut rng, &inner);
-            let states = batch.observations.into_vectors().expect("vector states");
-            let next = batch
-                .next_observations
-                .into_vectors()
-                .expect("vector states");
-            let labels = latent.closest_latent(
-                states.clone(),
-                next,
-                config.latent_distance == LatentDistance::Embedding,
-            );
+            let slots = buffer.draw_slots(config.remap_batch_size, &mut rng);
+            let batch = buffer.batch(&slots, &inner);
+            let batch_labels: Vec<i64> = slots.iter().map(|&i| labels[i]).collect();
+            let batch_labels =
+                Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), &inner);
             let loss = remap.loss(
-                states.autodiff(),
-                labels.autodiff(),
+                batch.observations.flatten().autodiff(),
+                batch_labels.autodiff(),
                 batch.actions.autodiff(),
             );
             let grads = GradientsParams::from_grads(loss.backward(), &remap);
