@@ -116,6 +116,22 @@ fn the_picture_shows_the_agent_centred_the_coin_in_view_and_velocities_in_the_co
     let jumping = env.step(Action::Jump.index());
     let frame = jumping.observation.as_image().unwrap();
     assert!(frame.pixels[4 * 3] > 200, "rising is bright");
+
+    // Patches of a quarter of the side: the y patch starts 16 pixels in.
+    let mut wide = Platformer::new(PlatformerConfig {
+        velocity_patch: 4,
+        ..PlatformerConfig::default()
+    })
+    .unwrap();
+    wide.reset(0);
+    let wide_view = wide.step(Action::Jump.index()).observation;
+    let pixels = &wide_view.as_image().unwrap().pixels;
+    assert_eq!(&pixels[15 * 3..15 * 3 + 3], &[128, 128, 128], "x: at rest");
+    assert!(pixels[16 * 3] > 200, "y: rising, 16 pixels in");
+    assert!(
+        pixels[(15 * 64 + 31) * 3] > 200,
+        "the y patch is 16 pixels square"
+    );
     let agent = pixels_coloured(frame, AGENT_COLOUR);
     let mean_column = agent.iter().map(|p| p.0).sum::<usize>() as f64 / agent.len() as f64;
     assert!(
@@ -460,6 +476,13 @@ fn bad_configurations_levels_and_options_are_errors_that_name_them() {
                 ..default.clone()
             },
             "image_side",
+        ),
+        (
+            PlatformerConfig {
+                velocity_patch: 9,
+                ..default.clone()
+            },
+            "velocity_patch",
         ),
     ] {
         assert!(reason(config).contains(field), "{field}");

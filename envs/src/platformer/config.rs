@@ -45,6 +45,11 @@ pub struct PlatformerConfig {
     /// Width and height of the observation image in pixels ([`MIN_IMAGE_SIDE`] to
     /// [`MAX_IMAGE_SIDE`]).
     pub image_side: usize,
+    /// Side of each of the two velocity patches, in sixteenths of the picture (1 to 8): 1 is
+    /// CoinRun's small block. One tick of an action changes the velocities by a fifth of their
+    /// range but moves the scene by a fraction of a pixel, so the patches are nearly all a
+    /// single frame shows of it; larger patches make it a visible share of the frame.
+    pub velocity_patch: usize,
 }
 
 impl Default for PlatformerConfig {
@@ -57,6 +62,7 @@ impl Default for PlatformerConfig {
             levels: 500,
             max_steps: 1000,
             image_side: 64,
+            velocity_patch: 1,
         }
     }
 }
@@ -82,9 +88,18 @@ impl PlatformerConfig {
                 self.image_side
             ));
         }
+        if !(1..=MAX_VELOCITY_PATCH).contains(&self.velocity_patch) {
+            return invalid(format!(
+                "velocity_patch must be 1 to {MAX_VELOCITY_PATCH} sixteenths of the picture, got {}",
+                self.velocity_patch
+            ));
+        }
         Ok(())
     }
 }
+
+/// Two patches side by side fill at most the picture's width.
+const MAX_VELOCITY_PATCH: usize = 8;
 
 #[cfg(test)]
 mod tests {

@@ -31,7 +31,7 @@ impl Platformer {
         config.validate()?;
         let level = PlatformerLevel::generate(config.difficulty, config.split.level_seed(0));
         let state = starting_state(&level);
-        let mut renderer = Renderer::new(config.image_side);
+        let mut renderer = Renderer::new(config.image_side, config.velocity_patch);
         renderer.draw(&level, &state);
         Ok(Self {
             config,

@@ -27,6 +27,8 @@ pub const ENEMY_COLOUR: Rgb<u8> = Rgb([200, 60, 210]);
 #[derive(Debug, Clone)]
 pub(super) struct Renderer {
     side: usize,
+    /// Side of each velocity patch in pixels.
+    patch: usize,
     /// HWC RGB bytes, top row first.
     pixels: Vec<u8>,
     /// The tile column under each pixel column, refilled per view.
@@ -41,9 +43,11 @@ struct Camera {
 }
 
 impl Renderer {
-    pub fn new(side: usize) -> Self {
+    /// Views `side` pixels square, with velocity patches `patch_sixteenths` of it wide.
+    pub fn new(side: usize, patch_sixteenths: usize) -> Self {
         Self {
             side,
+            patch: side * patch_sixteenths / 16,
             pixels: vec![0; side * side * 3],
             columns: vec![0; side],
         }
@@ -146,10 +150,10 @@ impl Renderer {
         }
     }
 
-    /// Two squares of a sixteenth of the side, top left: x velocity then y velocity, mid grey
-    /// at rest, white at the top speed right (up), black at the top speed left (down).
+    /// Two squares, top left: x velocity then y velocity, mid grey at rest, white at the top
+    /// speed right (up), black at the top speed left (down).
     fn draw_velocities(&mut self, state: &PlatformerState) {
-        let patch = self.side / 16;
+        let patch = self.patch;
         let vertical_limit = JUMP_SPEED.max(MAX_FALL_SPEED);
         for (slot, share) in [
             (0, state.vx / MAX_RUN_SPEED),
