@@ -1,10 +1,13 @@
 //! ILPO speed: step-1 gradient steps (latent policy network, Acrobot-sized states, batch 32) on
-//! NdArray and Flex, and the latency of one step-2 remapping update (label + gradient step).
+//! NdArray and Flex, the latency of one step-2 remapping update (label + gradient step), and
+//! image step-1 gradient steps (A.4.2's network on platformer-sized pictures) on Flex.
 
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
-use perceptual_goals_models::{ActionRemapNetworkConfig, LatentPolicyNetworkConfig};
+use perceptual_goals_models::{
+    ActionRemapNetworkConfig, ConvEncoderConfig, LatentPolicyNetworkConfig,
+};
 
 fn batch(device: &Device, rows: usize) -> (Tensor<2>, Tensor<2>) {
     let s = Tensor::<2>::random([rows, 6], burn::tensor::Distribution::Default, device);
@@ -55,5 +58,33 @@ fn remap_update(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, step_one, remap_update);
+/// One step-1 gradient step of the image network, |Z| = 5, batch 32, for 32x32 and 64x64
+/// pictures (NdArray's transposed convolutions are some 40 times slower, so Flex only).
+fn image_step_one(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ilpo_image_step1_gradient_step_z5_batch32_flex");
+    group.sample_size(10);
+    let device = Device::flex().autodiff();
+    for side in [32usize, 64] {
+        let encoder = ConvEncoderConfig::ilpo(3, side, side);
+        let mut net = LatentPolicyNetworkConfig::image(encoder, 5).init(&device);
+        let mut optim = AdamConfig::new().with_beta_1(0.5).init();
+        let s = Tensor::<2>::random(
+            [32, 3 * side * side],
+            burn::tensor::Distribution::Default,
+            &device,
+        );
+        let next = s.clone() + 0.1;
+        group.bench_function(format!("{side}x{side}"), |b| {
+            b.iter(|| {
+                let losses = net.losses(s.clone(), next.clone());
+                let grads =
+                    GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+                net = optim.step(2e-4, net.clone(), grads);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step_one, remap_update, image_step_one);
 criterion_main!(benches);

@@ -3,7 +3,7 @@
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_json;
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::experiments::{Report, cdpr, ilpo, prf, pvo};
+use perceptual_goals::experiments::{Report, cdpr, ilpo, platformer, prf, pvo};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,6 +18,8 @@ enum Experiment {
     Pvo,
     /// Chapter 5: CDPRs from handshapes and speech on unseen rooms mazes, and DQN with them.
     Cdpr,
+    /// Chapter 7.3.5: image ILPO vs BCO, the expert and random on platformer levels.
+    Platformer,
     /// Every experiment implemented so far, in one report.
     All,
 }
@@ -97,6 +99,16 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         };
         chapters.run("cdpr", &experiment, |e| {
             cdpr::run(e, &args.out, &device, &mut report)
+        })?;
+    }
+    if matches!(args.experiment, Experiment::Platformer | Experiment::All) {
+        let experiment = if args.quick {
+            platformer::PlatformerExperiment::quick()
+        } else {
+            platformer::PlatformerExperiment::full()
+        };
+        chapters.run("platformer", &experiment, |e| {
+            platformer::run(e, &args.out, &device, &mut report)
         })?;
     }
     let report_path = args.out.join("report.md");

@@ -13,10 +13,12 @@ mod demonstrations;
 pub mod frames;
 mod maze_expert;
 pub mod npy;
+mod platformer_expert;
 mod record;
 
 pub use demonstrations::{Demonstrations, Episode};
 pub use maze_expert::record_maze_episode;
+pub use platformer_expert::record_platformer_demonstrations;
 pub use record::record_demonstrations;
 
 use crate::{Error, Result};

@@ -3,41 +3,15 @@
 //! potential-based shaping reward (PVO shaping), each run on one unseen maze.
 
 use super::maze_setting::maze_config;
-use super::{PvoShaping, PvoValueTarget, value_spread};
+use super::{PvoRlMethod, pvo_dqn_run};
 use crate::Result;
-use crate::dqn::{
-    DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, ScaledReward, TargetUpdate,
-};
+use crate::dqn::{DqnConfig, DqnOutcome, NetworkConfig, TargetUpdate};
 use crate::schedule::LinearSchedule;
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{Maze, MazeConfig, MazeFamily, MazeSplit};
 use perceptual_goals_envs::{Env, FixedReset};
 use perceptual_goals_models::ValueNetwork;
 use serde::{Deserialize, Serialize};
-
-/// The three DQN variants Fig. 23 compares.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PvoRlMethod {
-    /// The sparse goal reward and DQN's own bootstrap target.
-    Sparse,
-    /// `y = r + gamma * V(s')` (eq. 35-36).
-    Value,
-    /// The reward `r + gamma * V(s') - V(s)` (eq. 37).
-    Shaping,
-}
-
-impl PvoRlMethod {
-    pub const ALL: [PvoRlMethod; 3] = [Self::Sparse, Self::Value, Self::Shaping];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Sparse => "sparse",
-            Self::Value => "value",
-            Self::Shaping => "shaping",
-        }
-    }
-}
 
 /// Where the RL runs play: unseen (test-split) mazes of one family and size, drawn like the
 /// value network's training pictures.
@@ -123,40 +97,13 @@ pub fn maze_rl_run(
         let maze = Maze::new(config.evaluation_maze()).expect("checked above");
         Box::new(FixedReset::new(maze, level))
     };
-    let space = env.spec().observation;
-    let needs_value = || {
-        value.ok_or_else(|| {
-            crate::Error::Config(format!("PVO {} needs a value network", method.name()))
-        })
-    };
-    let mut trainer = DqnTrainer::new(config.dqn.clone(), env.spec(), seed, device)?;
-    match method {
-        PvoRlMethod::Sparse => trainer.run(
-            &mut env,
-            &make_eval_env,
-            &mut EnvReward,
-            config.dqn.bootstrap_target(),
-            &mut (),
-        ),
-        PvoRlMethod::Value => {
-            // In units of the values' spread, as the shaping is: at the raw scale neighbouring
-            // cells' targets differ by about 1%, and (with a gradient step every four env
-            // steps) one seed in three ended its run off the goal.
-            let value = needs_value()?;
-            let units = 1.0 / value_spread(value)?;
-            let target = PvoValueTarget::new(value, space)?.scaled(units);
-            let mut rewards = ScaledReward(units);
-            trainer.run(&mut env, &make_eval_env, &mut rewards, &target, &mut ())
-        }
-        PvoRlMethod::Shaping => {
-            let mut shaping = PvoShaping::new(needs_value()?, space, config.dqn.gamma)?;
-            trainer.run(
-                &mut env,
-                &make_eval_env,
-                &mut shaping,
-                config.dqn.bootstrap_target(),
-                &mut (),
-            )
-        }
-    }
+    pvo_dqn_run(
+        &mut env,
+        &make_eval_env,
+        &config.dqn,
+        method,
+        value,
+        seed,
+        device,
+    )
 }

@@ -10,6 +10,7 @@ mod heat_map;
 mod maze_rl;
 mod maze_setting;
 mod network_values;
+mod rl_methods;
 mod shift_augmentation;
 mod targets;
 mod value_file;
@@ -19,11 +20,12 @@ mod video_values;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget, value_spread};
 pub use heat_map::heat_map;
-pub use maze_rl::{MazeRlConfig, PvoRlMethod, maze_dqn, maze_rl_run};
+pub use maze_rl::{MazeRlConfig, maze_dqn, maze_rl_run};
 pub use maze_setting::{
     CANVAS_CELLS, TRAINING_SIZES, goal_reached_share, maze_config, maze_demonstrations,
     mean_spearman, unseen_value_maps,
 };
+pub use rl_methods::{PvoRlMethod, pvo_dqn_run};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
 pub use value_map::{ValueMap, value_map};

@@ -1,0 +1,206 @@
+//! Section 6.4.0.4 (Fig. 23) on the platformer: a PVO value network learned from the planning
+//! expert's frames on training levels, then DQN on unseen levels with the sparse coin reward
+//! against DQN with PVO value or PVO shaping.
+
+use super::{Report, mean_curve, one_epoch_plan, parallel_map};
+use crate::Result;
+use crate::data::{Demonstrations, record_platformer_demonstrations};
+use crate::dqn::{DqnConfig, NetworkConfig};
+use crate::evaluation::{CurvePoint, mean};
+use crate::plot::{Curve, learning_curves};
+use crate::pvo::{PvoConfig, PvoRlMethod, maze_dqn, pvo_dqn_run, train_value_network};
+use burn::prelude::*;
+use perceptual_goals_envs::platformer::{LevelSplit, PlatformerExpertOptions};
+use perceptual_goals_envs::{Env, FixedReset, Platformer, PlatformerConfig};
+use serde::Serialize;
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// What the PVO comparison runs.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlatformerPvoExperiment {
+    /// Easy training levels the expert plays once each for the value network's frames.
+    pub demo_levels: usize,
+    pub value: PvoConfig,
+    pub methods: Vec<PvoRlMethod>,
+    /// Runs per method, seed `i` on unseen easy level `i`.
+    pub seeds: usize,
+    pub dqn: DqnConfig,
+}
+
+impl PlatformerPvoExperiment {
+    /// 500 expert levels, appendix A.3's value network (with Adam 1e-3, as on the mazes), and
+    /// DQN with the Nature CNN on 64x64 pictures, 5 seeds of 100,000 environment steps.
+    pub fn full() -> Self {
+        Self {
+            demo_levels: 500,
+            value: PvoConfig {
+                learning_rate: 1e-3,
+                ..PvoConfig::default()
+            },
+            methods: PvoRlMethod::ALL.to_vec(),
+            seeds: 5,
+            dqn: platformer_dqn(100_000, NetworkConfig::NatureCnn),
+        }
+    }
+
+    /// 100 expert levels, the narrowed value network of the quick maze runs for 4,000 steps,
+    /// and a fully connected Q-network on the 32x32 pictures: sparse against shaping, 3 seeds
+    /// of 15,000 environment steps.
+    pub fn quick() -> Self {
+        Self {
+            demo_levels: 100,
+            value: PvoConfig {
+                steps: 4_000,
+                learning_rate: 1e-3,
+                filters: [16, 32, 32, 32, 32],
+                kernels: [5, 3, 3, 2, 1],
+                ..PvoConfig::default()
+            },
+            methods: vec![PvoRlMethod::Sparse, PvoRlMethod::Shaping],
+            seeds: 3,
+            dqn: platformer_dqn(15_000, NetworkConfig::Mlp { hidden: vec![256] }),
+        }
+    }
+}
+
+/// The maze runs' DQN with `network`, a longer warm-up and an evaluation every 1,000 steps
+/// (one greedy episode: a fixed level plays the same way every time).
+fn platformer_dqn(total_env_steps: usize, network: NetworkConfig) -> DqnConfig {
+    DqnConfig {
+        network,
+        learning_starts: 1_000,
+        eval_every: 1_000,
+        ..maze_dqn(total_env_steps)
+    }
+}
+
+/// Trains the value network, runs every method on every unseen level of `game`'s kind (its
+/// pictures and step limit), draws the return curves into `out/platformer/pvo_return.png` and
+/// returns the summary's `pvo` object.
+pub fn run(
+    experiment: &PlatformerPvoExperiment,
+    game: &PlatformerConfig,
+    workers: usize,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let demos = successful_demonstrations(experiment.demo_levels, game)?;
+    let value = train_value_network(
+        &demos,
+        &experiment.value,
+        &one_epoch_plan(&out.join("platformer/pvo_value")),
+        0,
+        device,
+    )?;
+    // Seed i plays unseen level i: `FixedReset` replays reset seed i, level i of the set.
+    let unseen = PlatformerConfig {
+        split: LevelSplit::Test,
+        levels: experiment.seeds as u64,
+        ..game.clone()
+    };
+    Platformer::new(unseen.clone())?;
+    let runs_to_make: Vec<(PvoRlMethod, u64)> = experiment
+        .methods
+        .iter()
+        .flat_map(|&m| (0..experiment.seeds as u64).map(move |s| (m, s)))
+        .collect();
+    let finished = parallel_map(&runs_to_make, workers, |&(method, seed)| {
+        let started = std::time::Instant::now();
+        let mut env = FixedReset::new(Platformer::new(unseen.clone())?, seed);
+        let make_eval = || -> Box<dyn Env> {
+            let game = Platformer::new(unseen.clone()).expect("validated above");
+            Box::new(FixedReset::new(game, seed))
+        };
+        let needs_value = method != PvoRlMethod::Sparse;
+        let outcome = pvo_dqn_run(
+            &mut env,
+            &make_eval,
+            &experiment.dqn,
+            method,
+            needs_value.then_some(&value),
+            seed,
+            device,
+        )?;
+        let curve: Vec<CurvePoint> = outcome
+            .evaluations
+            .iter()
+            .map(|p| p.curve_point())
+            .collect();
+        println!(
+            "  platformer PVO: {} on unseen level {seed} ends at return {:.1} ({:.0} s)",
+            method.name(),
+            curve.last().map_or(0.0, |p| p.eval_return_mean),
+            started.elapsed().as_secs_f64()
+        );
+        Ok(curve)
+    })?;
+
+    let mut summary = serde_json::Map::new();
+    let (mut curves, mut rows) = (Vec::new(), Vec::new());
+    for &method in &experiment.methods {
+        let runs: Vec<Vec<CurvePoint>> = runs_to_make
+            .iter()
+            .zip(&finished)
+            .filter(|((m, _), _)| *m == method)
+            .map(|(_, run)| run.clone())
+            .collect();
+        let curve = mean_curve(&runs);
+        let final_return = curve.last().map(|p| p.1);
+        let mean_return = mean(&curve.iter().map(|p| p.1).collect::<Vec<_>>());
+        summary.insert(
+            method.name().into(),
+            json!({ "final_return": final_return, "mean_return": mean_return }),
+        );
+        rows.push(vec![
+            method.name().to_string(),
+            super::report::cell(final_return),
+            format!("{mean_return:.2}"),
+        ]);
+        curves.push(Curve {
+            label: method.name().into(),
+            points: curve,
+        });
+    }
+    let figure = "platformer/pvo_return.png";
+    learning_curves(
+        &out.join(figure),
+        "DQN on unseen easy platformer levels",
+        "environment steps",
+        "greedy return (10 for the coin)",
+        &curves,
+        &[],
+    )?;
+    report.heading(3, "PVO on unseen platformer levels (Fig. 23)");
+    report.paragraph(&format!(
+        "The value network learned from {} expert episodes on as many training levels (those \
+         that reached the coin); {} seeds per method, each on its own unseen easy level, {} \
+         environment steps.",
+        demos.episodes.len(),
+        experiment.seeds,
+        experiment.dqn.total_env_steps
+    ));
+    report.table(&["DQN", "final return", "mean return over the run"], &rows);
+    report.figure("Greedy return on unseen levels", figure);
+    Ok(Value::Object(summary))
+}
+
+/// The optimal expert once on each of `levels` easy training levels, keeping the episodes that
+/// reached the coin (a value's targets count the steps left to the goal).
+fn successful_demonstrations(levels: usize, game: &PlatformerConfig) -> Result<Demonstrations> {
+    let mut env = Platformer::new(PlatformerConfig {
+        split: LevelSplit::Train,
+        levels: levels as u64,
+        ..game.clone()
+    })?;
+    let mut demos =
+        record_platformer_demonstrations(&mut env, levels, PlatformerExpertOptions::OPTIMAL, 0)?;
+    demos.episodes.retain(|e| e.episode_return == Some(10.0));
+    if demos.episodes.is_empty() {
+        return Err(crate::Error::Config(
+            "the expert reached the coin on none of the value network's levels".into(),
+        ));
+    }
+    Ok(demos)
+}

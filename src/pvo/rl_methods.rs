@@ -1,0 +1,84 @@
+//! PVO step 2 as DQN (§6.3.2): the sparse task reward, the learned value as the bootstrap
+//! target (PVO value), or the value as a potential-based shaping reward (PVO shaping), in any
+//! environment with image observations.
+
+use super::{PvoShaping, PvoValueTarget, value_spread};
+use crate::Result;
+use crate::dqn::{DqnConfig, DqnOutcome, DqnTrainer, EnvReward, ScaledReward};
+use burn::prelude::*;
+use perceptual_goals_envs::Env;
+use perceptual_goals_models::ValueNetwork;
+use serde::{Deserialize, Serialize};
+
+/// The three DQN variants Fig. 23 compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PvoRlMethod {
+    /// The sparse goal reward and DQN's own bootstrap target.
+    Sparse,
+    /// `y = r + gamma * V(s')` (eq. 35-36).
+    Value,
+    /// The reward `r + gamma * V(s') - V(s)` (eq. 37).
+    Shaping,
+}
+
+impl PvoRlMethod {
+    pub const ALL: [PvoRlMethod; 3] = [Self::Sparse, Self::Value, Self::Shaping];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sparse => "sparse",
+            Self::Value => "value",
+            Self::Shaping => "shaping",
+        }
+    }
+}
+
+/// One DQN run of `method` in `env`, evaluated on fresh `make_eval_env()` episodes; `value`
+/// is needed by PVO value and shaping.
+pub fn pvo_dqn_run(
+    env: &mut dyn Env,
+    make_eval_env: &dyn Fn() -> Box<dyn Env>,
+    dqn: &DqnConfig,
+    method: PvoRlMethod,
+    value: Option<&ValueNetwork>,
+    seed: u64,
+    device: &Device,
+) -> Result<DqnOutcome> {
+    let space = env.spec().observation;
+    let needs_value = || {
+        value.ok_or_else(|| {
+            crate::Error::Config(format!("PVO {} needs a value network", method.name()))
+        })
+    };
+    let mut trainer = DqnTrainer::new(dqn.clone(), env.spec(), seed, device)?;
+    match method {
+        PvoRlMethod::Sparse => trainer.run(
+            env,
+            make_eval_env,
+            &mut EnvReward,
+            dqn.bootstrap_target(),
+            &mut (),
+        ),
+        PvoRlMethod::Value => {
+            // In units of the values' spread, as the shaping is: at the raw scale neighbouring
+            // maze cells' targets differ by about 1%, and (with a gradient step every four env
+            // steps) one seed in three ended its run off the goal.
+            let value = needs_value()?;
+            let units = 1.0 / value_spread(value)?;
+            let target = PvoValueTarget::new(value, space)?.scaled(units);
+            let mut rewards = ScaledReward(units);
+            trainer.run(env, make_eval_env, &mut rewards, &target, &mut ())
+        }
+        PvoRlMethod::Shaping => {
+            let mut shaping = PvoShaping::new(needs_value()?, space, dqn.gamma)?;
+            trainer.run(
+                env,
+                make_eval_env,
+                &mut shaping,
+                dqn.bootstrap_target(),
+                &mut (),
+            )
+        }
+    }
+}
