@@ -15,7 +15,7 @@
 //!   ceiling of step 2; and the return the learned remapping reached.
 
 use burn::prelude::*;
-use perceptual_goals::data::{Demonstrations, Episode, dataset_dir};
+use perceptual_goals::data::dataset_dir;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::{Acrobot, AcrobotState, Env, Observation, make};
 use perceptual_goals::evaluation::evaluate;
@@ -110,17 +110,7 @@ fn main() -> anyhow::Result<()> {
     let (seed, epochs): (u64, usize) = (seed.parse()?, epochs.parse()?);
     let demos = dataset_dir::load_with_actions(std::path::Path::new(demos_dir))?;
     demos.check_space(make("acrobot")?.spec().observation, "acrobot")?;
-    let observed = Demonstrations {
-        episodes: demos
-            .episodes
-            .iter()
-            .map(|e| Episode {
-                actions: None,
-                ..e.clone()
-            })
-            .collect(),
-        ..demos.clone()
-    };
+    let observed = demos.without_actions();
     let device = DeviceChoice::Flex.device()?;
     let config = IlpoConfig {
         epochs,

@@ -15,7 +15,7 @@
 //! and the learned remapping's success curve.
 
 use burn::prelude::*;
-use perceptual_goals::data::{Demonstrations, Episode, record_platformer_demonstrations};
+use perceptual_goals::data::record_platformer_demonstrations;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::platformer::{LevelSplit, PlatformerExpertOptions};
 use perceptual_goals::envs::{Difficulty, Env, Observation, Platformer, PlatformerConfig};
@@ -93,17 +93,7 @@ fn main() -> anyhow::Result<()> {
         random_action_share: random.parse()?,
     };
     let demos = record_platformer_demonstrations(&mut env, episodes.parse()?, options, 0)?;
-    let observed = Demonstrations {
-        episodes: demos
-            .episodes
-            .iter()
-            .map(|e| Episode {
-                actions: None,
-                ..e.clone()
-            })
-            .collect(),
-        ..demos.clone()
-    };
+    let observed = demos.without_actions();
     let device = DeviceChoice::Flex.device()?;
     let ilpo = IlpoConfig {
         num_latents: Some(latents.parse()?),

@@ -3,7 +3,7 @@
 //! environment.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear};
+use crate::{ConvEncoderConfig, ObservationEncoder, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
@@ -57,20 +57,12 @@ impl ActionRemapNetworkConfig {
 
     /// Panics for pictures the encoder's layers do not fit (callers check).
     pub fn init(&self, device: &Device) -> ActionRemapNetwork {
-        let (embedding, embedding_dim): (ObservationEncoder, usize) = match &self.image {
-            Some(encoder) => {
-                let encoder = encoder.clone().with_negative_slope(self.negative_slope);
-                let dim = encoder
-                    .output_dim()
-                    .unwrap_or_else(|reason| panic!("{reason}"));
-                (encoder.init(device).into(), dim)
-            }
-            None => {
-                let embedding = StateEmbeddingConfig::new(self.state_dim)
-                    .with_negative_slope(self.negative_slope);
-                (embedding.init(device).into(), embedding.output_dim)
-            }
-        };
+        let (embedding, embedding_dim) = ObservationEncoder::build(
+            self.state_dim,
+            self.image.as_ref(),
+            self.negative_slope,
+            device,
+        );
         ActionRemapNetwork {
             latent_encoder: glorot_linear(self.num_latents, self.latent_width, device),
             fc1: glorot_linear(self.latent_width + embedding_dim, self.hidden[0], device),

@@ -2,7 +2,7 @@
 //! expert transitions with actions, and the policy cloned from those labels.
 
 use crate::cross_entropy::cross_entropy;
-use crate::{ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear};
+use crate::{ConvEncoderConfig, ObservationEncoder, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 
@@ -57,20 +57,12 @@ impl BcoNetworksConfig {
 
     /// The embedding and its output size; panics for pictures the layers do not fit.
     fn embedding(&self, device: &Device) -> (ObservationEncoder, usize) {
-        match &self.image {
-            Some(encoder) => {
-                let encoder = encoder.clone().with_negative_slope(self.negative_slope);
-                let dim = encoder
-                    .output_dim()
-                    .unwrap_or_else(|reason| panic!("{reason}"));
-                (encoder.init(device).into(), dim)
-            }
-            None => {
-                let embedding = StateEmbeddingConfig::new(self.state_dim)
-                    .with_negative_slope(self.negative_slope);
-                (embedding.init(device).into(), embedding.output_dim)
-            }
-        }
+        ObservationEncoder::build(
+            self.state_dim,
+            self.image.as_ref(),
+            self.negative_slope,
+            device,
+        )
     }
 
     fn activation(&self) -> LeakyRelu {

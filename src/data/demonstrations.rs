@@ -101,6 +101,22 @@ impl Demonstrations {
         (!returns.is_empty()).then(|| returns.iter().sum::<f64>() / returns.len() as f64)
     }
 
+    /// The same episodes without their actions: what imitation from observation may see.
+    pub fn without_actions(&self) -> Self {
+        Self {
+            episodes: self
+                .episodes
+                .iter()
+                .map(|e| Episode {
+                    actions: None,
+                    ..e.clone()
+                })
+                .collect(),
+            space: self.space,
+            env: self.env.clone(),
+        }
+    }
+
     /// Every `(s, s')` pair, episode by episode.
     pub fn pairs(&self) -> impl Iterator<Item = (&Observation, &Observation)> {
         self.episodes
