@@ -51,14 +51,18 @@ pub struct IlpoExperiment {
 }
 
 impl IlpoExperiment {
-    /// `--quick`: 5 seeds (1 per |Z|), each training its own latent policy network for
-    /// [`IlpoConfig::default`]'s 10 epochs, so seeds are independent of step 1 too.
+    /// `--quick`: the full run's protocol at a smaller scale: 5 remapping seeds (1 per |Z|)
+    /// sharing one latent policy network per setting, trained 25 epochs. Ten epochs per seed
+    /// cost the same but left near-optimal Acrobot's prior on the zero-torque latent
+    /// (`examples/ilpo_acrobot_diagnosis.rs`).
     pub fn quick() -> Self {
         Self {
             seeds: 5,
             sweep_seeds: 1,
-            ilpo: IlpoConfig::default(),
-            shared_latent_policy: false,
+            ilpo: IlpoConfig {
+                epochs: 25,
+                ..IlpoConfig::default()
+            },
             ..Self::full()
         }
     }
@@ -673,9 +677,10 @@ mod tests {
         };
         // 2 regimes x 5 seeds, and 1 seed for each of |Z| = 1, 2, 4, 6 (|Z| = 3 is the main run).
         assert_eq!(ilpo_runs(&experiment, 3, 2).len(), 14);
-        assert_eq!(distinct(&experiment), 14);
-        experiment.shared_latent_policy = true;
+        assert!(experiment.shared_latent_policy);
         assert_eq!(distinct(&experiment), 2 + 4);
+        experiment.shared_latent_policy = false;
+        assert_eq!(distinct(&experiment), 14);
         let full = IlpoExperiment::full();
         assert!(full.shared_latent_policy);
         assert_eq!(full.ilpo.epochs, 1000, "the dissertation's step-1 epochs");
