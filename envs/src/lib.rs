@@ -1,6 +1,6 @@
 //! Environments for perceptual-goals.
 //!
-//! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`], [`FixedReset`]), and the
+//! A small Gymnasium-like [`Env`] trait, wrappers that change one thing ([`TimeLimit`], [`FixedReset`], [`Downscaled`]), and the
 //! simulators of the dissertation's experiments (classic control, the robot face of [`face`]
 //! with its human goal videos, the grid mazes of [`maze`], the coloured-room mazes of [`rooms`]
 //! with their handshape and speech goals in [`goals`], the pouring videos of [`pouring`], and the
@@ -11,6 +11,7 @@
 mod acrobot;
 mod cartpole;
 mod colour;
+mod downscaled;
 mod env;
 mod error;
 pub mod face;
@@ -27,6 +28,7 @@ mod time_limit;
 
 pub use acrobot::{Acrobot, AcrobotState};
 pub use cartpole::{CartPole, CartPoleState};
+pub use downscaled::Downscaled;
 pub use env::{Env, EnvSpec, Observation, ObservationSpace, Step};
 pub use error::EnvError;
 pub use face::{
