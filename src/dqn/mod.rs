@@ -13,5 +13,5 @@ mod trainer;
 pub use bootstrap::{BootstrapTarget, DoubleQ, MaxTargetQ};
 pub use checkpoint::DqnCheckpoint;
 pub use config::{DqnConfig, NetworkConfig, TargetUpdate};
-pub use reward::{EnvReward, RewardSource, ScaledReward};
+pub use reward::{EnvReward, RewardSource, ScaledReward, StandardisedReward};
 pub use trainer::{DqnMonitor, DqnOutcome, DqnTrainer, EvalPoint, build_network, td_targets};
