@@ -2,8 +2,8 @@
 //! the wrappers keep their contracts, and a short DQN run produces a complete result.
 
 use burn::prelude::*;
-use perceptual_goals::envs::Env;
 use perceptual_goals::envs::face::{ActionUnit, Expression, FaceAction};
+use perceptual_goals::envs::{Env, ObservationSpace};
 use perceptual_goals::prf::face_task::{
     FaceGoals, FaceTaskConfig, RewardKind, face_env, replay, template_distances, train_face,
 };
@@ -169,4 +169,35 @@ fn bad_goal_videos_and_configs_are_errors() {
     let err = MotionTemplate::of_sequence(FaceTaskConfig::appendix(1).goal_template, &frames)
         .unwrap_err();
     assert!(err.to_string().contains("8x8"), "{err}");
+}
+
+#[test]
+fn dqn_sees_the_shrunk_picture_while_the_reward_reads_the_full_one() {
+    let config = FaceTaskConfig::appendix(10);
+    assert_eq!(config.dqn_input_side, Some(42));
+    let goals = FaceGoals::rendered(Expression::Happiness, &config).unwrap();
+    let mut shrunk = face_env(RewardKind::Motion, &goals, &config, true, &device()).unwrap();
+    let ObservationSpace::Image { height, width, .. } = shrunk.spec().observation else {
+        panic!("the face is a picture");
+    };
+    assert_eq!((height, width), (42, 42));
+    let full_config = FaceTaskConfig {
+        dqn_input_side: None,
+        ..config.clone()
+    };
+    let mut full = face_env(RewardKind::Motion, &goals, &full_config, true, &device()).unwrap();
+    shrunk.reset(0);
+    full.reset(0);
+    for action in expression_actions(Expression::Happiness, 4) {
+        assert_eq!(shrunk.step(action).reward, full.step(action).reward);
+    }
+
+    let too_small = FaceTaskConfig {
+        dqn_input_side: Some(20),
+        ..config
+    };
+    let err = train_face(RewardKind::Standard, &goals, &too_small, 0, &device())
+        .err()
+        .expect("20 pixels are below the Nature CNN's 36");
+    assert!(err.to_string().contains("at least 36x36"), "{err}");
 }

@@ -49,7 +49,7 @@ impl PrfExperiment {
     /// Fewer episodes and runs, the same settings otherwise.
     pub fn quick() -> Self {
         Self {
-            task: FaceTaskConfig::appendix(300),
+            task: FaceTaskConfig::appendix(600),
             seeds: 2,
             smoothing: 20,
             ..Self::full()

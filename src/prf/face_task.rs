@@ -7,16 +7,19 @@ use super::{
     Cropping, EpisodeLog, EpisodeRecord, MotionTemplate, MotionTemplateConfig,
     MotionTemplateObservation, PerceptualReward, PerceptualRewardEnv, Template,
 };
-use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, EvalPoint, NetworkConfig, TargetUpdate};
+use crate::dqn::{
+    DqnConfig, DqnTrainer, EnvReward, EvalPoint, NetworkConfig, RewardSource, StandardisedReward,
+    TargetUpdate,
+};
 use crate::policy::{Greedy, Policy};
 use crate::schedule::LinearSchedule;
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::GrayImage;
-use perceptual_goals_envs::Env;
 use perceptual_goals_envs::face::{
     Expression, FaceConfig, FaceState, HumanStyle, RobotFace, human_expression_video,
 };
+use perceptual_goals_envs::{Downscaled, Env};
 use perceptual_goals_models::QNetwork;
 use serde::{Deserialize, Serialize};
 
@@ -68,6 +71,17 @@ pub struct FaceTaskConfig {
     pub face_crop: Option<Cropping>,
     /// Neutral faces prepended to the agent's sequence `S` (10).
     pub lead_in: usize,
+    /// The side DQN sees its observation at (`None`: the face's own size). Rewards are always
+    /// computed on the full picture; the DQN paper likewise shrank Atari's screens before its
+    /// Nature CNN.
+    #[serde(default)]
+    pub dqn_input_side: Option<usize>,
+    /// Random steps that measure the training reward's mean and spread, so DQN learns from
+    /// the standardised reward ([`StandardisedReward`]); 0 learns from the raw reward. Raw,
+    /// the motion PRF's one-smile and two-smile faces (rewards 0.773 and 0.817) were too
+    /// close for the Q-network: it stopped after one lip corner puller.
+    #[serde(default)]
+    pub reward_standardisation_steps: usize,
     /// The agent's template `T_A = Psi(S)`: tau from 0.1 by 0.1, delta = |S| / 3, blur 1 px,
     /// motion above 10 grey levels (the robot moves in large steps).
     pub agent_template: MotionTemplateConfig,
@@ -81,7 +95,9 @@ impl FaceTaskConfig {
     /// Appendix A.1 for `episodes` training episodes of 10 steps: DQN with the Nature CNN,
     /// gamma 0.99, epsilon from 1 decayed over the first half, a greedy evaluation every 100
     /// episodes. Adam's step is 5e-4, not the appendix's 1e-4: at 1e-4 the motion PRF's greedy
-    /// face was still wrong after 1000 episodes, at 5e-4 it was right after 300.
+    /// face was still wrong after 1000 episodes, at 5e-4 it was right after 300. DQN sees its
+    /// observation shrunk to 42x42 (a quarter of the convolutions' cost; rewards still come
+    /// from the 64x64 pictures) and learns from the standardised reward.
     pub fn appendix(episodes: usize) -> Self {
         let face = FaceConfig::default();
         let goal_frames = 12;
@@ -104,6 +120,8 @@ impl FaceTaskConfig {
             motion_crop: None,
             face_crop: None,
             lead_in,
+            dqn_input_side: Some(42),
+            reward_standardisation_steps: 1000,
             dqn: DqnConfig {
                 total_env_steps: episodes * steps,
                 network: NetworkConfig::NatureCnn,
@@ -261,12 +279,16 @@ pub fn face_env(
     };
     // Evaluation keeps the standard reward, so its envs need no goal template.
     let goal = if training { goals.template(kind) } else { None };
-    match goal {
+    let rewarded: Box<dyn Env> = match goal {
         Some(goal) => {
             let reward = PerceptualReward::new(&goal, config.cell_fraction, crop, device)?;
-            Ok(Box::new(PerceptualRewardEnv::new(observed, reward)?))
+            Box::new(PerceptualRewardEnv::new(observed, reward)?)
         }
-        None => Ok(observed),
+        None => observed,
+    };
+    match config.dqn_input_side {
+        Some(side) => Ok(Box::new(Downscaled::new(rewarded, side)?)),
+        None => Ok(rewarded),
     }
 }
 
@@ -305,11 +327,22 @@ pub fn train_face(
     let make_eval_env = || {
         face_env(kind, goals, config, false, device).expect("the evaluation env was built above")
     };
+    let mut rewards: Box<dyn RewardSource> = match config.reward_standardisation_steps {
+        0 => Box::new(EnvReward),
+        steps => {
+            let mut calibration = face_env(kind, goals, config, true, device)?;
+            Box::new(StandardisedReward::of_random_walk(
+                calibration.as_mut(),
+                steps,
+                seed,
+            )?)
+        }
+    };
     let mut trainer = DqnTrainer::new(config.dqn.clone(), spec.clone(), seed, device)?;
     let outcome = trainer.run(
         &mut env,
         &make_eval_env,
-        &mut EnvReward,
+        rewards.as_mut(),
         config.dqn.bootstrap_target(),
         &mut (),
     )?;
