@@ -197,7 +197,6 @@ fn dqn_sees_the_shrunk_picture_while_the_reward_reads_the_full_one() {
         ..config
     };
     let err = train_face(RewardKind::Standard, &goals, &too_small, 0, &device())
-        .err()
-        .expect("20 pixels are below the Nature CNN's 36");
+        .expect_err("20 pixels are below the Nature CNN's 36");
     assert!(err.to_string().contains("at least 36x36"), "{err}");
 }
