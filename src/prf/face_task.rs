@@ -82,11 +82,15 @@ pub struct FaceTaskConfig {
     /// close for the Q-network: it stopped after one lip corner puller.
     #[serde(default)]
     pub reward_standardisation_steps: usize,
-    /// The agent's template `T_A = Psi(S)`: tau from 0.1 by 0.1, delta = |S| / 3, blur 1 px,
+    /// The agent's template `T_A = Psi(S)`: tau from 0.1 by 0.1, delta = |S| / 3, blur 2 px,
     /// motion above 10 grey levels (the robot moves in large steps).
     pub agent_template: MotionTemplateConfig,
-    /// The goal's template `T_G = Psi(G)`: tau from 0.1 by 0.3, delta = |G| / 4, blur 1 px,
-    /// motion above 2 grey levels (the human video changes little from frame to frame).
+    /// The goal's template `T_G = Psi(G)`: tau from 0.1 by 0.3, delta = |G| / 4, blur 2 px,
+    /// motion above 1 grey level (the human video changes little from frame to frame). With
+    /// 1 px of blur and 2 grey levels, the PRF paid more for a lip pressor between the two
+    /// lip corner pullers (8.335 an episode) than for the smile itself (8.126), and the full
+    /// run's DQN found it; here the smile is the best sequence `examples/prf_reward_probe.rs`
+    /// scores (8.301 against 7.939).
     pub goal_template: MotionTemplateConfig,
     pub dqn: DqnConfig,
 }
@@ -108,11 +112,11 @@ impl FaceTaskConfig {
             tau_start: 0.1,
             tau_step,
             duration,
-            blur_sigma: 1.0,
+            blur_sigma: 2.0,
         };
         Self {
             agent_template: template(10.0, 0.1, (lead_in + steps) as f32 / 3.0),
-            goal_template: template(2.0, 0.3, goal_frames as f32 / 4.0),
+            goal_template: template(1.0, 0.3, goal_frames as f32 / 4.0),
             face,
             goal_frames,
             goal_person: 0,
