@@ -148,15 +148,7 @@ fn main() -> anyhow::Result<()> {
             by_prior[action][first(inference.greedy_latent(s))] += 1;
         }
     }
-    let names = [
-        "noop",
-        "right",
-        "left",
-        "jump",
-        "right-jump",
-        "left-jump",
-        "down",
-    ];
+    let names = env.spec().action_names;
     for (title, table) in [
         ("closest latent (embedding)", &by_embedding),
         ("closest latent (pixels)", &by_pixels),
