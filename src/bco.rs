@@ -7,7 +7,7 @@ use crate::data::Demonstrations;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::observations::stack;
-use crate::policy::{Policy, argmax_rows};
+use crate::policy::{Policy, argmax_rows, check_random_action_shares};
 use crate::replay::ReplayBuffer;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
@@ -153,16 +153,13 @@ pub fn train_bco(
             "BCO needs steps_per_iteration, batch_size, eval_episodes and eval_every >= 1".into(),
         ));
     }
-    for (name, share) in [
-        ("exploration", config.exploration),
-        ("eval_exploration", config.eval_exploration),
-    ] {
-        if !(0.0..=1.0).contains(&share) {
-            return Err(Error::Config(format!(
-                "BCO's {name} must be in [0, 1], got {share}"
-            )));
-        }
-    }
+    check_random_action_shares(
+        "BCO",
+        &[
+            ("exploration", config.exploration),
+            ("eval_exploration", config.eval_exploration),
+        ],
+    )?;
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
     let networks = networks_config(spec.observation, spec.num_actions())?;

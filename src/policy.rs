@@ -68,6 +68,20 @@ impl<N: ActionScorer> Policy for Greedy<N> {
     }
 }
 
+/// An error unless each `(name, share)` of random actions lies in [0, 1]; `owner` names the
+/// method in the message ("BCO's exploration must be in [0, 1], got 1.5").
+pub fn check_random_action_shares(owner: &str, shares: &[(&str, f64)]) -> crate::Result<()> {
+    match shares
+        .iter()
+        .find(|(_, share)| !(0.0..=1.0).contains(share))
+    {
+        Some((name, share)) => Err(crate::Error::Config(format!(
+            "{owner}'s {name} must be in [0, 1], got {share}"
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Another policy's action, or with probability `epsilon` a uniformly random one: the
 /// dissertation's evaluations on the platformer take 10% random actions.
 pub struct EpsilonGreedy<'p> {
@@ -101,5 +115,22 @@ impl Policy for RandomPolicy {
             .iter()
             .map(|_| self.rng.random_range(0..self.num_actions))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn random_action_shares_outside_zero_to_one_are_named() {
+        assert!(check_random_action_shares("BCO", &[("exploration", 0.0), ("x", 1.0)]).is_ok());
+        let err = check_random_action_shares("BCO", &[("exploration", 0.2), ("eval", 1.5)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("BCO's eval must be in [0, 1], got 1.5"),
+            "{err}"
+        );
     }
 }

@@ -6,7 +6,7 @@ use crate::adam::tensorflow_adam;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::observations::stack;
-use crate::policy::Policy;
+use crate::policy::{Policy, check_random_action_shares};
 use crate::replay::ReplayBuffer;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
@@ -40,16 +40,13 @@ pub fn remap_actions(
             "remap_batch_size, eval_every and eval_episodes must be at least 1".into(),
         ));
     }
-    for (name, share) in [
-        ("exploration", config.exploration),
-        ("eval_exploration", config.eval_exploration),
-    ] {
-        if !(0.0..=1.0).contains(&share) {
-            return Err(Error::Config(format!(
-                "{name} must be in [0, 1], got {share}"
-            )));
-        }
-    }
+    check_random_action_shares(
+        "ILPO's remapping",
+        &[
+            ("exploration", config.exploration),
+            ("eval_exploration", config.eval_exploration),
+        ],
+    )?;
     if latent.state_dim() != spec.observation.len() {
         return Err(Error::Config(format!(
             "the latent policy network takes states of {} values but {} observes {:?}",
