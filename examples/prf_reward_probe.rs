@@ -4,11 +4,12 @@
 //!
 //! `cargo run --release --example prf_reward_probe -- [happiness|surprise] [CELL_FRACTION] [BLUR] [GOAL_THRESHOLD] [GOAL_FRAMES]`
 //! (`PRF_PROBE_NO_CROP=1`: whole frames; `PRF_PROBE_OUT=DIR`: save the templates;
-//! `PRF_PROBE_ACTIONS=6,6,10`: also score that sequence)
+//! `PRF_PROBE_ACTIONS=6,6,10`: also score that sequence; `PRF_PROBE_SEARCH=WIDTH`: also
+//! beam-search the sequence the PRF pays most, and print its distance from the standard goal)
 
-use perceptual_goals::envs::Env;
 use perceptual_goals::envs::face::{ActionUnit, Expression, FaceAction};
-use perceptual_goals::prf::face_task::{FaceGoals, FaceTaskConfig, RewardKind, face_env};
+use perceptual_goals::envs::{Env, Observation};
+use perceptual_goals::prf::face_task::{FaceGoals, FaceTaskConfig, RewardKind, face_env, replay};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -66,44 +67,57 @@ fn main() -> anyhow::Result<()> {
     }
     // With PRF_PROBE_OUT set, the goal's and each sequence's last template are saved there.
     let out = std::env::var_os("PRF_PROBE_OUT").map(std::path::PathBuf::from);
-    let save =
-        |name: &str, observation: &perceptual_goals::envs::Observation| -> anyhow::Result<()> {
-            if let (Some(dir), Some(frame)) = (&out, observation.as_image()) {
-                std::fs::create_dir_all(dir)?;
-                let grey = image::GrayImage::from_raw(
-                    frame.width as u32,
-                    frame.height as u32,
-                    frame.pixels.clone(),
-                )
-                .expect("grey frames");
-                let big =
-                    image::imageops::resize(&grey, 256, 256, image::imageops::FilterType::Nearest);
-                big.save(dir.join(format!("{name}.png")))?;
-            }
-            Ok(())
-        };
+    let save = |name: &str, observation: &Observation| -> anyhow::Result<()> {
+        if let (Some(dir), Some(frame)) = (&out, observation.as_image()) {
+            std::fs::create_dir_all(dir)?;
+            let grey = image::GrayImage::from_raw(
+                frame.width as u32,
+                frame.height as u32,
+                frame.pixels.clone(),
+            )
+            .expect("grey frames");
+            let big =
+                image::imageops::resize(&grey, 256, 256, image::imageops::FilterType::Nearest);
+            big.save(dir.join(format!("{name}.png")))?;
+        }
+        Ok(())
+    };
     let goal = goals
         .motion
         .to_image(goals.motion.tau_after(config.goal_frames - 1));
     save(
         "goal",
-        &perceptual_goals::envs::Observation::Image(perceptual_goals::envs::Frame::from_gray(
-            &goal,
-        )),
+        &Observation::Image(perceptual_goals::envs::Frame::from_gray(&goal)),
     )?;
-    for (name, actions) in sequences {
+    // The motion PRF's reward for each step of `actions` from the neutral face, and the last
+    // observation (the agent's motion template).
+    let play = |actions: &[usize]| -> anyhow::Result<(Vec<f64>, Option<Observation>)> {
         let mut env = face_env(RewardKind::Motion, &goals, &config, true, &device)?;
         env.reset(0);
         let mut last = None;
-        let rewards: Vec<f64> = actions
+        let rewards = actions
             .iter()
             .map(|&a| {
                 let step = env.step(a);
-                let reward = step.reward;
                 last = Some(step.observation);
-                reward
+                step.reward
             })
             .collect();
+        Ok((rewards, last))
+    };
+    if let Some(width) = std::env::var_os("PRF_PROBE_SEARCH") {
+        let width: usize = width.to_string_lossy().parse()?;
+        let best = beam_search(&play, FaceAction::ALL.len(), steps, width)?;
+        let distance = replay(expression, &config, &best.0)?
+            .1
+            .distance(&goals.standard);
+        println!(
+            "beam search (width {width}): actions {:?} total {:.3}, {distance:.3} from the standard goal",
+            best.0, best.1
+        );
+    }
+    for (name, actions) in sequences {
+        let (rewards, last) = play(&actions)?;
         if let Some(observation) = &last {
             save(&name.replace(' ', "_"), observation)?;
         }
@@ -116,4 +130,33 @@ fn main() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The highest-paid sequence of `steps` actions a beam of `width` prefixes finds, and its
+/// return. A prefix is ranked by its rewards so far plus its last reward for every step left:
+/// a face holds still under no-ops, so that is what finishing with no-ops about earns.
+fn beam_search(
+    play: &dyn Fn(&[usize]) -> anyhow::Result<(Vec<f64>, Option<Observation>)>,
+    actions: usize,
+    steps: usize,
+    width: usize,
+) -> anyhow::Result<(Vec<usize>, f64)> {
+    let mut beam: Vec<(Vec<usize>, f64)> = vec![(Vec::new(), 0.0)];
+    for depth in 1..=steps {
+        let mut candidates = Vec::new();
+        for (prefix, _) in &beam {
+            for action in 0..actions {
+                let mut sequence = prefix.clone();
+                sequence.push(action);
+                let rewards = play(&sequence)?.0;
+                let last = rewards.last().copied().unwrap_or(0.0);
+                let estimate = rewards.iter().sum::<f64>() + last * (steps - depth) as f64;
+                candidates.push((sequence, estimate));
+            }
+        }
+        candidates.sort_by(|a, b| b.1.total_cmp(&a.1));
+        candidates.truncate(width);
+        beam = candidates;
+    }
+    Ok(beam.swap_remove(0))
 }
