@@ -107,7 +107,8 @@ fn main() -> anyhow::Result<()> {
     };
     if let Some(width) = std::env::var_os("PRF_PROBE_SEARCH") {
         let width: usize = width.to_string_lossy().parse()?;
-        let best = beam_search(&play, FaceAction::ALL.len(), steps, width)?;
+        let rewards_of = |actions: &[usize]| Ok(play(actions)?.0);
+        let best = beam_search(&rewards_of, FaceAction::ALL.len(), steps, width)?;
         let distance = replay(expression, &config, &best.0)?
             .1
             .distance(&goals.standard);
@@ -136,7 +137,7 @@ fn main() -> anyhow::Result<()> {
 /// return. A prefix is ranked by its rewards so far plus its last reward for every step left:
 /// a face holds still under no-ops, so that is what finishing with no-ops about earns.
 fn beam_search(
-    play: &dyn Fn(&[usize]) -> anyhow::Result<(Vec<f64>, Option<Observation>)>,
+    rewards_of: &dyn Fn(&[usize]) -> anyhow::Result<Vec<f64>>,
     actions: usize,
     steps: usize,
     width: usize,
@@ -148,7 +149,7 @@ fn beam_search(
             for action in 0..actions {
                 let mut sequence = prefix.clone();
                 sequence.push(action);
-                let rewards = play(&sequence)?.0;
+                let rewards = rewards_of(&sequence)?;
                 let last = rewards.last().copied().unwrap_or(0.0);
                 let estimate = rewards.iter().sum::<f64>() + last * (steps - depth) as f64;
                 candidates.push((sequence, estimate));
