@@ -89,8 +89,9 @@ pub struct FaceTaskConfig {
     /// motion above 1 grey level (the human video changes little from frame to frame). With
     /// 1 px of blur and 2 grey levels, the PRF paid more for a lip pressor between the two
     /// lip corner pullers (8.335 an episode) than for the smile itself (8.126), and the full
-    /// run's DQN found it; here the smile is the best sequence `examples/prf_reward_probe.rs`
-    /// scores (8.301 against 7.939).
+    /// run's DQN found it; here the smile beats that sequence (8.301 against 7.939), though a
+    /// beam search (`PRF_PROBE_SEARCH` in `examples/prf_reward_probe.rs`) finds longer faces
+    /// far from the goal that this PRF pays more (8.518).
     pub goal_template: MotionTemplateConfig,
     pub dqn: DqnConfig,
 }
