@@ -107,6 +107,10 @@ fn main() -> anyhow::Result<()> {
     };
     if let Some(width) = std::env::var_os("PRF_PROBE_SEARCH") {
         let width: usize = width.to_string_lossy().parse()?;
+        anyhow::ensure!(
+            width >= 1,
+            "PRF_PROBE_SEARCH must be a beam width of at least 1"
+        );
         let rewards_of = |actions: &[usize]| Ok(play(actions)?.0);
         let best = beam_search(&rewards_of, FaceAction::ALL.len(), steps, width)?;
         let distance = replay(expression, &config, &best.0)?
