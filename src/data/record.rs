@@ -1,8 +1,8 @@
 //! Records demonstrations by running a policy in an environment.
 
 use super::{Demonstrations, Episode};
-use crate::policy::Policy;
-use crate::{Error, Result};
+use crate::Result;
+use crate::policy::{Policy, check_random_action_shares};
 use perceptual_goals_envs::Env;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -20,11 +20,10 @@ pub fn record_demonstrations(
     random_action_share: f64,
     seed: u64,
 ) -> Result<Demonstrations> {
-    if !(0.0..=1.0).contains(&random_action_share) {
-        return Err(Error::Config(format!(
-            "the share of random actions must be in [0, 1], got {random_action_share}"
-        )));
-    }
+    check_random_action_shares(
+        "demonstration recording",
+        &[("share of random actions", random_action_share)],
+    )?;
     let num_actions = env.spec().num_actions();
     let mut rng = StdRng::seed_from_u64(seed);
     let mut recorded = Vec::new();
