@@ -236,7 +236,8 @@ fn score_reward(
         device,
     )?;
     report.paragraph(&format!(
-        "{name}: `room_accuracy` {accuracy:.3}, the share of (unseen maze with two or more rooms,          goal colour, unseen goal sample) whose room of highest mean reward is the goal's."
+        "{name}: `room_accuracy` {accuracy:.3}, the share of (unseen maze with two or more \
+         rooms, goal colour, unseen goal sample) whose room of highest mean reward is the goal's."
     ));
     for (i, goal) in experiment.goals.iter().enumerate() {
         let picture = goal_heat_map(reward, domain, goal, config, device)?;
@@ -367,8 +368,9 @@ pub fn success(eval_return: f64) -> f64 {
 }
 
 /// DQN on both evaluation goals with the standard reward and each learned reward; success rate
-/// curves (Fig. 17) into the report, and `rl.<name>.success`, the final greedy success rate over
-/// seeds and goals, into the returned summary.
+/// curves (Fig. 17) and a table into the report, and `rl.<name>.success`, the final greedy
+/// success rate over seeds and goals, with `rl.<name>.success_per_goal`, into the returned
+/// summary.
 pub fn rl_experiment(
     experiment: &CdprExperiment,
     rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
@@ -409,19 +411,36 @@ pub fn rl_experiment(
         RewardChoice::Learned(i) => rewards[i].0.clone(),
     };
     let mut summary = serde_json::Map::new();
-    let mut curves = Vec::new();
+    let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &choice in &choices {
-        let successes: Vec<Vec<CurvePoint>> = jobs
-            .iter()
-            .zip(&runs)
-            .filter(|(job, _)| job.reward == choice)
-            .map(|(_, run)| success_curve(run, success))
+        let runs_of = |goal: Option<usize>| -> Vec<Vec<CurvePoint>> {
+            jobs.iter()
+                .zip(&runs)
+                .filter(|(job, _)| job.reward == choice && goal.is_none_or(|g| g == job.goal))
+                .map(|(_, run)| success_curve(run, success))
+                .collect()
+        };
+        let final_success = |runs: &[Vec<CurvePoint>]| {
+            let finals: Vec<f64> = runs
+                .iter()
+                .filter_map(|run| run.last().map(|p| p.eval_return_mean))
+                .collect();
+            mean(&finals)
+        };
+        let successes = runs_of(None);
+        let per_goal: Vec<f64> = (0..experiment.goals.len())
+            .map(|goal| final_success(&runs_of(Some(goal))))
             .collect();
-        let finals: Vec<f64> = successes
-            .iter()
-            .filter_map(|run| run.last().map(|p| p.eval_return_mean))
-            .collect();
-        summary.insert(name(choice), json!({ "success": mean(&finals) }));
+        let overall = final_success(&successes);
+        summary.insert(
+            name(choice),
+            json!({ "success": overall, "success_per_goal": per_goal }),
+        );
+        rows.push(
+            std::iter::once(name(choice))
+                .chain(per_goal.iter().chain([&overall]).map(|s| format!("{s:.2}")))
+                .collect(),
+        );
         curves.push(Curve {
             label: name(choice),
             points: mean_curve(&successes),
@@ -438,9 +457,10 @@ pub fn rl_experiment(
     report.heading(3, "DQN with the learned rewards");
     report.paragraph(&format!(
         "{} seeds per goal and reward, {} environment steps each; success: the greedy episode \
-         from section 5.5.1's start reaches the goal's room.",
+         from section 5.5.1's start reaches the goal's room. Final greedy success rates:",
         experiment.seeds, experiment.dqn.total_env_steps
     ));
+    report.table(&["reward", "goal 1", "goal 2", "both goals"], &rows);
     report.figure("Greedy success rate over both goals", "cdpr_rl_success.png");
     Ok(Value::Object(summary))
 }
@@ -455,11 +475,19 @@ pub fn run(
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
     let mut accuracy = serde_json::Map::new();
     let mut ifo_accuracy = serde_json::Map::new();
+    // The domains share nothing, so their trainings run side by side: one CDPR's steps keep
+    // only about 1.2 of the two cores busy.
+    let domains = parallel_map(&GoalDomain::ALL, experiment.workers, |&domain| {
+        let mut section = Report::default();
+        let result = domain_reward(experiment, domain, out, device, &mut section)?;
+        Ok((result, section))
+    })?;
     let mut trained = Vec::new();
-    for domain in GoalDomain::ALL {
-        let result = domain_reward(experiment, domain, out, device, report)?;
-        accuracy.insert(domain.name().into(), json!(result.room_accuracy));
-        ifo_accuracy.insert(domain.name().into(), json!(result.ifo_room_accuracy));
+    for (result, section) in domains {
+        report.append(section);
+        let name = result.domain.name();
+        accuracy.insert(name.into(), json!(result.room_accuracy));
+        ifo_accuracy.insert(name.into(), json!(result.ifo_room_accuracy));
         trained.push(result);
     }
     let mut rewards: Vec<(String, &(dyn GoalReward + Sync), GoalDomain)> = Vec::new();
