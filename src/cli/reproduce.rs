@@ -28,7 +28,8 @@ enum Experiment {
 pub struct ReproduceArgs {
     #[arg(value_enum)]
     experiment: Experiment,
-    /// Fewer seeds (about 15 minutes on two cores); the results still hold.
+    /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 10 (PRF)
+    /// to 56 (CDPR) minutes an experiment: the README lists each one's time.
     #[arg(long)]
     quick: bool,
     #[arg(long, default_value = "runs/reproduce")]
