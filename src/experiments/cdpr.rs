@@ -2,7 +2,7 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::{Report, mean_curve, one_epoch_plan, parallel_map, success_curve};
+use super::{Report, final_mean, mean_curve, one_epoch_plan, parallel_map, success_curve};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::cdpr::{
@@ -12,7 +12,7 @@ use crate::cdpr::{
 use crate::dqn::{
     DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource, TargetUpdate,
 };
-use crate::evaluation::{CurvePoint, mean};
+use crate::evaluation::CurvePoint;
 use crate::heat_map::heat_map;
 use crate::module_file::save_module;
 use crate::plot::{Curve, learning_curves};
@@ -420,13 +420,7 @@ pub fn rl_experiment(
                 .map(|(_, run)| success_curve(run, success))
                 .collect()
         };
-        let final_success = |runs: &[Vec<CurvePoint>]| {
-            let finals: Vec<f64> = runs
-                .iter()
-                .filter_map(|run| run.last().map(|p| p.eval_return_mean))
-                .collect();
-            mean(&finals)
-        };
+        let final_success = |runs: &[Vec<CurvePoint>]| final_mean(runs).unwrap_or(0.0);
         let successes = runs_of(None);
         let per_goal: Vec<f64> = (0..experiment.goals.len())
             .map(|goal| final_success(&runs_of(Some(goal))))

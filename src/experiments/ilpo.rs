@@ -3,7 +3,7 @@
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
 use super::report::cell;
-use super::{Report, mean_curve, parallel_map};
+use super::{Report, final_mean, mean_curve, parallel_map};
 use crate::bc::{BcConfig, train_bc};
 use crate::bco::{BcoConfig, train_bco};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
@@ -208,11 +208,6 @@ fn write_curves(path: &Path, methods: &[(&str, &[Vec<CurvePoint>])]) -> Result<(
         }
     }
     crate::atomic::write_atomic(path, text.as_bytes())
-}
-
-/// Mean return of the last point of each run.
-fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
-    mean_curve(runs).last().map(|p| p.1)
 }
 
 fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {

@@ -62,6 +62,11 @@ pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
         .collect()
 }
 
+/// Mean return of the last point of each run (runs share their evaluation steps).
+pub fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
+    mean_curve(runs).last().map(|p| p.1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
