@@ -44,10 +44,12 @@ pub struct PvoExperiment {
 }
 
 impl PvoExperiment {
-    /// The dissertation's scale: appendix A.3's network and 100,000 steps, with the shift
-    /// augmentation on mazes (without it the network memorises the demonstrated paths) and Adam
-    /// 1e-3 there (the appendix's 2e-5 is far below the 1e-3 the narrowed network needed to
-    /// leave its plateau; not yet run at full width); RL with 5 seeds of 20,000 env steps.
+    /// The dissertation's scale: appendix A.3's network and 100,000 steps, with the shift and
+    /// symmetry augmentations on mazes (without the shift the network memorises the
+    /// demonstrated paths; in the quick run the symmetries raised obstacle-maze values from
+    /// 0.611 to 0.663) and Adam 1e-3 there (the appendix's 2e-5 is far below the 1e-3 the
+    /// narrowed network needed to leave its plateau; not yet run at full width); RL with 5
+    /// seeds of 20,000 env steps.
     pub fn full() -> Self {
         Self {
             maze_episodes: 1000,
@@ -55,6 +57,7 @@ impl PvoExperiment {
             maze: PvoConfig {
                 learning_rate: 1e-3,
                 shift_augmentation: true,
+                symmetry_augmentation: true,
                 ..PvoConfig::default()
             },
             pouring_videos: 10,
@@ -94,6 +97,7 @@ impl PvoExperiment {
                 learning_rate: 1e-3,
                 kernels: [5, 3, 3, 2, 1],
                 shift_augmentation: true,
+                symmetry_augmentation: true,
                 ..narrow.clone()
             },
             pouring: PvoConfig {

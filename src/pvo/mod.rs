@@ -12,6 +12,7 @@ mod maze_setting;
 mod network_values;
 mod rl_methods;
 mod shift_augmentation;
+mod symmetry_augmentation;
 mod targets;
 mod value_file;
 mod value_map;
@@ -57,6 +58,11 @@ pub struct PvoConfig {
     /// canvas, not video frames.
     #[serde(default)]
     pub shift_augmentation: bool,
+    /// Shows each sampled picture mirrored or transposed, one of the square's eight symmetries
+    /// drawn at random (see `symmetry_augmentation`): for mazes, whose distances these keep,
+    /// not video frames.
+    #[serde(default)]
+    pub symmetry_augmentation: bool,
 }
 
 fn appendix_kernels() -> [usize; 5] {
@@ -74,6 +80,7 @@ impl Default for PvoConfig {
             filters: [64, 128, 256, 256, 256],
             kernels: appendix_kernels(),
             shift_augmentation: false,
+            symmetry_augmentation: false,
         }
     }
 }

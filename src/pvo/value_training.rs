@@ -3,6 +3,7 @@
 
 use super::PvoConfig;
 use super::shift_augmentation::{MAZE_MARGIN, shift_content};
+use super::symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 use super::targets::value_targets;
 use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
@@ -21,14 +22,15 @@ use rand::{RngExt, SeedableRng};
 use std::borrow::Cow;
 use std::sync::Arc;
 
-/// One sampled observation: which episode and step, its target value, and where the shift
-/// augmentation moves it (when on).
+/// One sampled observation: which episode and step, its target value, where the shift
+/// augmentation moves it and which symmetry shows it (each when on).
 #[derive(Debug, Clone)]
 struct ValueSample {
     episode: usize,
     step: usize,
     target: f32,
     shift_seed: Option<u64>,
+    symmetry: Option<u8>,
 }
 
 /// A batch of images `[batch, channels, height, width]` and their targets `[batch]`.
@@ -46,14 +48,22 @@ struct ValueBatcher {
 }
 
 impl ValueBatcher {
-    /// The sampled observation, copied only when the shift augmentation moves it.
+    /// The sampled observation, copied only when an augmentation changes it.
     fn observation(&self, sample: &ValueSample) -> Cow<'_, Observation> {
         let observation = &self.episodes[sample.episode][sample.step];
-        match (sample.shift_seed, observation) {
-            (Some(seed), Observation::Image(frame)) => {
-                Cow::Owned(Observation::Image(shift_content(frame, MAZE_MARGIN, seed)))
-            }
-            _ => Cow::Borrowed(observation),
+        let Observation::Image(frame) = observation else {
+            return Cow::Borrowed(observation);
+        };
+        let mut frame = Cow::Borrowed(frame);
+        if let Some(seed) = sample.shift_seed {
+            frame = Cow::Owned(shift_content(&frame, MAZE_MARGIN, seed));
+        }
+        if let Some(symmetry) = sample.symmetry {
+            frame = Cow::Owned(apply_symmetry(&frame, symmetry));
+        }
+        match frame {
+            Cow::Borrowed(_) => Cow::Borrowed(observation),
+            Cow::Owned(frame) => Cow::Owned(Observation::Image(frame)),
         }
     }
 }
@@ -94,12 +104,13 @@ impl ValueModel {
 
 crate::loss_only_steps!(ValueModel, ValueBatch, loss);
 
-/// `count` samples as Algorithm 2 draws them: a demonstration uniformly, then a step in it.
+/// `count` samples as Algorithm 2 draws them: a demonstration uniformly, then a step in it,
+/// with the augmentations `config` turns on.
 fn sample(
     targets: &[Vec<f32>],
     episodes: &[usize],
     count: usize,
-    shift: bool,
+    config: &PvoConfig,
     rng: &mut StdRng,
 ) -> Vec<ValueSample> {
     (0..count)
@@ -110,7 +121,10 @@ fn sample(
                 episode,
                 step,
                 target: targets[episode][step],
-                shift_seed: shift.then(|| rng.random()),
+                shift_seed: config.shift_augmentation.then(|| rng.random()),
+                symmetry: config
+                    .symmetry_augmentation
+                    .then(|| rng.random_range(0..SYMMETRIES)),
             }
         })
         .collect()
@@ -137,6 +151,7 @@ fn every_step(targets: &[Vec<f32>], episodes: &[usize]) -> Vec<ValueSample> {
                     step,
                     target,
                     shift_seed: None,
+                    symmetry: None,
                 })
         })
         .collect()
@@ -176,7 +191,7 @@ pub fn train_value_network(
         &targets,
         &train_episodes,
         config.steps * config.batch_size,
-        config.shift_augmentation,
+        config,
         &mut rng,
     );
     let valid = if valid_episodes.is_empty() {
@@ -230,7 +245,7 @@ mod tests {
     use perceptual_goals_envs::Frame;
 
     #[test]
-    fn the_batcher_shows_shifted_pictures_only_when_asked() {
+    fn the_batcher_shows_augmented_pictures_only_when_asked() {
         // One dark pixel in an 8x8 picture of the margin colour, so shifting has room.
         let mut pixels = MAZE_MARGIN.repeat(8 * 8);
         pixels[..3].copy_from_slice(&[0, 0, 0]);
@@ -239,16 +254,23 @@ mod tests {
             episodes: Arc::new(vec![vec![picture.clone(), picture.clone()]]),
             space: picture.space(),
         };
-        let sample = |shift_seed| ValueSample {
+        let sample = |shift_seed, symmetry| ValueSample {
             episode: 0,
             step: 1,
             target: 1.0,
             shift_seed,
+            symmetry,
         };
-        assert_eq!(*batcher.observation(&sample(None)), picture);
+        assert_eq!(*batcher.observation(&sample(None, None)), picture);
         let moved = (0..20)
-            .filter(|&seed| *batcher.observation(&sample(Some(seed))) != picture)
+            .filter(|&seed| *batcher.observation(&sample(Some(seed), None)) != picture)
             .count();
         assert!(moved >= 15, "{moved} of 20 shifted pictures moved");
+        // Flipping the rows moves the dark pixel from the first row to the last.
+        let Observation::Image(flipped) = &*batcher.observation(&sample(None, Some(2))) else {
+            unreachable!()
+        };
+        assert_eq!(&flipped.pixels[..3], &MAZE_MARGIN);
+        assert_eq!(&flipped.pixels[7 * 8 * 3..][..3], &[0, 0, 0]);
     }
 }
