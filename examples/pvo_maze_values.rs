@@ -1,25 +1,29 @@
 //! A PVO measurement on mazes: values learned from A* demonstrations on mazes of sizes 4 to
-//! 20, scored by `value_spearman` on unseen 10x10 and 25x25 mazes (Fig. 20's setting).
+//! 20, scored by `value_spearman` on unseen 10x10, 20x20 and 25x25 mazes (Fig. 20's setting).
 //!
 //! ```text
 //! cargo run --release --example pvo_maze_values -- [empty|obstacles] STEPS LEARNING_RATE [EPISODES] [GAMMA]
 //! ```
 //! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, at a random place on it,
-//! so one network sees all sizes and every part of the canvas. The value network is narrowed
-//! (filters 16-32-32-32-32) to fit a CPU. It also prints how well values follow time along the
+//! so one network sees all sizes and every part of the canvas. By default the value network is
+//! narrowed (filters 16-32-32-32-32) to fit a CPU. It also prints how well values follow time along the
 //! training demonstrations themselves, and over the whole of the training mazes, which tells a
 //! network that cannot fit from one that memorises the demonstrated paths.
 //!
-//! `PVO_KERNELS=5,3,3,2,2` sets the five kernel sides (default appendix A.3's 16,8,4,2,1) and
-//! `PVO_SHIFT=1` turns on the shift augmentation.
+//! Settings come from the environment:
+//! - `PVO_KERNELS=5,3,3,2,1` sets the five kernel sides (default appendix A.3's 16,8,4,2,1);
+//! - `PVO_FILTERS=64,128,256,256,256` sets the five filter counts (default 16,32,32,32,32);
+//! - `PVO_SHIFT=1` and `PVO_SYMMETRY=1` turn on the shift and the symmetry augmentations;
+//! - `PVO_TTA=1` also scores the value averaged over each picture's eight symmetries;
+//! - `PVO_HEATMAPS=DIR` saves each unseen maze's heat map there as a PNG.
 
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
 use perceptual_goals::envs::{Env, maze::Maze};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::pvo::{
-    CANVAS_CELLS, PvoConfig, TRAINING_SIZES, maze_config, maze_demonstrations, mean_spearman,
-    train_value_network, unseen_value_maps, value_map, video_values,
+    CANVAS_CELLS, PvoConfig, TRAINING_SIZES, heat_map, maze_config, maze_demonstrations,
+    mean_spearman, train_value_network, unseen_value_maps, value_map, video_values,
 };
 use perceptual_goals::rank_correlation::spearman;
 
@@ -46,13 +50,17 @@ fn main() -> anyhow::Result<()> {
     let pvo = PvoConfig {
         steps: steps.parse()?,
         learning_rate: learning_rate.parse()?,
-        filters: [16, 32, 32, 32, 32],
+        filters: std::env::var("PVO_FILTERS").map_or([16, 32, 32, 32, 32], |k| {
+            let k: Vec<usize> = k.split(',').map(|x| x.parse().unwrap()).collect();
+            [k[0], k[1], k[2], k[3], k[4]]
+        }),
         gamma,
         kernels: std::env::var("PVO_KERNELS").map_or([16, 8, 4, 2, 1], |k| {
             let k: Vec<usize> = k.split(',').map(|x| x.parse().unwrap()).collect();
             [k[0], k[1], k[2], k[3], k[4]]
         }),
         shift_augmentation: std::env::var("PVO_SHIFT").is_ok(),
+        symmetry_augmentation: std::env::var("PVO_SYMMETRY").is_ok(),
         ..PvoConfig::default()
     };
     let scratch = std::env::temp_dir().join(format!("pvo-maze-{}", std::process::id()));
@@ -101,24 +109,97 @@ fn main() -> anyhow::Result<()> {
         "value_spearman over every cell of 20 training mazes: {:.3}",
         mean_spearman(&trained)
     );
-    for size in [10, CANVAS_CELLS] {
+    for size in [10, 20, CANVAS_CELLS] {
         let maps = unseen_value_maps(&value, family, size, 20, &device)?;
+        if let Ok(dir) = std::env::var("PVO_HEATMAPS") {
+            std::fs::create_dir_all(&dir)?;
+            for (level, map) in maps.iter().enumerate() {
+                heat_map(map).save(format!("{dir}/{size}x{size}-level{level}.png"))?;
+            }
+        }
         let rhos: Vec<f64> = maps.iter().map(|m| m.spearman.unwrap_or(0.0)).collect();
         println!(
             "value_spearman on 20 unseen {size}x{size} mazes: mean {:.3}, per maze {rhos:.2?}",
             mean_spearman(&maps)
         );
+        let (manhattan, per_maze) = manhattan_spearman(family, size)?;
         println!(
-            "  a value that ignores obstacles (minus the Manhattan distance) would score {:.3}",
-            manhattan_spearman(family, size)?
+            "  a value that ignores obstacles (minus the Manhattan distance) would score \
+             {manhattan:.3}, per maze {per_maze:.2?}"
         );
+        if std::env::var("PVO_TTA").is_ok() {
+            println!(
+                "  averaged over the picture's 8 symmetries: {:.3}",
+                symmetrised_spearman(&value, family, size, &device)?
+            );
+        }
     }
     Ok(())
 }
 
-/// The mean `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen
-/// mazes: the reference a value blind to obstacles reaches.
-fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<f64> {
+/// The mean `value_spearman` on the same 20 unseen mazes of the value averaged over the eight
+/// mirrorings and transpositions of each picture.
+fn symmetrised_spearman(
+    value: &perceptual_goals::models::ValueNetwork,
+    family: MazeFamily,
+    size: usize,
+    device: &burn::prelude::Device,
+) -> anyhow::Result<f64> {
+    use burn::prelude::*;
+    let value = value.valid();
+    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    let mut rhos = Vec::new();
+    for level in 0..20u64 {
+        maze.reset(level);
+        let start = maze.agent();
+        let cells: Vec<_> = maze.layout().free_cells().collect();
+        let mut observations = Vec::new();
+        for &cell in &cells {
+            maze.set_agent(cell)?;
+            observations.push(maze.observation());
+        }
+        maze.set_agent(start)?;
+        let mut sum = vec![0f32; cells.len()];
+        for chunk_start in (0..cells.len()).step_by(256) {
+            let chunk = &observations[chunk_start..(chunk_start + 256).min(cells.len())];
+            let space = chunk[0].space();
+            let Some(perceptual_goals::models::ObservationBatch::Image(images)) =
+                perceptual_goals::observations::stack(chunk, space, device)
+            else {
+                anyhow::bail!("maze observations are images");
+            };
+            for g in 0..8u8 {
+                let mut x = images.clone();
+                if g & 1 != 0 {
+                    x = x.swap_dims(2, 3);
+                }
+                if g & 2 != 0 {
+                    x = x.flip([2]);
+                }
+                if g & 4 != 0 {
+                    x = x.flip([3]);
+                }
+                let v: Vec<f32> = value.forward(x).into_data().iter::<f32>().collect();
+                for (i, v) in v.into_iter().enumerate() {
+                    sum[chunk_start + i] += v;
+                }
+            }
+        }
+        let layout = maze.layout();
+        let distances = maze.shortest_path_lengths_to_goal();
+        let minus_distance: Vec<f64> = cells
+            .iter()
+            .map(|&c| -(distances[layout.index(c)].unwrap_or(0) as f64))
+            .collect();
+        let values: Vec<f64> = sum.iter().map(|&v| f64::from(v)).collect();
+        rhos.push(spearman(&values, &minus_distance).unwrap_or(0.0));
+    }
+    Ok(perceptual_goals::evaluation::mean(&rhos))
+}
+
+/// The `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen
+/// mazes, their mean and each maze's: the reference a value blind to obstacles reaches.
+fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<(f64, Vec<f64>)> {
     let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
     let rhos = (0..20u64)
         .map(|level| {
@@ -135,5 +216,5 @@ fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<f64> {
             spearman(&manhattan, &path).unwrap_or(0.0)
         })
         .collect::<Vec<_>>();
-    Ok(perceptual_goals::evaluation::mean(&rhos))
+    Ok((perceptual_goals::evaluation::mean(&rhos), rhos))
 }
