@@ -289,12 +289,16 @@ pub fn run(
         let (ilpo_curve, bco_curve) = (mean_curve(&runs_of(true)), mean_curve(&runs_of(false)));
         let (expert, random) = references(experiment, setting)?;
         let final_of = |curve: &[(f64, f64, f64)]| curve.last().map(|p| p.1);
+        // Two decimals, like the reference columns: with two seeds a share can be 0.15.
+        let share = |curve: &[(f64, f64, f64)]| {
+            final_of(curve).map_or("no evaluation".into(), |v| format!("{v:.2}"))
+        };
         ilpo.insert(name.into(), json!({ "success": final_of(&ilpo_curve) }));
         bco.insert(name.into(), json!({ "success": final_of(&bco_curve) }));
         rows.push(vec![
             name.to_string(),
-            super::report::cell(final_of(&ilpo_curve)),
-            super::report::cell(final_of(&bco_curve)),
+            share(&ilpo_curve),
+            share(&bco_curve),
             format!("{expert:.2}"),
             format!("{random:.2}"),
             format!("{:.2}", setting.demos.mean_return().unwrap_or(0.0) / COIN),
@@ -591,6 +595,10 @@ mod tests {
                 "{summary}"
             );
         }
+        // One value-against-time figure per unseen level the DQN runs play.
+        let per_level = summary["pvo"]["value_spearman"]["per_level"].as_array();
+        assert_eq!(per_level.map(Vec::len), Some(1), "{summary}");
+        assert!(summary["pvo"]["value_spearman"]["mean"].is_number());
         for file in [
             "easy_success.png",
             "hard_success.png",

@@ -8,10 +8,13 @@ use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::dqn::{DqnConfig, NetworkConfig};
 use crate::evaluation::{CurvePoint, mean};
 use crate::plot::{Curve, learning_curves};
-use crate::pvo::{PvoConfig, PvoRlMethod, maze_dqn, pvo_dqn_run, train_value_network};
+use crate::pvo::{
+    PvoConfig, PvoRlMethod, maze_dqn, pvo_dqn_run, train_value_network, video_values,
+};
 use burn::prelude::*;
 use perceptual_goals_envs::platformer::{LevelSplit, PlatformerExpertOptions};
 use perceptual_goals_envs::{Env, FixedReset, Platformer, PlatformerConfig};
+use perceptual_goals_models::ValueNetwork;
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -100,7 +103,7 @@ pub fn run(
         levels: experiment.seeds as u64,
         ..game.clone()
     };
-    Platformer::new(unseen.clone())?;
+    let along_expert = values_along_expert(&value, &unseen, experiment.seeds, device)?;
     let runs_to_make: Vec<(PvoRlMethod, u64)> = experiment
         .methods
         .iter()
@@ -138,6 +141,16 @@ pub fn run(
     })?;
 
     let mut summary = serde_json::Map::new();
+    let value_spearman = mean(
+        &along_expert
+            .iter()
+            .map(|r| r.unwrap_or(0.0))
+            .collect::<Vec<_>>(),
+    );
+    summary.insert(
+        "value_spearman".into(),
+        json!({ "mean": value_spearman, "per_level": along_expert }),
+    );
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &method in &experiment.methods {
         let runs: Vec<Vec<CurvePoint>> = runs_to_make
@@ -176,14 +189,39 @@ pub fn run(
     report.paragraph(&format!(
         "The value network learned from {} expert episodes on as many training levels (those \
          that reached the coin); {} seeds per method, each on its own unseen easy level, {} \
-         environment steps.",
+         environment steps. Along the optimal expert's path on those unseen levels the values \
+         follow time with a Spearman correlation of {value_spearman:.3} (per level {}).",
         demos.episodes.len(),
         experiment.seeds,
-        experiment.dqn.total_env_steps
+        experiment.dqn.total_env_steps,
+        along_expert
+            .iter()
+            .map(|r| r.map_or("undefined".into(), |r| format!("{r:.2}")))
+            .collect::<Vec<_>>()
+            .join(" / ")
     ));
     report.table(&["DQN", "final return", "mean return over the run"], &rows);
     report.figure("Greedy return on unseen levels", figure);
     Ok(Value::Object(summary))
+}
+
+/// How well `value` follows time along the optimal expert's path on each of the first `levels`
+/// levels of `unseen` (reset seed `i` plays level `i`, as the DQN runs do): Spearman's rho of
+/// each path's values against the frame index. It tells a shaping signal from noise.
+fn values_along_expert(
+    value: &ValueNetwork,
+    unseen: &PlatformerConfig,
+    levels: usize,
+    device: &Device,
+) -> Result<Vec<Option<f64>>> {
+    let mut env = Platformer::new(unseen.clone())?;
+    let paths =
+        record_platformer_demonstrations(&mut env, levels, PlatformerExpertOptions::OPTIMAL, 0)?;
+    paths
+        .episodes
+        .iter()
+        .map(|path| Ok(video_values(value, &path.observations, device)?.spearman))
+        .collect()
 }
 
 /// The optimal expert once on each of `levels` easy training levels, keeping the episodes that
