@@ -37,6 +37,13 @@ pub fn spearman(a: &[f64], b: &[f64]) -> Option<f64> {
     (var_a > 0.0 && var_b > 0.0).then(|| covariance / (var_a * var_b).sqrt())
 }
 
+/// The mean of several correlations, an undefined one counted as 0: a value that cannot order
+/// the states of one maze or video orders none of them.
+pub fn mean_rho(rhos: impl IntoIterator<Item = Option<f64>>) -> f64 {
+    let rhos: Vec<f64> = rhos.into_iter().map(|r| r.unwrap_or(0.0)).collect();
+    crate::evaluation::mean(&rhos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -52,6 +59,11 @@ mod tests {
         // ranks [1.5, 1.5, 3] against [1, 2, 3]: 1.5 / sqrt(1.5 * 2)
         let rho = spearman(&[1.0, 1.0, 2.0], &[1.0, 2.0, 3.0]).unwrap();
         assert!((rho - 1.5 / 3.0f64.sqrt()).abs() < 1e-12, "{rho}");
+    }
+
+    #[test]
+    fn an_undefined_correlation_counts_as_zero_in_the_mean() {
+        assert_eq!(mean_rho([Some(1.0), None, Some(0.5), None]), 0.375);
     }
 
     #[test]

@@ -9,8 +9,9 @@ use crate::dqn::{DqnConfig, NetworkConfig};
 use crate::evaluation::{CurvePoint, mean};
 use crate::plot::{Curve, learning_curves};
 use crate::pvo::{
-    PvoConfig, PvoRlMethod, maze_dqn, pvo_dqn_run, train_value_network, video_values,
+    PvoConfig, PvoRlMethod, maze_dqn, pvo_dqn_run, train_value_network, videos_values,
 };
+use crate::rank_correlation::mean_rho;
 use burn::prelude::*;
 use perceptual_goals_envs::platformer::{LevelSplit, PlatformerExpertOptions};
 use perceptual_goals_envs::{Env, FixedReset, Platformer, PlatformerConfig};
@@ -141,12 +142,7 @@ pub fn run(
     })?;
 
     let mut summary = serde_json::Map::new();
-    let value_spearman = mean(
-        &along_expert
-            .iter()
-            .map(|r| r.unwrap_or(0.0))
-            .collect::<Vec<_>>(),
-    );
+    let value_spearman = mean_rho(along_expert.iter().copied());
     summary.insert(
         "value_spearman".into(),
         json!({ "mean": value_spearman, "per_level": along_expert }),
@@ -217,11 +213,8 @@ fn values_along_expert(
     let mut env = Platformer::new(unseen.clone())?;
     let paths =
         record_platformer_demonstrations(&mut env, levels, PlatformerExpertOptions::OPTIMAL, 0)?;
-    paths
-        .episodes
-        .iter()
-        .map(|path| Ok(video_values(value, &path.observations, device)?.spearman))
-        .collect()
+    let scored = videos_values(value, &paths, device)?;
+    Ok(scored.iter().map(|path| path.spearman).collect())
 }
 
 /// The optimal expert once on each of `levels` easy training levels, keeping the episodes that

@@ -8,13 +8,13 @@ use super::{Report, one_epoch_plan, parallel_map};
 use crate::Result;
 use crate::atomic::write_png;
 use crate::data::Demonstrations;
-use crate::evaluation::mean;
 use crate::plot::{Curve, learning_curves};
 use crate::pvo::{
     CANVAS_CELLS, MazeRlConfig, PvoConfig, goal_reached_share, heat_map, maze_demonstrations,
     maze_dqn, mean_spearman, pouring_demonstrations, save_value_network, train_value_network,
-    unseen_value_maps, video_values,
+    unseen_value_maps, videos_values,
 };
+use crate::rank_correlation::mean_rho;
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{ExpertOptions, MazeFamily};
 use perceptual_goals_envs::pouring::PouringConfig;
@@ -242,21 +242,20 @@ pub fn video_experiment(
         device,
     )?;
     save_value_network(&value, &dir)?;
-    let mut curves = Vec::new();
-    let mut rhos = Vec::new();
-    for (i, episode) in unseen.episodes.iter().enumerate() {
-        let scored = video_values(&value, &episode.observations, device)?;
-        rhos.push(scored.spearman);
-        curves.push(Curve {
+    let scored = videos_values(&value, unseen, device)?;
+    let curves: Vec<Curve> = scored
+        .iter()
+        .enumerate()
+        .map(|(i, video)| Curve {
             label: format!("unseen video {i}"),
-            points: scored
+            points: video
                 .values
                 .iter()
                 .enumerate()
                 .map(|(t, &v)| (t as f64, f64::from(v), 0.0))
                 .collect(),
-        });
-    }
+        })
+        .collect();
     let file = format!("pvo/{name}/values.png");
     learning_curves(
         &out.join(&file),
@@ -270,8 +269,8 @@ pub fn video_experiment(
         &format!("Values per frame of unseen {name} videos (Fig. 21)"),
         &file,
     );
-    let defined: Vec<f64> = rhos.iter().map(|r| r.unwrap_or(0.0)).collect();
-    Ok(json!({ "value_spearman": mean(&defined), "per_video": rhos }))
+    let rhos: Vec<Option<f64>> = scored.iter().map(|video| video.spearman).collect();
+    Ok(json!({ "value_spearman": mean_rho(rhos.iter().copied()), "per_video": rhos }))
 }
 
 /// Runs the value experiments and returns the `pvo` summary.

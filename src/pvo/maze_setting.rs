@@ -6,7 +6,7 @@
 use super::value_map::{ValueMap, value_map};
 use crate::Result;
 use crate::data::{Demonstrations, record_maze_episode};
-use crate::evaluation::mean;
+use crate::rank_correlation::mean_rho;
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
 use perceptual_goals_envs::Observation;
@@ -84,6 +84,5 @@ pub fn unseen_value_maps(
 
 /// The mean Spearman correlation of `maps`, an undefined one counted as 0.
 pub fn mean_spearman(maps: &[ValueMap]) -> f64 {
-    let rhos: Vec<f64> = maps.iter().map(|m| m.spearman.unwrap_or(0.0)).collect();
-    mean(&rhos)
+    mean_rho(maps.iter().map(|m| m.spearman))
 }

@@ -31,7 +31,7 @@ pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
 pub use value_map::{ValueMap, value_map};
 pub use value_training::{ValueBatch, train_value_network};
-pub use video_values::{VideoValues, pouring_demonstrations, video_values};
+pub use video_values::{VideoValues, pouring_demonstrations, video_values, videos_values};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};

@@ -54,3 +54,16 @@ pub fn video_values(
         values,
     })
 }
+
+/// [`video_values`] of every episode of `videos`, in order.
+pub fn videos_values(
+    value: &ValueNetwork,
+    videos: &Demonstrations,
+    device: &Device,
+) -> Result<Vec<VideoValues>> {
+    videos
+        .episodes
+        .iter()
+        .map(|video| video_values(value, &video.observations, device))
+        .collect()
+}
