@@ -19,13 +19,14 @@
 
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
-use perceptual_goals::envs::{Env, maze::Maze};
+use perceptual_goals::envs::{Env, Observation, maze::Maze};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::pvo::{
-    CANVAS_CELLS, PvoConfig, TRAINING_SIZES, heat_map, maze_config, maze_demonstrations,
-    mean_spearman, train_value_network, unseen_value_maps, value_map, video_values,
+    CANVAS_CELLS, PvoConfig, SYMMETRIES, TRAINING_SIZES, apply_symmetry, heat_map, maze_config,
+    maze_demonstrations, mean_spearman, train_value_network, unseen_value_maps, value_map,
+    video_values,
 };
-use perceptual_goals::rank_correlation::spearman;
+use perceptual_goals::rank_correlation::{mean_rho, spearman};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -138,51 +139,39 @@ fn main() -> anyhow::Result<()> {
 }
 
 /// The mean `value_spearman` on the same 20 unseen mazes of the value averaged over the eight
-/// mirrorings and transpositions of each picture.
+/// mirrorings and transpositions of each picture (the ones symmetry augmentation trains on).
 fn symmetrised_spearman(
     value: &perceptual_goals::models::ValueNetwork,
     family: MazeFamily,
     size: usize,
     device: &burn::prelude::Device,
 ) -> anyhow::Result<f64> {
-    use burn::prelude::*;
-    let value = value.valid();
     let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
     let mut rhos = Vec::new();
     for level in 0..20u64 {
         maze.reset(level);
         let start = maze.agent();
         let cells: Vec<_> = maze.layout().free_cells().collect();
-        let mut observations = Vec::new();
+        let mut frames = Vec::new();
         for &cell in &cells {
             maze.set_agent(cell)?;
-            observations.push(maze.observation());
-        }
-        maze.set_agent(start)?;
-        let mut sum = vec![0f32; cells.len()];
-        for chunk_start in (0..cells.len()).step_by(256) {
-            let chunk = &observations[chunk_start..(chunk_start + 256).min(cells.len())];
-            let space = chunk[0].space();
-            let Some(perceptual_goals::models::ObservationBatch::Image(images)) =
-                perceptual_goals::observations::stack(chunk, space, device)
-            else {
+            let Observation::Image(frame) = maze.observation() else {
                 anyhow::bail!("maze observations are images");
             };
-            for g in 0..8u8 {
-                let mut x = images.clone();
-                if g & 1 != 0 {
-                    x = x.swap_dims(2, 3);
-                }
-                if g & 2 != 0 {
-                    x = x.flip([2]);
-                }
-                if g & 4 != 0 {
-                    x = x.flip([3]);
-                }
-                let v: Vec<f32> = value.forward(x).into_data().iter::<f32>().collect();
-                for (i, v) in v.into_iter().enumerate() {
-                    sum[chunk_start + i] += v;
-                }
+            frames.push(frame);
+        }
+        maze.set_agent(start)?;
+        let mut sum = vec![0.0; cells.len()];
+        for symmetry in 0..SYMMETRIES {
+            let shown: Vec<Observation> = frames
+                .iter()
+                .map(|frame| Observation::Image(apply_symmetry(frame, symmetry)))
+                .collect();
+            for (total, v) in sum
+                .iter_mut()
+                .zip(video_values(value, &shown, device)?.values)
+            {
+                *total += f64::from(v);
             }
         }
         let layout = maze.layout();
@@ -191,10 +180,9 @@ fn symmetrised_spearman(
             .iter()
             .map(|&c| -(distances[layout.index(c)].unwrap_or(0) as f64))
             .collect();
-        let values: Vec<f64> = sum.iter().map(|&v| f64::from(v)).collect();
-        rhos.push(spearman(&values, &minus_distance).unwrap_or(0.0));
+        rhos.push(spearman(&sum, &minus_distance));
     }
-    Ok(perceptual_goals::evaluation::mean(&rhos))
+    Ok(mean_rho(rhos))
 }
 
 /// The `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen

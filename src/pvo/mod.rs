@@ -27,6 +27,7 @@ pub use maze_setting::{
     mean_spearman, unseen_value_maps,
 };
 pub use rl_methods::{PvoRlMethod, pvo_dqn_run};
+pub use symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
 pub use value_map::{ValueMap, value_map};
