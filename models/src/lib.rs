@@ -24,6 +24,7 @@ mod q_network;
 mod state_embedding;
 mod twin_towers;
 mod value_network;
+mod value_planner;
 
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
@@ -46,3 +47,4 @@ pub use q_network::QNetwork;
 pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};
 pub use twin_towers::{GoalPairs, TwinTowers, TwinTowersConfig};
 pub use value_network::{ValueNetwork, ValueNetworkConfig};
+pub use value_planner::{Perception, ValuePlanner, ValuePlannerConfig};

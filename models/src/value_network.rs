@@ -1,6 +1,8 @@
 //! PVO's value network (dissertation §6.3, appendix A.3): the value of an image observation,
-//! learned from expert observations alone.
+//! learned from expert observations alone. Its body is A.3's convolutions, or for grid mazes
+//! a value-iteration planner ([`crate::ValuePlanner`]).
 
+use crate::value_planner::{ValuePlanner, ValuePlannerConfig};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
@@ -36,20 +38,37 @@ pub struct ValueNetworkConfig {
     pub value_offset: f32,
     #[config(default = 1.0)]
     pub value_scale: f32,
+    /// A value-iteration planner in place of the convolutions and fully-connected layers.
+    #[config(default = "None")]
+    pub planner: Option<ValuePlannerConfig>,
 }
 
-/// `V(s) = FC_1(lrelu(FC_32(lrelu(FC_32(lrelu(FC_32(flatten(conv5(...conv1(s)))))))))`, every
+/// The value of a picture, from A.3's convolutions or from a planner.
+#[derive(Module, Debug)]
+pub struct ValueNetwork {
+    body: ValueBody,
+    /// What it was built from, kept so a saved network can be rebuilt and reloaded.
+    #[module(skip)]
+    config: ValueNetworkConfig,
+}
+
+// One network holds one body, so the variants' sizes cost nothing worth a box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Module, Debug)]
+enum ValueBody {
+    Convolutional(ConvolutionalValue),
+    Planner(ValuePlanner),
+}
+
+/// `FC_1(lrelu(FC_32(lrelu(FC_32(lrelu(FC_32(flatten(conv5(...conv1(s)))))))))`, every
 /// convolution stride 2 with "same" padding (each halves the image, rounding up) and followed by
 /// a leaky ReLU.
 #[derive(Module, Debug)]
-pub struct ValueNetwork {
+struct ConvolutionalValue {
     convolutions: Vec<Conv2d>,
     hidden: Vec<Linear>,
     output: Linear,
     activation: LeakyRelu,
-    /// What it was built from, kept so a saved network can be rebuilt and reloaded.
-    #[module(skip)]
-    config: ValueNetworkConfig,
 }
 
 impl ValueNetworkConfig {
@@ -70,6 +89,15 @@ impl ValueNetworkConfig {
                 "the value network needs a non-empty image, got {}x{}x{}",
                 self.height, self.width, self.channels
             ));
+        }
+        if let Some(planner) = &self.planner {
+            let targets = (self.value_offset, self.value_scale);
+            let planner =
+                planner.try_init(self.channels, self.height, self.width, targets, device)?;
+            return Ok(ValueNetwork {
+                body: ValueBody::Planner(planner),
+                config: self.clone(),
+            });
         }
         if self.hidden == 0 || self.filters.contains(&0) || self.kernels.contains(&0) {
             return Err(
@@ -101,13 +129,16 @@ impl ValueNetworkConfig {
                     .init(device)
             })
             .collect();
-        Ok(ValueNetwork {
+        let body = ConvolutionalValue {
             convolutions,
             hidden,
             output: LinearConfig::new(self.hidden, 1).init(device),
             activation: LeakyReluConfig::new()
                 .with_negative_slope(self.negative_slope)
                 .init(),
+        };
+        Ok(ValueNetwork {
+            body: ValueBody::Convolutional(body),
             config: self.clone(),
         })
     }
@@ -120,6 +151,14 @@ impl ValueNetwork {
         (config.channels, config.height, config.width)
     }
 
+    /// The planner body, if it has one.
+    pub fn planner(&self) -> Option<&ValuePlanner> {
+        match &self.body {
+            ValueBody::Planner(planner) => Some(planner),
+            ValueBody::Convolutional(_) => None,
+        }
+    }
+
     /// The configuration it was built from.
     pub fn config(&self) -> &ValueNetworkConfig {
         &self.config
@@ -127,6 +166,19 @@ impl ValueNetwork {
 
     /// `[batch, channels, height, width]` images in [0, 1] to `[batch]` values.
     pub fn forward(&self, images: Tensor<4>) -> Tensor<1> {
+        let standardised = match &self.body {
+            ValueBody::Convolutional(body) => body.forward(images),
+            ValueBody::Planner(planner) => planner.forward(images),
+        };
+        standardised
+            .mul_scalar(self.config.value_scale)
+            .add_scalar(self.config.value_offset)
+    }
+}
+
+impl ConvolutionalValue {
+    /// Images to `[batch]` raw outputs, in units of the targets' spread about their mean.
+    fn forward(&self, images: Tensor<4>) -> Tensor<1> {
         let mut x = images;
         for convolution in &self.convolutions {
             x = self.activation.forward(convolution.forward(x));
@@ -135,11 +187,7 @@ impl ValueNetwork {
         for layer in &self.hidden {
             x = self.activation.forward(layer.forward(x));
         }
-        self.output
-            .forward(x)
-            .flatten::<1>(0, 1)
-            .mul_scalar(self.config.value_scale)
-            .add_scalar(self.config.value_offset)
+        self.output.forward(x).flatten::<1>(0, 1)
     }
 }
 
@@ -170,12 +218,18 @@ mod tests {
         let net = ValueNetworkConfig::new(3, 64, 64)
             .try_init(&device())
             .unwrap();
-        let kernels: Vec<[usize; 2]> = net.convolutions.iter().map(|c| c.kernel_size).collect();
+        let ValueBody::Convolutional(body) = &net.body else {
+            unreachable!("no planner was asked for")
+        };
+        let kernels: Vec<[usize; 2]> = body.convolutions.iter().map(|c| c.kernel_size).collect();
         // The last 1x1 is raised to the stride, so it reads its whole 4x4 input.
         assert_eq!(kernels, vec![[16, 16], [8, 8], [4, 4], [2, 2], [2, 2]]);
         let small = ValueNetworkConfig::new(3, 8, 8)
             .try_init(&device())
             .unwrap();
+        let ValueBody::Convolutional(small) = &small.body else {
+            unreachable!("no planner was asked for")
+        };
         assert_eq!(small.convolutions[0].kernel_size, [8, 8]);
     }
 
