@@ -14,6 +14,8 @@
 //! - `PVO_KERNELS=5,3,3,2,1` sets the five kernel sides (default appendix A.3's 16,8,4,2,1);
 //! - `PVO_FILTERS=64,128,256,256,256` sets the five filter counts (default 16,32,32,32,32);
 //! - `PVO_SHIFT=1` and `PVO_SYMMETRY=1` turn on the shift and the symmetry augmentations;
+//! - `PVO_SEED=N` seeds the training (default 0);
+//! - `PVO_PLANNER=1` uses the value-iteration planner, with `PVO_ITERATIONS` backups if set;
 //! - `PVO_TTA=1` also scores the value averaged over each picture's eight symmetries;
 //! - `PVO_HEATMAPS=DIR` saves each unseen maze's heat map there as a PNG.
 
@@ -62,8 +64,16 @@ fn main() -> anyhow::Result<()> {
         }),
         shift_augmentation: std::env::var("PVO_SHIFT").is_ok(),
         symmetry_augmentation: std::env::var("PVO_SYMMETRY").is_ok(),
+        planner: std::env::var("PVO_PLANNER").is_ok().then(|| {
+            perceptual_goals::models::ValuePlannerConfig::new().with_max_iterations(
+                std::env::var("PVO_ITERATIONS")
+                    .ok()
+                    .map(|i| i.parse().unwrap()),
+            )
+        }),
         ..PvoConfig::default()
     };
+    let seed: u64 = std::env::var("PVO_SEED").map_or(Ok(0), |s| s.parse())?;
     let scratch = std::env::temp_dir().join(format!("pvo-maze-{}", std::process::id()));
     let plan = TrainingPlan {
         dir: scratch.clone(),
@@ -72,7 +82,10 @@ fn main() -> anyhow::Result<()> {
         checkpoints: false,
         resume: false,
     };
-    let value = train_value_network(&demos, &pvo, &plan, 0, &device)?;
+    let value = train_value_network(&demos, &pvo, &plan, seed, &device)?;
+    if let Some(planner) = value.planner() {
+        describe_planner(planner, &device);
+    }
     let _ = std::fs::remove_dir_all(scratch);
     println!(
         "{family:?}: {} demonstration transitions, {} steps at lr {}, trained in {:.0} s",
@@ -205,4 +218,37 @@ fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<(f64, V
         })
         .collect::<Vec<_>>();
     Ok((perceptual_goals::evaluation::mean(&rhos), rhos))
+}
+
+/// What a trained planner makes of each colour the maze draws.
+fn describe_planner(
+    planner: &perceptual_goals::models::ValuePlanner,
+    device: &burn::prelude::Device,
+) {
+    use burn::prelude::*;
+    use perceptual_goals::envs::maze::{AGENT_COLOR, GOAL_COLOR, OBSTACLE_COLOR};
+    let colours = [
+        ("free", [0u8, 0, 0]),
+        ("obstacle", OBSTACLE_COLOR.0),
+        ("agent", AGENT_COLOR.0),
+        ("goal", GOAL_COLOR.0),
+    ];
+    // One picture holding every colour once, so the agent attention compares them.
+    let pixels: Vec<f32> = (0..3)
+        .flat_map(|channel| {
+            colours
+                .iter()
+                .map(move |(_, rgb)| f32::from(rgb[channel]) / 255.0)
+        })
+        .collect();
+    let image = Tensor::<4>::from_data(TensorData::new(pixels, [1, 3, 1, colours.len()]), device);
+    let seen = planner.perceive(image);
+    let row = |t: Tensor<4>| -> Vec<f32> { t.into_data().iter().collect() };
+    let (free, goal, agent) = (row(seen.free), row(seen.goal), row(seen.agent));
+    for (i, (name, _)) in colours.iter().enumerate() {
+        println!(
+            "  {name:>8}: free {:.3}, goal {:.3}, agent attention {:.3}",
+            free[i], goal[i], agent[i]
+        );
+    }
 }

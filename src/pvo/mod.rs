@@ -35,6 +35,7 @@ pub use value_training::{ValueBatch, train_value_network};
 pub use video_values::{VideoValues, pouring_demonstrations, video_values, videos_values};
 
 use crate::{Error, Result};
+use perceptual_goals_models::ValuePlannerConfig;
 use serde::{Deserialize, Serialize};
 
 /// PVO step-1 hyperparameters (appendix A.3: Adam 2e-5, batch 32, gamma 0.99, 100,000 steps).
@@ -64,6 +65,11 @@ pub struct PvoConfig {
     /// not video frames.
     #[serde(default)]
     pub symmetry_augmentation: bool,
+    /// A value-iteration planner in place of A.3's network (see `ValuePlanner`): for mazes
+    /// drawn one pixel per cell, whose obstacle detours A.3's network does not learn. Its
+    /// discount is set to `gamma`.
+    #[serde(default)]
+    pub planner: Option<ValuePlannerConfig>,
 }
 
 fn appendix_kernels() -> [usize; 5] {
@@ -82,6 +88,7 @@ impl Default for PvoConfig {
             kernels: appendix_kernels(),
             shift_augmentation: false,
             symmetry_augmentation: false,
+            planner: None,
         }
     }
 }

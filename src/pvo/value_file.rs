@@ -34,20 +34,25 @@ mod tests {
     #[test]
     fn a_saved_network_reloads_with_the_same_values() {
         let device = crate::device::ndarray();
-        let network = ValueNetworkConfig::new(3, 9, 9)
+        let convolutional = ValueNetworkConfig::new(3, 9, 9)
             .with_filters([4, 4, 4, 4, 4])
             .with_value_offset(0.7)
-            .with_value_scale(0.1)
-            .try_init(&device)
-            .unwrap();
+            .with_value_scale(0.1);
+        let planner = convolutional
+            .clone()
+            .with_planner(Some(perceptual_goals_models::ValuePlannerConfig::new()));
         let images =
             Tensor::<4>::random([2, 3, 9, 9], burn::tensor::Distribution::Default, &device);
-        let before: Vec<f32> = network.forward(images.clone()).into_data().iter().collect();
         let dir = tempfile::tempdir().unwrap();
-        save_value_network(&network, dir.path()).unwrap();
-        let loaded = load_value_network(dir.path(), &device).unwrap();
-        let after: Vec<f32> = loaded.forward(images).into_data().iter().collect();
-        assert_eq!(before, after);
+        for config in [convolutional, planner] {
+            let network = config.try_init(&device).unwrap();
+            let before: Vec<f32> = network.forward(images.clone()).into_data().iter().collect();
+            save_value_network(&network, dir.path()).unwrap();
+            let loaded = load_value_network(dir.path(), &device).unwrap();
+            assert_eq!(loaded.planner().is_some(), config.planner.is_some());
+            let after: Vec<f32> = loaded.forward(images.clone()).into_data().iter().collect();
+            assert_eq!(before, after);
+        }
 
         std::fs::write(dir.path().join(CONFIG_FILE), "{}").unwrap();
         let error = load_value_network(dir.path(), &device)

@@ -10,6 +10,7 @@ use crate::data::Demonstrations;
 use crate::evaluation::{mean, std};
 use crate::learner::{TrainingPlan, loaders, supervised_training};
 use crate::observations::stack;
+use crate::rank_correlation::spearman;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
@@ -157,6 +158,41 @@ fn every_step(targets: &[Vec<f32>], episodes: &[usize]) -> Vec<ValueSample> {
         .collect()
 }
 
+/// Initial planners drawn; training starts from the one whose values best follow the targets.
+const PLANNER_CANDIDATES: u64 = 8;
+/// Samples the candidates are scored on.
+const PROBE_SAMPLES: usize = 256;
+
+/// Of [`PLANNER_CANDIDATES`] planners drawn from seeds derived from `seed`, the one whose values
+/// on `probe` rank most like its targets. A drawn planner that reads the agent or the goal off a
+/// colour covering much of the picture (the floor, the obstacles) starts in a flat value,
+/// which in probes training did not always leave; one that reads them off the two single
+/// pixels starts near Manhattan-distance values. Scoring a draw costs one forward pass.
+fn best_initial_planner(
+    config: &ValueNetworkConfig,
+    probe: &ValueBatch,
+    seed: u64,
+    device: &Device,
+) -> Result<ValueNetwork> {
+    let targets: Vec<f64> = probe.targets.clone().into_data().iter::<f64>().collect();
+    let mut best: Option<(f64, ValueNetwork)> = None;
+    for candidate in 0..PLANNER_CANDIDATES {
+        let drawn = config.try_init(device).map_err(Error::Config)?;
+        let drawn = initialise_seeded(drawn, device, seed * PLANNER_CANDIDATES + candidate);
+        let values: Vec<f64> = drawn
+            .valid()
+            .forward(probe.images.clone().inner())
+            .into_data()
+            .iter::<f64>()
+            .collect();
+        let score = spearman(&values, &targets).unwrap_or(-1.0);
+        if best.as_ref().is_none_or(|(top, _)| score > *top) {
+            best = Some((score, drawn));
+        }
+    }
+    Ok(best.expect("at least one candidate").1)
+}
+
 /// Trains a value network on observation-only image demonstrations (each episode's last
 /// observation taken as its goal) for `config.steps` gradient steps; returns it for inference.
 pub fn train_value_network(
@@ -211,18 +247,27 @@ pub fn train_value_network(
         space: demos.space,
     };
     let device = device.clone().autodiff();
-    let (train_loader, valid_loader) =
-        loaders(batcher, train, valid, config.batch_size, seed, &device);
-    let network = ValueNetworkConfig::new(channels, height, width)
+    let network_config = ValueNetworkConfig::new(channels, height, width)
         .with_filters(config.filters)
         .with_kernels(config.kernels)
         .with_value_offset(offset)
         .with_value_scale(scale)
-        .try_init(&device)
-        .map_err(Error::Config)?;
-    let model = ValueModel {
-        network: initialise_seeded(network, &device, seed),
+        .with_planner(
+            config
+                .planner
+                .clone()
+                .map(|planner| planner.with_discount(config.gamma as f32)),
+        );
+    let network = if config.planner.is_some() {
+        let probe = batcher.batch(train.iter().take(PROBE_SAMPLES).cloned().collect(), &device);
+        best_initial_planner(&network_config, &probe, seed, &device)?
+    } else {
+        let network = network_config.try_init(&device).map_err(Error::Config)?;
+        initialise_seeded(network, &device, seed)
     };
+    let (train_loader, valid_loader) =
+        loaders(batcher, train, valid, config.batch_size, seed, &device);
+    let model = ValueModel { network };
     // The samples already are Algorithm 2's random draws: one epoch over them is `steps` steps.
     let one_epoch = TrainingPlan {
         epochs: 1,
