@@ -79,6 +79,63 @@ fn learned_values_rise_along_an_unseen_demonstration() {
     );
 }
 
+/// The planner learns from obstacle mazes of sizes 6 to 10 what A.3's network does not: values
+/// that follow the path around obstacles, on larger unseen mazes too.
+#[test]
+fn the_planner_values_unseen_larger_obstacle_mazes_by_their_paths() {
+    use perceptual_goals::envs::maze::MazeSplit;
+    use perceptual_goals_models::ValuePlannerConfig;
+
+    let device = perceptual_goals::device::ndarray();
+    let config = |size, split| MazeConfig {
+        size,
+        family: MazeFamily::Obstacles,
+        split,
+        cell_pixels: 1,
+        canvas_cells: Some(12),
+        place_randomly: true,
+        ..MazeConfig::default()
+    };
+    let mut mazes: Vec<Maze> = (6..=10)
+        .map(|size| Maze::new(config(size, MazeSplit::Train)).unwrap())
+        .collect();
+    let episodes = (0..200)
+        .map(|i| record_maze_episode(&mut mazes[i % 5], i as u64, ExpertOptions::OPTIMAL).unwrap())
+        .collect();
+    let demos = Demonstrations::new(episodes, Some("maze".into()), &|i| {
+        format!("episode {i}").into()
+    })
+    .unwrap();
+    // gamma 0.9: on mazes this small, 0.99 leaves a detour worth too little to learn walls in
+    // a test's few steps.
+    let pvo = PvoConfig {
+        gamma: 0.9,
+        learning_rate: 1e-2,
+        steps: 600,
+        planner: Some(ValuePlannerConfig::new()),
+        symmetry_augmentation: true,
+        ..PvoConfig::default()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let network = train_value_network(&demos, &pvo, &plan(dir.path()), 0, &device).unwrap();
+    let mut unseen = Maze::new(config(12, MazeSplit::Test)).unwrap();
+    let rhos: Vec<f64> = (0..5)
+        .map(|level| {
+            unseen.reset(level);
+            value_map(&mut unseen, &network, &device)
+                .unwrap()
+                .spearman
+                .unwrap_or(0.0)
+        })
+        .collect();
+    let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
+    // Minus the Manhattan distance scores about 0.79 on such mazes (examples/pvo_maze_values).
+    assert!(
+        mean > 0.9,
+        "value_spearman {mean:.3} on unseen 12x12 mazes, {rhos:.2?}"
+    );
+}
+
 #[test]
 fn bad_inputs_are_clear_errors() {
     let device = perceptual_goals::device::ndarray();

@@ -10,7 +10,7 @@ use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::MazeFamily;
 use perceptual_goals::experiments::Report;
 use perceptual_goals::experiments::pvo::{
-    MazeExpert, PvoExperiment, maze_values, pouring_values, video_experiment,
+    MazeExpert, MazeNetwork, PvoExperiment, maze_values, pouring_values, video_experiment,
 };
 use perceptual_goals::pvo::{PvoRlMethod, load_value_network, maze_rl_run};
 use perceptual_goals::run_output::{RunDir, Summary};
@@ -78,9 +78,10 @@ struct RlArgs {
 
 #[derive(Args)]
 struct TrainArgs {
-    /// `maze` or `maze-obstacles` (A* demonstrations on sizes 4-20, scored on unseen 25x25
-    /// mazes), `pouring` (rendered videos, scored on unseen ones), or a path to demonstrations:
-    /// a folder of PNG-frame folders, one per video, or a dataset `pgs demos` wrote.
+    /// `maze` (A.3's network) or `maze-obstacles` (the value-iteration planner), A*
+    /// demonstrations on sizes 4-20 scored on unseen 25x25 mazes; `pouring` (rendered videos,
+    /// scored on unseen ones); or a path to demonstrations: a folder of PNG-frame folders, one
+    /// per video, or a dataset `pgs demos` wrote.
     #[arg(long)]
     demos: String,
     /// With a path in --demos: demonstrations never trained on, whose values are scored
@@ -196,10 +197,15 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
             "--unseen goes with a path in --demos; {source} is scored on its own unseen levels"
         );
     }
-    let base = if maze_family.is_some() {
-        &experiment.maze
-    } else {
-        &experiment.pouring
+    // Obstacle mazes take the planner, empty ones and videos A.3's network.
+    let network = match maze_family {
+        Some(MazeFamily::Obstacles) => MazeNetwork::Planner,
+        _ => MazeNetwork::Convolutional,
+    };
+    let base = match (maze_family, network) {
+        (Some(_), MazeNetwork::Planner) => &experiment.obstacle_planner,
+        (Some(_), MazeNetwork::Convolutional) => &experiment.maze,
+        (None, _) => &experiment.pouring,
     };
     let mut config = config_file::with_overrides(base, args.config.as_deref())?;
     if let Some(steps) = args.steps {
@@ -213,7 +219,11 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         experiment.maze_episodes = episodes;
         experiment.pouring_videos = episodes;
     }
-    (experiment.maze, experiment.pouring) = (config.clone(), config.clone());
+    (
+        experiment.maze,
+        experiment.obstacle_planner,
+        experiment.pouring,
+    ) = (config.clone(), config.clone(), config.clone());
     let out = RunDir::create(&args.out)?;
     out.write_config(&json!({
         "method": "pvo", "demos": source, "unseen": args.unseen, "seed": args.seed,
@@ -227,6 +237,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
                 &experiment,
                 family,
                 MazeExpert::Optimal,
+                network,
                 out.dir(),
                 &device,
                 &mut report,

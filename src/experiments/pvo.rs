@@ -18,7 +18,7 @@ use crate::rank_correlation::mean_rho;
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{ExpertOptions, MazeFamily};
 use perceptual_goals_envs::pouring::PouringConfig;
-use perceptual_goals_models::ValueNetwork;
+use perceptual_goals_models::{ValueNetwork, ValuePlannerConfig};
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -30,7 +30,11 @@ pub struct PvoExperiment {
     pub maze_episodes: usize,
     /// Unseen 25x25 mazes `value_spearman` averages over.
     pub unseen_mazes: usize,
+    /// Appendix A.3's network on mazes: the empty-maze values, the sub-optimal expert's, and
+    /// obstacle-maze values beside the planner's.
     pub maze: PvoConfig,
+    /// The obstacle-maze values: a value-iteration planner (`ValuePlanner`).
+    pub obstacle_planner: PvoConfig,
     /// Pouring videos trained on (the dissertation: 10), and unseen ones scored.
     pub pouring_videos: usize,
     pub unseen_videos: usize,
@@ -44,21 +48,33 @@ pub struct PvoExperiment {
 }
 
 impl PvoExperiment {
-    /// The dissertation's scale: appendix A.3's network and 100,000 steps, with the shift and
-    /// symmetry augmentations on mazes (without the shift the network memorises the
-    /// demonstrated paths; in the quick run the symmetries raised obstacle-maze values from
-    /// 0.611 to 0.663) and Adam 1e-3 there (the appendix's 2e-5 is far below the 1e-3 the
-    /// narrowed network needed to leave its plateau; not yet run at full width); RL with 5
-    /// seeds of 20,000 env steps.
+    /// The dissertation's scale: 1000 demonstrations, appendix A.3's network and 100,000 steps;
+    /// the obstacle planner for 10,000 steps (it has settled by 2,000); RL with 5 seeds of
+    /// 20,000 env steps.
+    ///
+    /// On mazes both networks see the shift and symmetry augmentations (without the shift
+    /// A.3's network memorises the demonstrated paths; in the quick run the symmetries raised
+    /// its obstacle-maze values from 0.611 to 0.663). A.3's network takes Adam 1e-3 there (the
+    /// appendix's 2e-5 is far below the 1e-3 the narrowed network needed to leave its
+    /// plateau; not yet run at full width), the planner's few parameters 1e-2.
     pub fn full() -> Self {
+        let maze_augmentations = PvoConfig {
+            shift_augmentation: true,
+            symmetry_augmentation: true,
+            ..PvoConfig::default()
+        };
         Self {
             maze_episodes: 1000,
             unseen_mazes: 20,
             maze: PvoConfig {
                 learning_rate: 1e-3,
-                shift_augmentation: true,
-                symmetry_augmentation: true,
-                ..PvoConfig::default()
+                ..maze_augmentations.clone()
+            },
+            obstacle_planner: PvoConfig {
+                steps: 10_000,
+                learning_rate: 1e-2,
+                planner: Some(ValuePlannerConfig::new()),
+                ..maze_augmentations
             },
             pouring_videos: 10,
             unseen_videos: 5,
@@ -81,10 +97,10 @@ impl PvoExperiment {
         }
     }
 
-    /// A narrowed network (filters 16-32-32-32-32) and fewer steps, for two CPU cores; on the
-    /// 25x25 maze pictures also smaller kernels (5-3-3-2-1), four times faster a step, and Adam
-    /// 1e-3 (at 3e-4 the maze values had not left their plateau by 8,000 steps); RL with 3
-    /// seeds of 6,000 env steps.
+    /// The obstacle planner for 2,000 steps; A.3's network narrowed (filters 16-32-32-32-32)
+    /// with fewer steps, for two CPU cores; on the 25x25 maze pictures also smaller kernels
+    /// (5-3-3-2-1), four times faster a step, and Adam 1e-3 (at 3e-4 the maze values had not
+    /// left their plateau by 8,000 steps); RL with 3 seeds of 6,000 env steps.
     pub fn quick() -> Self {
         let full = Self::full();
         let narrow = PvoConfig {
@@ -94,11 +110,13 @@ impl PvoExperiment {
         Self {
             maze: PvoConfig {
                 steps: 15_000,
-                learning_rate: 1e-3,
                 kernels: [5, 3, 3, 2, 1],
-                shift_augmentation: true,
-                symmetry_augmentation: true,
-                ..narrow.clone()
+                filters: narrow.filters,
+                ..full.maze.clone()
+            },
+            obstacle_planner: PvoConfig {
+                steps: 2_000,
+                ..full.obstacle_planner.clone()
             },
             pouring: PvoConfig {
                 steps: 500,
@@ -125,6 +143,15 @@ fn family_name(family: MazeFamily) -> &'static str {
     }
 }
 
+/// Which network learns a maze family's values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MazeNetwork {
+    /// The value-iteration planner of [`PvoExperiment::obstacle_planner`].
+    Planner,
+    /// Appendix A.3's network, [`PvoExperiment::maze`].
+    Convolutional,
+}
+
 /// Which demonstrations a maze value network learns from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MazeExpert {
@@ -134,30 +161,39 @@ pub enum MazeExpert {
     Suboptimal,
 }
 
-/// Trains on one maze family's demonstrations, saves the network and four heat maps under
-/// `out/pvo/<family>` (`<family>_suboptimal` for the sub-optimal expert), and returns the
-/// family's summary (`value_spearman`, each unseen maze's, the demonstrations' success rate)
-/// with the network.
+/// Trains `network` on one maze family's demonstrations, saves it and four heat maps under
+/// `out/pvo/<family>` (`_suboptimal` added for the sub-optimal expert, `_planner` for the
+/// planner), and returns the family's summary (`value_spearman`, each unseen maze's,
+/// the demonstrations' success rate) with the network.
 pub fn maze_values(
     experiment: &PvoExperiment,
     family: MazeFamily,
     expert: MazeExpert,
+    network: MazeNetwork,
     out: &Path,
     device: &Device,
     report: &mut Report,
 ) -> Result<(Value, ValueNetwork)> {
-    let (name, options) = match expert {
-        MazeExpert::Optimal => (family_name(family).to_string(), ExpertOptions::OPTIMAL),
-        MazeExpert::Suboptimal => (
-            format!("{}_suboptimal", family_name(family)),
-            ExpertOptions::TWO_THIRDS_SUCCESS,
-        ),
+    let mut name = family_name(family).to_string();
+    let options = match expert {
+        MazeExpert::Optimal => ExpertOptions::OPTIMAL,
+        MazeExpert::Suboptimal => {
+            name += "_suboptimal";
+            ExpertOptions::TWO_THIRDS_SUCCESS
+        }
+    };
+    let config = match network {
+        MazeNetwork::Planner => {
+            name += "_planner";
+            &experiment.obstacle_planner
+        }
+        MazeNetwork::Convolutional => &experiment.maze,
     };
     let dir = out.join("pvo").join(&name);
     let demos = maze_demonstrations(family, experiment.maze_episodes, options)?;
     let value = train_value_network(
         &demos,
-        &experiment.maze,
+        config,
         &one_epoch_plan(&dir.join("learner")),
         experiment.seed,
         device,
@@ -282,16 +318,30 @@ pub fn run(
 ) -> Result<Value> {
     report.heading(2, "PVO: values from observation (chapter 6)");
     let rl_family = experiment.rl.maze.family;
+    use MazeNetwork::{Convolutional, Planner};
     let trainings = [
-        (MazeFamily::Empty, MazeExpert::Optimal),
-        (MazeFamily::Obstacles, MazeExpert::Optimal),
-        (rl_family, MazeExpert::Suboptimal),
+        (MazeFamily::Empty, MazeExpert::Optimal, Convolutional),
+        (MazeFamily::Obstacles, MazeExpert::Optimal, Planner),
+        (MazeFamily::Obstacles, MazeExpert::Optimal, Convolutional),
+        (rl_family, MazeExpert::Suboptimal, Convolutional),
     ];
-    let mut trained = parallel_map(&trainings, experiment.workers, |&(family, expert)| {
-        let mut section = Report::default();
-        let (summary, value) = maze_values(experiment, family, expert, out, device, &mut section)?;
-        Ok((summary, value, section))
-    })?
+    let mut trained = parallel_map(
+        &trainings,
+        experiment.workers,
+        |&(family, expert, network)| {
+            let mut section = Report::default();
+            let (summary, value) = maze_values(
+                experiment,
+                family,
+                expert,
+                network,
+                out,
+                device,
+                &mut section,
+            )?;
+            Ok((summary, value, section))
+        },
+    )?
     .into_iter();
     let mut next = || {
         let (summary, value, section) = trained.next().expect("one result per training");
@@ -300,6 +350,7 @@ pub fn run(
     };
     let (empty, empty_value) = next();
     let (obstacles, obstacles_value) = next();
+    let (obstacles_convolutional, _) = next();
     let (suboptimal, suboptimal_value) = next();
     let pouring = pouring_values(experiment, out, device, report)?;
     let values = RlValues {
@@ -319,6 +370,14 @@ pub fn run(
     )?;
     let figure = |v: &Value| v["value_spearman"].as_f64();
     let three = |v: &Value| figure(v).map_or("undefined".into(), |r| format!("{r:.3}"));
+    report.paragraph(
+        "Obstacle-maze values come from a value-iteration planner: a per-pixel network reads \
+         which cells are free, where the goal and the agent are, and backups along the four \
+         moves spread the goal's value through the free cells. A.3's convolutional network, \
+         trained on the same demonstrations, is scored beside it: its values follow the \
+         Manhattan distance and miss the detours obstacles force. Empty mazes and the \
+         sub-optimal expert's values use A.3's network.",
+    );
     report.table(
         &["setting", "value_spearman", "target"],
         &[
@@ -328,9 +387,14 @@ pub fn run(
                 ">= 0.9".into(),
             ],
             vec![
-                "obstacle mazes, unseen 25x25".into(),
+                "obstacle mazes, unseen 25x25, planner".into(),
                 three(&obstacles),
                 ">= 0.8".into(),
+            ],
+            vec![
+                "obstacle mazes, unseen 25x25, A.3's network (comparison)".into(),
+                three(&obstacles_convolutional),
+                String::new(),
             ],
             vec![
                 "unseen pouring videos".into(),
@@ -345,9 +409,15 @@ pub fn run(
             "obstacles": figure(&obstacles),
             "pouring": figure(&pouring),
         },
+        "value_spearman_convolutional": { "obstacles": figure(&obstacles_convolutional) },
         "rl": rl["rl"],
         "rl_suboptimal": rl["rl_suboptimal"],
-        "mazes": { "empty": empty, "obstacles": obstacles, "suboptimal": suboptimal },
+        "mazes": {
+            "empty": empty,
+            "obstacles": obstacles,
+            "suboptimal": suboptimal,
+            "obstacles_convolutional": obstacles_convolutional,
+        },
         "pouring": pouring,
         "config": experiment,
     }))
