@@ -178,7 +178,10 @@ fn best_initial_planner(
     let mut best: Option<(f64, ValueNetwork)> = None;
     for candidate in 0..PLANNER_CANDIDATES {
         let drawn = config.try_init(device).map_err(Error::Config)?;
-        let drawn = initialise_seeded(drawn, device, seed * PLANNER_CANDIDATES + candidate);
+        let candidate_seed = seed
+            .wrapping_mul(PLANNER_CANDIDATES)
+            .wrapping_add(candidate);
+        let drawn = initialise_seeded(drawn, device, candidate_seed);
         let values: Vec<f64> = drawn
             .valid()
             .forward(probe.images.clone().inner())
