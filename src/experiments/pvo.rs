@@ -42,7 +42,7 @@ pub struct PvoExperiment {
     pub pouring: PvoConfig,
     /// DQN on unseen mazes with the maze values (Fig. 23's comparison).
     pub rl: PvoRlExperiment,
-    /// Trainings run at once: the three maze value networks, then the DQN runs.
+    /// Trainings run at once: the four maze value networks, then the DQN runs.
     pub workers: usize,
     pub seed: u64,
 }
