@@ -26,9 +26,9 @@ use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::pvo::{
     CANVAS_CELLS, PvoConfig, SYMMETRIES, TRAINING_SIZES, apply_symmetry, heat_map, maze_config,
     maze_demonstrations, mean_spearman, train_value_network, unseen_value_maps, value_map,
-    video_values,
+    value_map_with, values_of, video_values,
 };
-use perceptual_goals::rank_correlation::{mean_rho, spearman};
+use perceptual_goals::rank_correlation::spearman;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -159,43 +159,34 @@ fn symmetrised_spearman(
     size: usize,
     device: &burn::prelude::Device,
 ) -> anyhow::Result<f64> {
+    use burn::module::Module;
     let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
-    let mut rhos = Vec::new();
-    for level in 0..20u64 {
-        maze.reset(level);
-        let start = maze.agent();
-        let cells: Vec<_> = maze.layout().free_cells().collect();
-        let mut frames = Vec::new();
-        for &cell in &cells {
-            maze.set_agent(cell)?;
-            let Observation::Image(frame) = maze.observation() else {
-                anyhow::bail!("maze observations are images");
-            };
-            frames.push(frame);
-        }
-        maze.set_agent(start)?;
-        let mut sum = vec![0.0; cells.len()];
+    let value = value.valid();
+    let symmetrised = |pictures: &[Observation]| -> perceptual_goals::Result<Vec<f32>> {
+        let mut sum = vec![0.0; pictures.len()];
         for symmetry in 0..SYMMETRIES {
-            let shown: Vec<Observation> = frames
+            let shown: Vec<Observation> = pictures
                 .iter()
-                .map(|frame| Observation::Image(apply_symmetry(frame, symmetry)))
+                .map(|picture| match picture {
+                    Observation::Image(frame) => {
+                        Observation::Image(apply_symmetry(frame, symmetry))
+                    }
+                    other => other.clone(),
+                })
                 .collect();
-            for (total, v) in sum
-                .iter_mut()
-                .zip(video_values(value, &shown, device)?.values)
-            {
-                *total += f64::from(v);
+            for (total, v) in sum.iter_mut().zip(values_of(&value, &shown, device)?) {
+                *total += v / f32::from(SYMMETRIES);
             }
         }
-        let layout = maze.layout();
-        let distances = maze.shortest_path_lengths_to_goal();
-        let minus_distance: Vec<f64> = cells
-            .iter()
-            .map(|&c| -(distances[layout.index(c)].unwrap_or(0) as f64))
-            .collect();
-        rhos.push(spearman(&sum, &minus_distance));
-    }
-    Ok(mean_rho(rhos))
+        Ok(sum)
+    };
+    let maps = (0..20u64)
+        .map(|level| {
+            maze.reset(level);
+            value_map_with(&mut maze, symmetrised)
+        })
+        .collect::<perceptual_goals::Result<Vec<_>>>()?;
+    Ok(mean_spearman(&maps))
 }
 
 /// The `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen

@@ -26,11 +26,12 @@ pub use maze_setting::{
     CANVAS_CELLS, TRAINING_SIZES, goal_reached_share, maze_config, maze_demonstrations,
     mean_spearman, unseen_value_maps,
 };
+pub use network_values::values_of;
 pub use rl_methods::{PvoRlMethod, pvo_dqn_run};
 pub use symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
-pub use value_map::{ValueMap, value_map};
+pub use value_map::{ValueMap, value_map, value_map_with};
 pub use value_training::{ValueBatch, train_value_network};
 pub use video_values::{VideoValues, pouring_demonstrations, video_values, videos_values};
 

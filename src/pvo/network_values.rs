@@ -22,7 +22,7 @@ pub(crate) fn input_space(value: &ValueNetwork) -> ObservationSpace {
 
 /// The value of each of `observations`, in order; an error naming the network's image size if
 /// one of them has another shape.
-pub(crate) fn values_of(
+pub fn values_of(
     value: &ValueNetwork,
     observations: &[Observation],
     device: &Device,

@@ -5,6 +5,7 @@ use super::network_values::values_of;
 use crate::Result;
 use crate::rank_correlation::spearman;
 use burn::prelude::*;
+use perceptual_goals_envs::Observation;
 use perceptual_goals_envs::maze::{Cell, Maze};
 use perceptual_goals_models::ValueNetwork;
 
@@ -23,6 +24,17 @@ pub struct ValueMap {
 /// Places the agent on every free cell of `maze`'s current level, values each picture with
 /// `value`, and puts the agent back.
 pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Result<ValueMap> {
+    let value = value.valid();
+    value_map_with(maze, |pictures| values_of(&value, pictures, device))
+}
+
+/// [`value_map`] with the pictures valued by `value_of` (one value per picture, in order), for
+/// values that are not one network's forward pass, such as an average over transformed
+/// pictures.
+pub fn value_map_with(
+    maze: &mut Maze,
+    value_of: impl FnOnce(&[Observation]) -> Result<Vec<f32>>,
+) -> Result<ValueMap> {
     let start = maze.agent();
     let cells: Vec<_> = maze.layout().free_cells().collect();
     let mut observations = Vec::with_capacity(cells.len());
@@ -31,7 +43,7 @@ pub fn value_map(maze: &mut Maze, value: &ValueNetwork, device: &Device) -> Resu
         observations.push(maze.observation());
     }
     maze.set_agent(start)?;
-    let free_values = values_of(&value.valid(), &observations, device)?;
+    let free_values = value_of(&observations)?;
     let size = maze.config().size;
     let layout = maze.layout();
     let mut values = vec![None; size * size];
