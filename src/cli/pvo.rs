@@ -198,14 +198,10 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         );
     }
     // Obstacle mazes take the planner, empty ones and videos A.3's network.
-    let network = match maze_family {
-        Some(MazeFamily::Obstacles) => MazeNetwork::Planner,
-        _ => MazeNetwork::Convolutional,
-    };
-    let base = match (maze_family, network) {
-        (Some(_), MazeNetwork::Planner) => &experiment.obstacle_planner,
-        (Some(_), MazeNetwork::Convolutional) => &experiment.maze,
-        (None, _) => &experiment.pouring,
+    let (base, network) = match maze_family {
+        Some(MazeFamily::Obstacles) => (&experiment.obstacle_planner, MazeNetwork::Planner),
+        Some(MazeFamily::Empty) => (&experiment.maze, MazeNetwork::Convolutional),
+        None => (&experiment.pouring, MazeNetwork::Convolutional),
     };
     let mut config = config_file::with_overrides(base, args.config.as_deref())?;
     if let Some(steps) = args.steps {
