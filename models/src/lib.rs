@@ -7,6 +7,7 @@
 mod action_remap;
 mod bc_policy;
 mod bco_networks;
+mod centred_mlp_q_network;
 mod context_translator;
 mod conv_encoder;
 mod cross_entropy;
@@ -29,6 +30,7 @@ mod value_planner;
 pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
 pub use bc_policy::{BcPolicy, BcPolicyConfig};
 pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+pub use centred_mlp_q_network::{CentredMlpQNetwork, CentredMlpQNetworkConfig};
 pub use context_translator::{ContextTranslator, ContextTranslatorConfig, TranslationLosses};
 pub use conv_encoder::{ConvEncoder, ConvEncoderConfig};
 pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};

@@ -1,16 +1,17 @@
 //! The Q-network a DQN trains: an MLP for vector states (or small images, read as their
-//! flattened pixels), the Nature CNN for images.
+//! flattened pixels), the same with its inputs centred, or the Nature CNN for images.
 
-use crate::{MlpQNetwork, NatureCnn, ObservationBatch};
+use crate::{CentredMlpQNetwork, MlpQNetwork, NatureCnn, ObservationBatch};
 use burn::prelude::*;
 
-/// Either Q-network, so one trainer serves vector and image environments.
+/// Any of the Q-networks, so one trainer serves vector and image environments.
 // A run holds three of these (online, target, acting): the variants' size difference is moot.
 #[allow(clippy::large_enum_variant)]
 #[derive(Module, Debug)]
 pub enum QNetwork {
     Mlp(MlpQNetwork),
     Cnn(NatureCnn),
+    CentredMlp(CentredMlpQNetwork),
 }
 
 impl QNetwork {
@@ -21,6 +22,8 @@ impl QNetwork {
             (QNetwork::Mlp(net), ObservationBatch::Vector(x)) => net.forward(x),
             (QNetwork::Cnn(net), ObservationBatch::Image(x)) => net.forward(x),
             (QNetwork::Mlp(net), ObservationBatch::Image(x)) => net.forward(x.flatten(1, 3)),
+            (QNetwork::CentredMlp(net), ObservationBatch::Vector(x)) => net.forward(x),
+            (QNetwork::CentredMlp(net), ObservationBatch::Image(x)) => net.forward(x.flatten(1, 3)),
             (QNetwork::Cnn(_), ObservationBatch::Vector(_)) => {
                 panic!("the CNN Q-network takes images, got vector observations")
             }

@@ -26,6 +26,10 @@ pub enum NetworkConfig {
     /// more) such as the 45x45 rooms mazes, where the paper's 8x8 stride-4 one leaves a 2x2 last
     /// feature map that blurs which cell the agent is on.
     SmallImageCnn,
+    /// The MLP on inputs a batch norm centres on their usual values: for small pictures in
+    /// which little changes, such as a maze drawn one pixel per cell (see
+    /// [`perceptual_goals_models::CentredMlpQNetwork`]).
+    CentredMlp { hidden: Vec<usize> },
 }
 
 /// Everything a DQN run needs besides the environment, the seed and the device.

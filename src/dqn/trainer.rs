@@ -12,7 +12,9 @@ use burn::nn::loss::{HuberLossConfig, Reduction};
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
-use perceptual_goals_models::{MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update};
+use perceptual_goals_models::{
+    CentredMlpQNetworkConfig, MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update,
+};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -109,6 +111,11 @@ pub fn build_network(network: &NetworkConfig, spec: &EnvSpec, device: &Device) -
     match (network, spec.observation) {
         (NetworkConfig::Mlp { hidden }, space) => Ok(QNetwork::Mlp(
             MlpQNetworkConfig::new(space.len(), actions)
+                .with_hidden(hidden.clone())
+                .init(device),
+        )),
+        (NetworkConfig::CentredMlp { hidden }, space) => Ok(QNetwork::CentredMlp(
+            CentredMlpQNetworkConfig::new(actions, space.len())
                 .with_hidden(hidden.clone())
                 .init(device),
         )),
