@@ -65,6 +65,20 @@ pub fn stack<'a>(
     Some(batch_from_f32(values, space, n, device))
 }
 
+/// `[n, c, h, w]` pictures with every pixel repeated into a `factor x factor` block: a maze
+/// drawn one pixel per cell becomes exactly the maze drawn `factor` pixels per cell.
+pub fn enlarge(pictures: Tensor<4>, factor: usize) -> Tensor<4> {
+    if factor == 1 {
+        return pictures;
+    }
+    let [n, c, h, w] = pictures.dims();
+    pictures
+        .reshape([n, c, h, 1, w, 1])
+        .repeat_dim(3, factor)
+        .repeat_dim(5, factor)
+        .reshape([n, c, h * factor, w * factor])
+}
+
 /// RGB pictures as a `[n, 3, height, width]` batch in [0, 1]; `None` if they are not all of
 /// one size (or there are none).
 pub fn rgb_batch<'a>(

@@ -2,8 +2,9 @@
 //! transition is rewarded by the state it arrives in, in batch on the device.
 
 use super::GoalReward;
+use super::reward_cache::RewardCache;
 use crate::dqn::RewardSource;
-use crate::observations::stack;
+use crate::observations::{enlarge, stack};
 use crate::replay::TransitionBatch;
 use crate::{Error, Result};
 use burn::prelude::*;
@@ -19,11 +20,20 @@ use rand::{RngExt, SeedableRng};
 /// agent reaches by chance, as DQN's tuned steps expect rewards of about one. In episodes that
 /// end only by a time limit, as in the rooms mazes, neither the shift nor the positive scale
 /// changes which policy is best.
+///
+/// The learner may see its maze drawn smaller than the reward's pictures (one pixel per cell,
+/// for the rooms DQN's centred MLP, where the reward takes three):
+/// [`GoalRewardSource::for_states`] then enlarges states before the reward scores them. Each
+/// distinct state is scored once: a maze shows one picture per free cell.
 pub struct GoalRewardSource<R: GoalReward> {
     reward: R,
     goal: Tensor<2>,
     shift: f32,
     scale: f32,
+    /// Each state pixel becomes an `enlargement x enlargement` block of the reward's picture.
+    enlargement: usize,
+    /// Raw rewards of the states seen so far.
+    cache: RewardCache,
 }
 
 impl<R: GoalReward> GoalRewardSource<R> {
@@ -36,14 +46,33 @@ impl<R: GoalReward> GoalRewardSource<R> {
             goal,
             shift: 0.0,
             scale: 1.0,
+            enlargement: 1,
+            cache: RewardCache::default(),
         })
     }
 
+    /// For states of `height x width` pixels, a whole fraction of the reward's picture size:
+    /// each state pixel is repeated into a block first, which turns a maze drawn one pixel per
+    /// cell into exactly the maze drawn at the reward's pixels per cell. An error naming both
+    /// sizes otherwise. Call it before [`GoalRewardSource::standardised`].
+    pub fn for_states(mut self, height: usize, width: usize) -> Result<Self> {
+        let (reward_height, reward_width) = self.reward.picture_size();
+        let factor = reward_height.checked_div(height).unwrap_or(0);
+        if factor == 0 || height * factor != reward_height || width * factor != reward_width {
+            return Err(Error::Config(format!(
+                "states of {width}x{height} pixels do not enlarge by a whole factor to the \
+                 {reward_width}x{reward_height} pictures this reward takes"
+            )));
+        }
+        self.enlargement = factor;
+        Ok(self)
+    }
+
     /// Rewards standardised by their mean and standard deviation over `states`
-    /// (`[n, 3, height, width]`, e.g. a random walk's); an error if the reward is the same, or
-    /// not finite, on all of them.
+    /// (`[n, 3, height, width]` as the learner stores them, e.g. a random walk's); an error if
+    /// the reward is the same, or not finite, on all of them.
     pub fn standardised(mut self, states: Tensor<4>) -> Result<Self> {
-        let raw = self.reward.rewards(states, &self.goal);
+        let raw = self.raw(states);
         let mean = raw.clone().mean().into_scalar::<f32>();
         let spread = (raw - mean)
             .powf_scalar(2.0)
@@ -60,10 +89,35 @@ impl<R: GoalReward> GoalRewardSource<R> {
         Ok(self)
     }
 
-    /// The reward of `states` as the learner gets it.
-    fn of(&self, states: Tensor<4>) -> Tensor<1> {
-        (self.reward.rewards(states, &self.goal) - self.shift) / self.scale
+    /// `R(s', Ĝ)` of `states` as the learner stores them.
+    fn raw(&self, states: Tensor<4>) -> Tensor<1> {
+        raw_rewards(&self.reward, &self.goal, self.enlargement, states)
     }
+
+    /// The reward of `states` as the learner gets it, computed once per distinct picture.
+    fn of(&mut self, states: Tensor<4>) -> Tensor<1> {
+        let Self {
+            reward,
+            goal,
+            enlargement,
+            cache,
+            ..
+        } = self;
+        let raw = cache.rewards(states, |new| {
+            raw_rewards(reward, goal, *enlargement, new)
+        });
+        (raw - self.shift) / self.scale
+    }
+}
+
+/// `R(s', Ĝ)` of `states` enlarged by `enlargement`.
+fn raw_rewards<R: GoalReward>(
+    reward: &R,
+    goal: &Tensor<2>,
+    enlargement: usize,
+    states: Tensor<4>,
+) -> Tensor<1> {
+    reward.rewards(enlarge(states, enlargement), goal)
 }
 
 /// The pictures of `steps` uniformly random moves in `env` (a new episode from seed

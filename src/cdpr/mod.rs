@@ -14,6 +14,7 @@ mod goal_reward;
 mod goal_reward_source;
 mod ifo;
 mod ifo_training;
+mod reward_cache;
 mod reward_map;
 mod room_accuracy;
 mod training;
