@@ -1,14 +1,17 @@
 //! What DQN learned on a rooms maze with the standard reward: after training, the greedy action
 //! (`^ v < >`, upper case in the goal room, `*` at the evaluation start) and the max Q-value on
 //! every free cell. It showed that with the paper's first convolution on 45x45 pictures values
-//! stop spreading a few cells out of the goal room.
+//! stop spreading a few cells out of the goal room, that a plain MLP on the pixels learns one
+//! value everywhere, and how far the centred MLP's values spread at each gamma.
 //!
 //! ```text
-//! CELL_PIXELS=3 cargo run --release --example rooms_dqn_probe -- DQN_KEYS.toml [LEVEL] [COLOUR]
+//! SEED=0 CELL_PIXELS=1 cargo run --release --example rooms_dqn_probe -- DQN_KEYS.toml [LEVEL] [COLOUR]
 //! ```
 //!
-//! The TOML file overrides the CDPR experiment's rooms DQN settings; the maze is test level
-//! LEVEL (default 1) with the goal COLOUR (default yellow): goal 2 of the experiment.
+//! The TOML file overrides the CDPR experiment's rooms DQN settings (an empty file keeps them);
+//! the maze is test level LEVEL (default 1) with the goal COLOUR (default yellow): goal 2 of the
+//! experiment, goal 1 being `0 green`. CELL_PIXELS (default 1, as the experiment's DQN sees it)
+//! draws the maze larger, for the convolutional networks.
 
 use perceptual_goals::cdpr::{GoalMaze, Start};
 use perceptual_goals::config_file::with_overrides;
@@ -17,7 +20,7 @@ use perceptual_goals::dqn::{DqnConfig, DqnTrainer, EnvReward};
 use perceptual_goals::envs::maze::MazeSplit;
 use perceptual_goals::envs::rooms::{RoomColour, RoomsConfig};
 use perceptual_goals::envs::{Env, Observation};
-use perceptual_goals::experiments::cdpr::rooms_dqn;
+use perceptual_goals::experiments::cdpr::CdprExperiment;
 use perceptual_goals::observations::stack;
 
 fn main() -> anyhow::Result<()> {
@@ -25,10 +28,13 @@ fn main() -> anyhow::Result<()> {
     let Some(keys) = args.get(1) else {
         anyhow::bail!("usage: rooms_dqn_probe DQN_KEYS.toml [LEVEL] [COLOUR]");
     };
-    let config: DqnConfig = with_overrides(&rooms_dqn(20_000), Some(std::path::Path::new(keys)))?;
+    let config: DqnConfig = with_overrides(
+        &CdprExperiment::quick().dqn,
+        Some(std::path::Path::new(keys)),
+    )?;
     let level: u64 = args.get(2).map_or(Ok(1), |v| v.parse())?;
     let colour: RoomColour = args.get(3).map_or(Ok(RoomColour::Yellow), |v| v.parse())?;
-    let cell_pixels: usize = std::env::var("CELL_PIXELS").map_or(Ok(3), |v| v.parse())?;
+    let cell_pixels: usize = std::env::var("CELL_PIXELS").map_or(Ok(1), |v| v.parse())?;
     let rooms = RoomsConfig {
         cell_pixels,
         split: MazeSplit::Test,
@@ -37,7 +43,8 @@ fn main() -> anyhow::Result<()> {
     let maze = |start| GoalMaze::new(rooms.clone(), level, &RoomColour::ALL, colour, start);
     let mut env = maze(Start::Anywhere)?;
     let device = DeviceChoice::Flex.device()?;
-    let mut trainer = DqnTrainer::new(config.clone(), env.spec(), 0, &device)?;
+    let seed: u64 = std::env::var("SEED").map_or(Ok(0), |v| v.parse())?;
+    let mut trainer = DqnTrainer::new(config.clone(), env.spec(), seed, &device)?;
     let make_eval = || -> Box<dyn Env> { Box::new(maze(Start::Evaluation).unwrap()) };
     let outcome = trainer.run(
         &mut env,

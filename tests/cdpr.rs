@@ -1,16 +1,19 @@
 //! CDPR on rooms mazes: reward maps cover every free cell, `room_accuracy` tells a reward that
-//! favours the goal's room from one that avoids it, the DQN plug-in scores arrival states, and
-//! bad goal pictures and configurations are errors.
+//! favours the goal's room from one that avoids it, the DQN plug-in scores arrival states (also
+//! when the learner sees its maze drawn smaller), and bad goal pictures and configurations are
+//! errors.
 
 use burn::prelude::*;
 use perceptual_goals::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Start,
     cdpr_towers, level_mazes, random_walk_pictures, reward_map, room_accuracy,
 };
-use perceptual_goals::dqn::RewardSource;
+use perceptual_goals::dqn::{DqnTrainer, EnvReward, RewardSource};
 use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{Cell, MazeSplit};
 use perceptual_goals::envs::rooms::{AGENT_COLOUR, RoomColour, RoomsConfig, RoomsMaze};
+use perceptual_goals::experiments::cdpr::rooms_dqn;
+use perceptual_goals::observations::{enlarge, rgb_batch};
 use perceptual_goals::replay::{ReplayBuffer, Transition};
 
 fn device() -> Device {
@@ -300,4 +303,133 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
         .unwrap()
         .to_string();
     assert!(err.contains("cannot be standardised"), "{err}");
+}
+
+#[test]
+fn states_drawn_one_pixel_a_cell_are_scored_as_the_rewards_pictures() {
+    let rooms = RoomsConfig {
+        split: MazeSplit::Test,
+        ..RoomsConfig::default()
+    };
+    let small = RoomsConfig {
+        cell_pixels: 1,
+        ..rooms.clone()
+    };
+    let maze = |config: &RoomsConfig| {
+        GoalMaze::new(
+            config.clone(),
+            0,
+            &RoomColour::ALL,
+            RoomColour::Green,
+            Start::Anywhere,
+        )
+        .unwrap()
+    };
+    let (mut env, large) = (maze(&small), maze(&rooms));
+
+    // Repeating each pixel of the one-pixel maze gives exactly the maze at the reward's size.
+    let cell = env.maze().evaluation_start(RoomColour::Green);
+    let one_pixel = rgb_batch([&env.maze().render(cell, 1)], &device()).unwrap();
+    let full = rgb_batch([&env.maze().render(cell, rooms.cell_pixels)], &device()).unwrap();
+    let enlarged = enlarge(one_pixel, rooms.cell_pixels);
+    assert_eq!(enlarged.dims(), full.dims());
+    let difference = (enlarged - full).abs().max().into_scalar::<f32>();
+    assert_eq!(difference, 0.0);
+
+    // So the plug-in scores the learner's small states as the oracle scores full pictures.
+    let bank = GoalBank::new(
+        GoalDomain::Handshape,
+        MazeSplit::Test,
+        1,
+        rooms.image_side(),
+    );
+    let oracle = OracleReward {
+        maze: env.maze().clone(),
+        bank: bank.clone(),
+        cell_pixels: rooms.cell_pixels,
+        sign: 1.0,
+    };
+    let goal = bank.picture(RoomColour::Green, 0);
+    let side = small.image_side();
+    let mut source = GoalRewardSource::new(&oracle, goal, &large.context_picture(), &device())
+        .unwrap()
+        .for_states(side, side)
+        .unwrap();
+    let mut buffer = ReplayBuffer::new(env.spec().observation, 64).unwrap();
+    let mut expected = Vec::new();
+    for seed in 0..40 {
+        // A fresh episode per step: random starts reach the goal's room and the rest.
+        let observation = env.reset(seed);
+        let result = env.step(seed as usize % 4);
+        let in_goal_room = env.maze().room_of(env.agent()) == Some(RoomColour::Green);
+        expected.push(if in_goal_room { 1.0 } else { -1.0 });
+        buffer
+            .push(Transition {
+                observation: &observation,
+                action: seed as usize % 4,
+                reward: 0.0,
+                next_observation: &result.observation,
+                terminated: false,
+                truncated: false,
+            })
+            .unwrap();
+    }
+    assert!(expected.contains(&1.0) && expected.contains(&-1.0));
+    let batch = buffer.batch(&(0..40).collect::<Vec<_>>(), &device());
+    let rewards: Vec<f32> = source.rewards(&batch).into_data().iter().collect();
+    assert_eq!(rewards, expected);
+
+    // States that do not enlarge by a whole factor are refused, naming both sizes.
+    let err = GoalRewardSource::new(&oracle, goal, &large.context_picture(), &device())
+        .unwrap()
+        .for_states(side + 1, side + 1)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("whole factor") && err.contains("16x16"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_rooms_dqn_learns_to_walk_into_the_goal_room_of_a_small_maze() {
+    let config = RoomsConfig {
+        size: 11,
+        cell_pixels: 1,
+        split: MazeSplit::Test,
+        ..RoomsConfig::default()
+    };
+    let maze = |start| {
+        GoalMaze::new(
+            config.clone(),
+            0,
+            &[RoomColour::Blue],
+            RoomColour::Blue,
+            start,
+        )
+    };
+    let mut env = maze(Start::Anywhere).unwrap();
+    let make_eval_env = || -> Box<dyn Env> { Box::new(maze(Start::Evaluation).unwrap()) };
+    let dqn = rooms_dqn(30_000);
+    let mut trainer = DqnTrainer::new(dqn.clone(), env.spec(), 0, &device()).unwrap();
+    let before = trainer.evaluate(&make_eval_env).mean();
+    let outcome = trainer
+        .run(
+            &mut env,
+            &make_eval_env,
+            &mut EnvReward,
+            dqn.bootstrap_target(),
+            &mut (),
+        )
+        .unwrap();
+    let returns: Vec<f64> = outcome
+        .evaluations
+        .iter()
+        .map(|p| p.eval_return_mean)
+        .collect();
+    assert_eq!(before, 0.0, "the untrained policy stays out of the room");
+    // The return counts steps in the room: the last three greedy episodes spend most of theirs there.
+    let held = returns[returns.len() - 3..].iter().all(|&r| r > 25.0);
+    assert!(held, "greedy returns {returns:?}");
 }

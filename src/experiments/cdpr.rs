@@ -55,7 +55,7 @@ pub struct CdprExperiment {
 }
 
 impl CdprExperiment {
-    /// The dissertation's settings, five RL seeds of 40,000 steps. Mazes are drawn 3 pixels a
+    /// The dissertation's settings, five RL seeds of 100,000 steps. Mazes are drawn 3 pixels a
     /// cell (45x45 pictures: handshapes lose their fingers below about 32).
     /// SGD's step is 1e-3, not appendix A.2's 1e-4: on 30x30 handshape pictures, 1000 steps
     /// reached a `room_accuracy` of 0.66 at 1e-4 and 0.77 at 1e-3, and 3000 steps at 1e-3 reached
@@ -85,7 +85,7 @@ impl CdprExperiment {
                     colour: RoomColour::Yellow,
                 },
             ],
-            dqn: rooms_dqn(40_000),
+            dqn: rooms_dqn(RL_STEPS),
             seeds: 5,
             workers: 2,
             seed: 0,
@@ -93,8 +93,7 @@ impl CdprExperiment {
     }
 
     /// Fewer unseen mazes, half the CDPR steps (1500 already reached a `room_accuracy` of 1.00
-    /// on speech goals), one RL seed of 30,000 steps per goal and reward (with the standard
-    /// reward, goal 1's room, 27 steps from its start, was first reached at 18,000 steps).
+    /// on speech goals), one RL seed per goal and reward.
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
@@ -105,24 +104,30 @@ impl CdprExperiment {
             accuracy_mazes: 20,
             accuracy_samples: 5,
             seeds: 1,
-            dqn: rooms_dqn(30_000),
             ..full
         }
     }
 }
 
-/// DQN on a rooms maze picture: Adam and batch 32 as in section 5.5, but the Nature CNN's first
-/// convolution is 6x6 at stride 3 (one maze cell per step), lr 5e-4, gamma 0.95 and a target
-/// copied every 25 gradient steps. With the paper's 8x8 stride 4 on these 45x45 pictures the last
-/// feature map is 2x2 and, with the standard reward, values stopped spreading a few cells out of
-/// the goal room (0 successes in 40,000 steps, at lr 1e-4 to 5e-4, targets every 25 to 500
-/// steps, 1- to 10-step returns); with 6x6 stride 3 the greedy policy reached the goal room from
-/// goal 2's start by 12,000 steps (`examples/rooms_dqn_probe.rs`).
+/// Environment steps of each DQN run, quick or not: with the standard reward, goal 1's room
+/// was first reached at 42,000-64,000 steps.
+const RL_STEPS: usize = 100_000;
+
+/// DQN on a rooms maze drawn one pixel per cell (15x15; the learned rewards see it enlarged to
+/// their pictures, see [`GoalRewardSource::for_states`]): Adam and batch 32 as in section 5.5,
+/// with [`NetworkConfig::CentredMlp`], lr 1e-3, gamma 0.95 and a target copied every 25 gradient
+/// steps. A run of 100,000 steps takes about a minute. With the standard reward (3 seeds of goal
+/// 1, 2 of goal 2) every run ended in the goal's room; goal 1's, 27 steps from its start, was
+/// first reached at 42,000-64,000 steps and goal 2's at 12,000-16,000 (`pgs cdpr rl`). The Nature
+/// CNN with a 6x6 stride-3 first convolution on the 45x45 pictures took 4-6 minutes for 30,000
+/// steps and had not solved goal 1 by then, and a plain MLP learned the same value on every cell
+/// (`examples/rooms_dqn_probe.rs`). Gamma 0.9 learned the standard reward sooner, but with a
+/// handshape CDPR it stopped short of goal 2's room, where gamma 0.95 reached it.
 pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
     DqnConfig {
         total_env_steps,
-        network: NetworkConfig::SmallImageCnn,
-        learning_rate: 5e-4,
+        network: NetworkConfig::CentredMlp { hidden: vec![128] },
+        learning_rate: 1e-3,
         max_grad_norm: Some(10.0),
         batch_size: 32,
         buffer_capacity: 50_000,
@@ -142,6 +147,14 @@ pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
         eval_every: 2_000,
         eval_episodes: 1,
         stop_at_return: None,
+    }
+}
+
+/// The mazes DQN learns in: the reward's mazes drawn one pixel per cell.
+fn rl_rooms(rooms: &RoomsConfig) -> RoomsConfig {
+    RoomsConfig {
+        cell_pixels: 1,
+        ..rooms.clone()
     }
 }
 
@@ -317,8 +330,9 @@ enum RewardChoice {
     Learned(usize),
 }
 
-/// One DQN run on `goal`'s maze: the standard reward, or a learned `reward` for the goal's unseen
-/// picture from its domain. Evaluation always counts the standard reward.
+/// One DQN run on `goal`'s maze, drawn one pixel per cell: the standard reward, or a learned
+/// `reward` for the goal's unseen picture from its domain, which sees the agent's states enlarged
+/// to its pictures. Evaluation always counts the standard reward.
 pub fn rl_run(
     experiment: &CdprExperiment,
     goal: &EvaluationGoal,
@@ -327,22 +341,25 @@ pub fn rl_run(
     device: &Device,
 ) -> Result<DqnOutcome> {
     let rooms = &experiment.cdpr.rooms;
-    let mut env = goal_maze(goal, rooms, Start::Anywhere)?;
-    goal_maze(goal, rooms, Start::Evaluation)?;
+    let small = rl_rooms(rooms);
+    let mut env = goal_maze(goal, &small, Start::Anywhere)?;
+    goal_maze(goal, &small, Start::Evaluation)?;
     let make_eval_env = || -> Box<dyn Env> {
-        Box::new(goal_maze(goal, rooms, Start::Evaluation).expect("built above"))
+        Box::new(goal_maze(goal, &small, Start::Evaluation).expect("built above"))
     };
     let mut source: Box<dyn RewardSource> = match reward {
         None => Box::new(EnvReward),
         Some((learned, domain)) => {
             let chance_states = random_walk_pictures(&mut env, CALIBRATION_STEPS, seed, device)?;
+            let context = goal_maze(goal, rooms, Start::Evaluation)?.context_picture();
             Box::new(
                 GoalRewardSource::new(
                     learned,
                     &goal_picture(domain, goal, rooms),
-                    &env.context_picture(),
+                    &context,
                     device,
                 )?
+                .for_states(small.image_side(), small.image_side())?
                 .standardised(chance_states)?,
             )
         }
