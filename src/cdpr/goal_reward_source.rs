@@ -103,9 +103,7 @@ impl<R: GoalReward> GoalRewardSource<R> {
             cache,
             ..
         } = self;
-        let raw = cache.rewards(states, |new| {
-            raw_rewards(reward, goal, *enlargement, new)
-        });
+        let raw = cache.rewards(states, |new| raw_rewards(reward, goal, *enlargement, new));
         (raw - self.shift) / self.scale
     }
 }
