@@ -30,6 +30,21 @@ struct OracleReward {
     sign: f32,
 }
 
+/// The oracle for `maze` drawn at `rooms`' pixels per cell, with one unseen handshape per colour.
+fn handshape_oracle(maze: &RoomsMaze, rooms: &RoomsConfig) -> OracleReward {
+    OracleReward {
+        maze: maze.clone(),
+        bank: GoalBank::new(
+            GoalDomain::Handshape,
+            MazeSplit::Test,
+            1,
+            rooms.image_side(),
+        ),
+        cell_pixels: rooms.cell_pixels,
+        sign: 1.0,
+    }
+}
+
 impl OracleReward {
     fn agent_cell(&self, picture: &[f32], side: usize) -> Cell {
         let red = f32::from(AGENT_COLOUR.0[0]) / 255.0;
@@ -232,18 +247,8 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
         Start::Anywhere,
     )
     .unwrap();
-    let bank = GoalBank::new(
-        GoalDomain::Handshape,
-        MazeSplit::Test,
-        1,
-        rooms.image_side(),
-    );
-    let oracle = OracleReward {
-        maze: env.maze().clone(),
-        bank: bank.clone(),
-        cell_pixels: rooms.cell_pixels,
-        sign: 1.0,
-    };
+    let oracle = handshape_oracle(env.maze(), &rooms);
+    let bank = &oracle.bank;
     let context = env.context_picture();
     let goal = bank.picture(RoomColour::Green, 0);
     let mut source = GoalRewardSource::new(&oracle, goal, &context, &device()).unwrap();
@@ -337,18 +342,8 @@ fn states_drawn_one_pixel_a_cell_are_scored_as_the_rewards_pictures() {
     assert_eq!(difference, 0.0);
 
     // So the plug-in scores the learner's small states as the oracle scores full pictures.
-    let bank = GoalBank::new(
-        GoalDomain::Handshape,
-        MazeSplit::Test,
-        1,
-        rooms.image_side(),
-    );
-    let oracle = OracleReward {
-        maze: env.maze().clone(),
-        bank: bank.clone(),
-        cell_pixels: rooms.cell_pixels,
-        sign: 1.0,
-    };
+    let oracle = handshape_oracle(env.maze(), &rooms);
+    let bank = &oracle.bank;
     let goal = bank.picture(RoomColour::Green, 0);
     let side = small.image_side();
     let mut source = GoalRewardSource::new(&oracle, goal, &large.context_picture(), &device())
