@@ -169,9 +169,16 @@ fn bad_configs_are_refused_with_the_field_named() {
     assert!(err.contains("n_step"), "{err}");
     let mut config = DqnConfig::for_env("cartpole");
     config.network = NetworkConfig::NatureCnn;
-    let err = DqnTrainer::new(config, spec, 0, &ndarray())
+    let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("does not fit"), "{err}");
+    let mut config = DqnConfig::for_env("cartpole");
+    config.network = NetworkConfig::CentredMlp { hidden: vec![8, 0] };
+    let err = DqnTrainer::new(config, spec, 0, &ndarray())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("hidden widths"), "{err}");
 }

@@ -181,6 +181,13 @@ impl DqnConfig {
         if ![e.start, e.end].iter().all(|p| (0.0..=1.0).contains(p)) {
             return Err("exploration start and end must be probabilities in [0, 1]".into());
         }
+        if let NetworkConfig::Mlp { hidden } | NetworkConfig::CentredMlp { hidden } = &self.network
+            && hidden.contains(&0)
+        {
+            return Err(format!(
+                "the network's hidden widths must be at least 1, got {hidden:?}"
+            ));
+        }
         Ok(())
     }
 }
