@@ -91,7 +91,8 @@ impl<R: GoalReward> GoalRewardSource<R> {
 
     /// `R(s', Ĝ)` of `states` as the learner stores them.
     fn raw(&self, states: Tensor<4>) -> Tensor<1> {
-        raw_rewards(&self.reward, &self.goal, self.enlargement, states)
+        self.reward
+            .rewards(enlarge(states, self.enlargement), &self.goal)
     }
 
     /// The reward of `states` as the learner gets it, computed once per distinct picture.
@@ -103,19 +104,11 @@ impl<R: GoalReward> GoalRewardSource<R> {
             cache,
             ..
         } = self;
-        let raw = cache.rewards(states, |new| raw_rewards(reward, goal, *enlargement, new));
+        let raw = cache.rewards(states, |new| {
+            reward.rewards(enlarge(new, *enlargement), goal)
+        });
         (raw - self.shift) / self.scale
     }
-}
-
-/// `R(s', Ĝ)` of `states` enlarged by `enlargement`.
-fn raw_rewards<R: GoalReward>(
-    reward: &R,
-    goal: &Tensor<2>,
-    enlargement: usize,
-    states: Tensor<4>,
-) -> Tensor<1> {
-    reward.rewards(enlarge(states, enlargement), goal)
 }
 
 /// The pictures of `steps` uniformly random moves in `env` (a new episode from seed
