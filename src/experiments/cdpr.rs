@@ -150,14 +150,6 @@ pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
     }
 }
 
-/// The mazes DQN learns in: the reward's mazes drawn one pixel per cell.
-fn rl_rooms(rooms: &RoomsConfig) -> RoomsConfig {
-    RoomsConfig {
-        cell_pixels: 1,
-        ..rooms.clone()
-    }
-}
-
 /// A domain's trained CDPR and IFO, and what each scored on unseen mazes and goal samples.
 pub struct DomainResult {
     pub domain: GoalDomain,
@@ -341,7 +333,10 @@ pub fn rl_run(
     device: &Device,
 ) -> Result<DqnOutcome> {
     let rooms = &experiment.cdpr.rooms;
-    let small = rl_rooms(rooms);
+    let small = RoomsConfig {
+        cell_pixels: 1,
+        ..rooms.clone()
+    };
     let mut env = goal_maze(goal, &small, Start::Anywhere)?;
     goal_maze(goal, &small, Start::Evaluation)?;
     let make_eval_env = || -> Box<dyn Env> {
