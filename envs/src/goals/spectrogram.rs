@@ -47,17 +47,20 @@ pub fn log_spectrogram(samples: &[f32], fft_len: usize, hop: usize) -> Vec<Vec<f
 }
 
 /// A `side` x `side` grey picture (the level copied to all three channels) of a log
-/// spectrogram: time runs left to right over the whole width, frequency bottom to top over the
-/// whole height, each pixel the mean level of the frames and frequencies it covers. The
+/// spectrogram of a signal sampled at `sample_rate` Hz: time runs left to right over the whole
+/// width, frequency bottom to top over the whole height on the mel scale, each pixel the mean
+/// level of the frames and frequencies it covers. On the mel scale half the rows show the
+/// frequencies below about 1.7 kHz, where the vowels that tell one spoken word from another
+/// have their first two formants; on a linear scale those get a fifth of the rows. The
 /// loudest pixel is white and those [`DYNAMIC_RANGE_DB`] or more below it black, so the
 /// picture does not depend on how loud the recording is. Panics for an empty spectrogram.
-pub fn spectrogram_image(spectrogram: &[Vec<f32>], side: usize) -> RgbImage {
+pub fn spectrogram_image(spectrogram: &[Vec<f32>], sample_rate: f32, side: usize) -> RgbImage {
     assert!(
         !spectrogram.is_empty() && !spectrogram[0].is_empty(),
         "an empty spectrogram has no picture"
     );
     let columns = area_weights(spectrogram.len(), side);
-    let rows = area_weights(spectrogram[0].len(), side);
+    let rows = mel_weights(spectrogram[0].len(), f64::from(sample_rate), side);
     // Pool over time first (side columns of every frequency), then over frequency.
     let pooled_time: Vec<Vec<f32>> = columns
         .iter()
@@ -91,14 +94,52 @@ pub fn spectrogram_image(spectrogram: &[Vec<f32>], side: usize) -> RgbImage {
 /// stretches a row of values to any length.
 fn area_weights(inputs: usize, outputs: usize) -> Vec<Vec<(usize, f32)>> {
     let width = inputs as f64 / outputs as f64;
-    (0..outputs)
-        .map(|o| {
-            let (start, end) = (o as f64 * width, (o + 1) as f64 * width);
+    let edges: Vec<f64> = (0..=outputs).map(|o| o as f64 * width).collect();
+    band_weights(&edges, inputs)
+}
+
+/// The mel scale (O'Shaughnessy's formula): equal steps in mel sound equally far apart.
+fn mel(hz: f64) -> f64 {
+    2595.0 * (1.0 + hz / 700.0).log10()
+}
+
+fn mel_to_hz(mel: f64) -> f64 {
+    700.0 * (10f64.powf(mel / 2595.0) - 1.0)
+}
+
+/// [`band_weights`] for `outputs` bands of equal width on the mel scale over the `bins`
+/// frequency bins of an STFT of a signal at `sample_rate` (bin `i` centred on
+/// `i * sample_rate / (2 * (bins - 1))` Hz). A low band narrower than a bin takes that bin's
+/// level.
+fn mel_weights(bins: usize, sample_rate: f64, outputs: usize) -> Vec<Vec<(usize, f32)>> {
+    if bins < 2 {
+        return area_weights(bins, outputs);
+    }
+    let bin_hz = sample_rate / (2 * (bins - 1)) as f64;
+    let top = mel(sample_rate / 2.0);
+    let edges: Vec<f64> = (0..=outputs)
+        .map(|o| match o {
+            0 => 0.0,
+            o if o == outputs => bins as f64,
+            // Bin i covers [i, i + 1) here, so its centre frequency is at i + 0.5.
+            o => mel_to_hz(top * o as f64 / outputs as f64) / bin_hz + 0.5,
+        })
+        .collect();
+    band_weights(&edges, bins)
+}
+
+/// For each band `[edges[o], edges[o + 1])` over `inputs` cells `[i, i + 1)`, the cells it
+/// overlaps and the shares of its width they cover (summing to 1). The edges rise.
+fn band_weights(edges: &[f64], inputs: usize) -> Vec<Vec<(usize, f32)>> {
+    edges
+        .windows(2)
+        .map(|band| {
+            let (start, end) = (band[0], band[1]);
             let last = (end.ceil() as usize).min(inputs);
             (start.floor() as usize..last)
                 .map(|i| {
                     let overlap = end.min(i as f64 + 1.0) - start.max(i as f64);
-                    (i, (overlap / width) as f32)
+                    (i, (overlap / (end - start)) as f32)
                 })
                 .filter(|&(_, w)| w > 0.0)
                 .collect()
@@ -142,11 +183,30 @@ mod tests {
     }
 
     #[test]
+    fn mel_bands_sum_to_one_and_give_low_frequencies_more_rows() {
+        let weights = mel_weights(FFT_LEN / 2 + 1, 16_000.0, 45);
+        assert_eq!(weights.len(), 45);
+        for band in &weights {
+            let total: f32 = band.iter().map(|&(_, w)| w).sum();
+            assert!((total - 1.0).abs() < 1e-5, "{total}");
+            assert!(band.iter().all(|&(i, _)| i <= FFT_LEN / 2));
+        }
+        // Bin 32 is 1 kHz: a linear axis would give it row 5 of 45.
+        let row_of_1khz = weights
+            .iter()
+            .position(|band| band.iter().any(|&(i, _)| i == 32))
+            .unwrap();
+        assert!((14..18).contains(&row_of_1khz), "{row_of_1khz}");
+        assert_eq!(weights[44].last().unwrap().0, FFT_LEN / 2);
+        assert_eq!(mel_to_hz(mel(1234.0)).round(), 1234.0);
+    }
+
+    #[test]
     fn the_picture_puts_low_frequencies_at_the_bottom_and_spans_black_to_white() {
         let low: Vec<f32> = (0..8000)
             .map(|i| (TAU * 300.0 * i as f32 / 16_000.0).sin())
             .collect();
-        let picture = spectrogram_image(&log_spectrogram(&low, FFT_LEN, HOP), 40);
+        let picture = spectrogram_image(&log_spectrogram(&low, FFT_LEN, HOP), 16_000.0, 40);
         assert_eq!(picture.dimensions(), (40, 40));
         let row_mean = |y: u32| {
             (0..40)

@@ -6,7 +6,7 @@
 
 use super::noise::standard_normal;
 use super::pitch::pitch_shift;
-use super::recording::{parse_wav, read_wav};
+use super::recording::{SPEECH_SAMPLE_RATE, parse_wav, read_wav};
 use super::spectrogram::{FFT_LEN, HOP, log_spectrogram, spectrogram_image};
 use crate::EnvError;
 use crate::rooms::RoomColour;
@@ -119,7 +119,11 @@ impl SpeechCommands {
     /// `side` x `side` grey picture (see [`super::spectrogram_image`]).
     pub fn spectrogram(&self, colour: RoomColour, seed: u64, side: usize) -> RgbImage {
         let utterance = self.utterance(colour, seed);
-        spectrogram_image(&log_spectrogram(&utterance, FFT_LEN, HOP), side)
+        spectrogram_image(
+            &log_spectrogram(&utterance, FFT_LEN, HOP),
+            SPEECH_SAMPLE_RATE as f32,
+            side,
+        )
     }
 }
 
