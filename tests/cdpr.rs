@@ -300,6 +300,27 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
         assert!((got - (raw - mean) / spread).abs() < 1e-4, "{got} vs {raw}");
     }
 
+    // Rectified at one standard deviation: 0 up to it, the excess above it.
+    let mut rectified = GoalRewardSource::new(&oracle, goal, &context, &device())
+        .unwrap()
+        .standardised(walk.clone())
+        .unwrap()
+        .rectified(1.0)
+        .unwrap();
+    let rewards: Vec<f32> = rectified.rewards(&batch).into_data().iter().collect();
+    for (got, raw) in rewards.iter().zip(&expected) {
+        let excess = ((raw - mean) / spread - 1.0).max(0.0);
+        assert!((got - excess).abs() < 1e-4, "{got} vs {excess}");
+    }
+    assert!(rewards.contains(&0.0), "{rewards:?}");
+    let err = GoalRewardSource::new(&oracle, goal, &context, &device())
+        .unwrap()
+        .rectified(f32::NAN)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("threshold"), "{err}");
+
     // One state has no spread to standardise by.
     let err = GoalRewardSource::new(&oracle, goal, &context, &device())
         .unwrap()

@@ -21,6 +21,10 @@ use rand::{RngExt, SeedableRng};
 /// end only by a time limit, as in the rooms mazes, neither the shift nor the positive scale
 /// changes which policy is best.
 ///
+/// [`GoalRewardSource::rectified`] keeps only what lies above a threshold, the way the standard
+/// reward is 0 outside the goal: a discounting learner otherwise prefers a middling bump near its
+/// start to the best-scored room far away.
+///
 /// The learner may see its maze drawn smaller than the reward's pictures (one pixel per cell,
 /// for the rooms DQN's centred MLP, where the reward takes three):
 /// [`GoalRewardSource::for_states`] then enlarges states before the reward scores them. Each
@@ -30,6 +34,8 @@ pub struct GoalRewardSource<R: GoalReward> {
     goal: Tensor<2>,
     shift: f32,
     scale: f32,
+    /// Rewards at or below this (after the shift and scale) are 0; those above it, the excess.
+    threshold: Option<f32>,
     /// Each state pixel becomes an `enlargement x enlargement` block of the reward's picture.
     enlargement: usize,
     /// Raw rewards of the states seen so far.
@@ -46,6 +52,7 @@ impl<R: GoalReward> GoalRewardSource<R> {
             goal,
             shift: 0.0,
             scale: 1.0,
+            threshold: None,
             enlargement: 1,
             cache: RewardCache::default(),
         })
@@ -89,6 +96,19 @@ impl<R: GoalReward> GoalRewardSource<R> {
         Ok(self)
     }
 
+    /// Rewards `max(0, r - threshold)`, `r` as [`GoalRewardSource::standardised`] makes it (so a
+    /// threshold of 1 rewards only states scored more than a standard deviation above chance
+    /// ones); an error for a threshold that is not finite.
+    pub fn rectified(mut self, threshold: f32) -> Result<Self> {
+        if !threshold.is_finite() {
+            return Err(Error::Config(format!(
+                "a learned reward's threshold must be finite, got {threshold}"
+            )));
+        }
+        self.threshold = Some(threshold);
+        Ok(self)
+    }
+
     /// `R(s', Ĝ)` of `states` as the learner stores them.
     fn raw(&self, states: Tensor<4>) -> Tensor<1> {
         self.reward
@@ -107,7 +127,11 @@ impl<R: GoalReward> GoalRewardSource<R> {
         let raw = cache.rewards(states, |new| {
             reward.rewards(enlarge(new, *enlargement), goal)
         });
-        (raw - self.shift) / self.scale
+        let standardised = (raw - self.shift) / self.scale;
+        match self.threshold {
+            Some(threshold) => (standardised - threshold).clamp_min(0.0),
+            None => standardised,
+        }
     }
 }
 

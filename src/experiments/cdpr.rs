@@ -355,7 +355,8 @@ pub fn rl_run(
                     device,
                 )?
                 .for_states(small.image_side(), small.image_side())?
-                .standardised(chance_states)?,
+                .standardised(chance_states)?
+                .rectified(REWARD_THRESHOLD)?,
             )
         }
     };
@@ -368,6 +369,13 @@ pub fn rl_run(
         &mut (),
     )
 }
+
+/// DQN gets a learned reward only where it is more than this many standard deviations above
+/// the chance states' (see [`GoalRewardSource::rectified`]). Unrectified, the speech CDPR's
+/// goal 1 scored its room about 1.5 above the maze's mean, a few cells by the start 0.3 to 0.6,
+/// and the way between down to -2: at gamma 0.95 (and 0.97 or 0.99, 100,000 steps) DQN stayed
+/// by the start. Rectified at 1 it reached the room, and at 0.5 too, less steadily.
+const REWARD_THRESHOLD: f32 = 1.0;
 
 /// Random moves whose pictures standardise a learned reward before RL (see
 /// [`GoalRewardSource::standardised`]): 20 episodes' worth.
