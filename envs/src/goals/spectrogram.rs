@@ -46,14 +46,14 @@ pub fn log_spectrogram(samples: &[f32], fft_len: usize, hop: usize) -> Vec<Vec<f
         .collect()
 }
 
-/// A `side` x `side` grey picture (the level copied to all three channels) of a log
-/// spectrogram of a signal sampled at `sample_rate` Hz: time runs left to right over the whole
-/// width, frequency bottom to top over the whole height on the mel scale, each pixel the mean
-/// level of the frames and frequencies it covers. On the mel scale half the rows show the
-/// frequencies below about 1.7 kHz, where the vowels that tell one spoken word from another
-/// have their first two formants; on a linear scale those get a fifth of the rows. The
-/// loudest pixel is white and those [`DYNAMIC_RANGE_DB`] or more below it black, so the
-/// picture does not depend on how loud the recording is. Panics for an empty spectrogram.
+/// A `side` x `side` grey picture (the level copied to all three channels) of a log spectrogram
+/// of a signal sampled at `sample_rate` Hz: time runs left to right over the whole width,
+/// frequency bottom to top over the whole height on the mel scale, each pixel the mean level of
+/// the frames and frequencies it covers. On the mel scale half the rows show the frequencies
+/// below about 1.8 kHz, where vowels have their first formant and most have their second; on a
+/// linear scale those get a fifth of the rows. The loudest pixel is white and those
+/// [`DYNAMIC_RANGE_DB`] or more below it black, so the picture does not depend on how loud the
+/// recording is. Panics for an empty spectrogram.
 pub fn spectrogram_image(spectrogram: &[Vec<f32>], sample_rate: f32, side: usize) -> RgbImage {
     assert!(
         !spectrogram.is_empty() && !spectrogram[0].is_empty(),
