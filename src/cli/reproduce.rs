@@ -29,7 +29,7 @@ pub struct ReproduceArgs {
     #[arg(value_enum)]
     experiment: Experiment,
     /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 10 (PRF)
-    /// to 32 (CDPR) minutes an experiment: the README lists each one's time.
+    /// to 30 (the platformer) minutes an experiment: the README lists each one's time.
     #[arg(long)]
     quick: bool,
     #[arg(long, default_value = "runs/reproduce")]

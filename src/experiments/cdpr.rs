@@ -92,8 +92,8 @@ impl CdprExperiment {
         }
     }
 
-    /// Fewer unseen mazes, half the CDPR steps (1500 already reached a `room_accuracy` of 1.00
-    /// on speech goals), one RL seed per goal and reward.
+    /// Fewer unseen mazes, half the CDPR steps (1500 reached a `room_accuracy` of 1.000 in both
+    /// domains; handshapes scored 0.654 at 1000), one RL seed per goal and reward.
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
