@@ -8,7 +8,8 @@
 //! whole hinge-loss step 206 ms against 241 ms (`cargo bench --bench cdpr`). Only for inputs
 //! that need no gradient (pictures, not hidden maps): the gradient of `unfold` through the
 //! backward pass is a slow loop of slices. Without a kernel gradient to compute (inference),
-//! `Conv2d::forward` is as fast (123 against 130 ms for 256 pictures), so it is used then.
+//! `Conv2d::forward` is at least as fast (123 against 130 ms for 256 pictures, in timings that
+//! varied by 15% on repeats), so it is used then.
 
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
@@ -23,7 +24,7 @@ pub fn patch_conv(conv: &Conv2d, pictures: Tensor<4>) -> Tensor<4> {
     if !weight.is_require_grad() {
         return conv.forward(pictures);
     }
-    let padding = match conv.padding {
+    let (top, left, bottom, right) = match conv.padding {
         PaddingConfig2d::Valid => (0, 0, 0, 0),
         PaddingConfig2d::Explicit(top, left, bottom, right) => (top, left, bottom, right),
         PaddingConfig2d::Same => return conv.forward(pictures),
@@ -31,7 +32,6 @@ pub fn patch_conv(conv: &Conv2d, pictures: Tensor<4>) -> Tensor<4> {
     if conv.groups != 1 || conv.dilation != [1, 1] {
         return conv.forward(pictures);
     }
-    let (top, left, bottom, right) = padding;
     let [batch, channels, height, width] = pictures.dims();
     let [kernel_h, kernel_w] = conv.kernel_size;
     let [stride_h, stride_w] = conv.stride;
