@@ -222,6 +222,19 @@ fn train_and_test_levels_are_disjoint_and_reset_stays_in_its_set() {
     let third = env.level().clone();
     env.reset_to_level(3).unwrap();
     assert_eq!(*env.level(), third);
+
+    // A set of one level that starts at the split's level 3 plays that level on every reset.
+    let mut alone = Platformer::new(PlatformerConfig {
+        split: LevelSplit::Test,
+        levels: 1,
+        first_level: 3,
+        ..PlatformerConfig::default()
+    })
+    .unwrap();
+    assert_eq!(*alone.level(), third);
+    alone.reset(7);
+    assert_eq!((alone.level_index(), alone.level()), (0, &third));
+    assert_eq!(alone.level_seed(), LevelSplit::Test.level_seed(3));
 }
 
 #[test]
@@ -462,6 +475,13 @@ fn bad_configurations_levels_and_options_are_errors_that_name_them() {
                 ..default.clone()
             },
             "max_steps",
+        ),
+        (
+            PlatformerConfig {
+                first_level: u64::MAX,
+                ..default.clone()
+            },
+            "first_level",
         ),
         (
             PlatformerConfig {

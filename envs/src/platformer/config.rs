@@ -40,6 +40,10 @@ pub struct PlatformerConfig {
     /// and [`super::Platformer::reset_to_level`] takes an index below it. 1 trains and
     /// evaluates on a single level, as the dissertation's ILPO experiments do.
     pub levels: u64,
+    /// Index in the split of the set's first level: the set is levels `first_level` to
+    /// `first_level + levels - 1` of the split. 0 by default; a single level of choice is
+    /// `levels: 1` with its index here.
+    pub first_level: u64,
     /// Steps after which an episode is truncated (at least 1).
     pub max_steps: usize,
     /// Width and height of the observation image in pixels ([`MIN_IMAGE_SIDE`] to
@@ -60,6 +64,7 @@ impl Default for PlatformerConfig {
             difficulty: Difficulty::Easy,
             split: LevelSplit::Train,
             levels: 500,
+            first_level: 0,
             max_steps: 1000,
             image_side: 64,
             velocity_patch: 1,
@@ -78,6 +83,12 @@ impl PlatformerConfig {
         };
         if self.levels == 0 {
             return invalid("levels must be at least 1, got 0".to_string());
+        }
+        if self.first_level.checked_add(self.levels).is_none() {
+            return invalid(format!(
+                "first_level {} plus levels {} is past the last level index",
+                self.first_level, self.levels
+            ));
         }
         if self.max_steps == 0 {
             return invalid("max_steps must be at least 1, got 0".to_string());

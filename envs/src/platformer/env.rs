@@ -29,7 +29,10 @@ impl Platformer {
     /// A platformer on level 0 of its set; an error for an invalid configuration.
     pub fn new(config: PlatformerConfig) -> Result<Self, EnvError> {
         config.validate()?;
-        let level = PlatformerLevel::generate(config.difficulty, config.split.level_seed(0));
+        let level = PlatformerLevel::generate(
+            config.difficulty,
+            config.split.level_seed(config.first_level),
+        );
         let state = starting_state(&level);
         let mut renderer = Renderer::new(config.image_side, config.velocity_patch);
         renderer.draw(&level, &state);
@@ -47,7 +50,7 @@ impl Platformer {
         &self.config
     }
 
-    /// The current level's index in its set.
+    /// The current level's index in its set (0 is the split's level `first_level`).
     pub fn level_index(&self) -> u64 {
         self.level_index
     }
@@ -55,7 +58,9 @@ impl Platformer {
     /// The seed the current level was generated from; [`LevelSplit::of_level_seed`] tells its
     /// split.
     pub fn level_seed(&self) -> u64 {
-        self.config.split.level_seed(self.level_index)
+        self.config
+            .split
+            .level_seed(self.config.first_level + self.level_index)
     }
 
     pub fn level(&self) -> &PlatformerLevel {
