@@ -3,8 +3,9 @@
 //! The demonstrations' actions are read only to score the latent network, never to train it.
 //!
 //! ```text
-//! cargo run --release --example ilpo_platformer_diagnosis -- easy|hard SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding
+//! cargo run --release --example ilpo_platformer_diagnosis -- easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding
 //! ```
+//! `LEVEL` is the training level's index in its split.
 //! `RANDOM` is the demonstrations' share of random actions; the last argument picks the
 //! distance the remapping labels transitions by (eq. 43 or 44). It prints, on the demonstrated
 //! transitions, how the closest latent (eq. 44, in the
@@ -56,6 +57,7 @@ fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let [
         _,
+        difficulty,
         level,
         side,
         episodes,
@@ -67,7 +69,7 @@ fn main() -> anyhow::Result<()> {
     ] = args.as_slice()
     else {
         anyhow::bail!(
-            "usage: ilpo_platformer_diagnosis easy|hard SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding"
+            "usage: ilpo_platformer_diagnosis easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding"
         );
     };
     let latent_distance = if distance == "state" {
@@ -75,7 +77,7 @@ fn main() -> anyhow::Result<()> {
     } else {
         LatentDistance::Embedding
     };
-    let difficulty = if level == "hard" {
+    let difficulty = if difficulty == "hard" {
         Difficulty::Hard
     } else {
         Difficulty::Easy
@@ -84,6 +86,7 @@ fn main() -> anyhow::Result<()> {
         difficulty,
         split: LevelSplit::Train,
         levels: 1,
+        first_level: level.parse()?,
         image_side: side.parse()?,
         velocity_patch: 4,
         ..PlatformerConfig::default()
