@@ -1,14 +1,16 @@
 //! CDPR speed: batched reward inference (256 agent states of 45x45 rooms pictures against one
 //! encoded goal) with appendix A.2's towers on NdArray and Flex; the hinge-loss gradient step of
-//! training (batch 32); and a speech goal's spectrogram.
+//! training (batch 32); IFO's translator step (batch 32); and a speech goal's spectrogram.
 
 use burn::optim::momentum::MomentumConfig;
-use burn::optim::{GradientsParams, SgdConfig};
+use burn::optim::{AdamConfig, GradientsParams, SgdConfig};
 use burn::prelude::*;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use perceptual_goals::envs::goals::SpeechCommands;
 use perceptual_goals::envs::rooms::RoomColour;
-use perceptual_goals_models::{EmbeddingTowerConfig, GoalPairs, TwinTowersConfig};
+use perceptual_goals_models::{
+    ContextTranslatorConfig, EmbeddingTowerConfig, GoalPairs, TwinTowersConfig,
+};
 
 /// The experiments' picture side: 15 cells of 3 pixels.
 const SIDE: usize = 45;
@@ -76,6 +78,31 @@ fn training_step(c: &mut Criterion) {
     group.finish();
 }
 
+/// IFO's baseline translator (the other training of the CDPR experiment): its three losses'
+/// gradient step on a batch of 32 (source, context, target) pictures.
+fn ifo_training_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ifo_translation_gradient_step_batch32");
+    group.sample_size(10);
+    for (name, device) in devices() {
+        let device = device.autodiff();
+        let mut translator = ContextTranslatorConfig::new(3, SIDE, SIDE)
+            .try_init(&device)
+            .unwrap();
+        let mut optim = AdamConfig::new().init();
+        let [sources, contexts, targets] = [0; 3].map(|_| pictures(&device, 32));
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let loss = translator
+                    .losses(sources.clone(), contexts.clone(), targets.clone())
+                    .total();
+                let grads = GradientsParams::from_grads(loss.backward(), &translator);
+                translator = optim.step(1e-3, translator.clone(), grads);
+            })
+        });
+    }
+    group.finish();
+}
+
 fn goal_pictures(c: &mut Criterion) {
     let mut group = c.benchmark_group("cdpr_goal_picture");
     group.sample_size(20);
@@ -90,5 +117,11 @@ fn goal_pictures(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, reward_inference, training_step, goal_pictures);
+criterion_group!(
+    benches,
+    reward_inference,
+    training_step,
+    ifo_training_step,
+    goal_pictures
+);
 criterion_main!(benches);
