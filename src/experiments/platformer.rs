@@ -39,6 +39,9 @@ pub struct PlatformerExperiment {
     /// Side of the velocity patches in sixteenths of the picture (see
     /// [`PlatformerConfig::velocity_patch`]).
     pub velocity_patch: usize,
+    /// The training level (its index in the split) each difficulty's imitation runs play.
+    pub easy_level: u64,
+    pub hard_level: u64,
     /// ILPO and BCO seeds per level.
     pub seeds: usize,
     /// Expert demonstration episodes per level (observations only reach ILPO and BCO).
@@ -70,6 +73,12 @@ impl PlatformerExperiment {
             // With CoinRun's small patches, ILPO's latents did not tell the expert's actions
             // apart (examples/ilpo_platformer_diagnosis.rs); with these they do.
             velocity_patch: 4,
+            easy_level: 0,
+            // Under the evaluations' 10% random actions the expert reaches the coin on this
+            // level 19 times in 20, against 10 in 20 on level 0
+            // (examples/platformer_level_survey.rs, levels 0-39): a success rate there
+            // measures the imitation, not how often a random action throws the level away.
+            hard_level: 3,
             seeds: 10,
             demo_episodes: 1000,
             demo_random_share: 0.1,
@@ -155,6 +164,10 @@ impl PlatformerExperiment {
             difficulty,
             split: LevelSplit::Train,
             levels: 1,
+            first_level: match difficulty {
+                Difficulty::Easy => self.easy_level,
+                Difficulty::Hard => self.hard_level,
+            },
             ..self.game()
         }
     }
@@ -346,10 +359,13 @@ pub fn run(
         );
     }
     report.paragraph(&format!(
-        "{} seeds per method and level, {} environment steps each, evaluated with {:.0}% \
-         random actions on the level they trained on; the demonstrations are {} expert \
-         episodes with {:.0}% random actions, observations only.",
+        "{} seeds per method and level (easy training level {}, hard training level {}), {} \
+         environment steps each, evaluated with {:.0}% random actions on the level they \
+         trained on; the demonstrations are {} expert episodes with {:.0}% random actions, \
+         observations only.",
         experiment.seeds,
+        experiment.easy_level,
+        experiment.hard_level,
         experiment.ilpo.remap_env_steps,
         100.0 * experiment.ilpo.eval_exploration,
         experiment.demo_episodes,
@@ -529,6 +545,8 @@ mod tests {
             // Long enough for the expert to reach the coin (the value network learns from those).
             max_steps: 200,
             velocity_patch: 4,
+            easy_level: 0,
+            hard_level: 3,
             seeds: 1,
             demo_episodes: 2,
             demo_random_share: 0.1,
