@@ -36,8 +36,9 @@ pub struct PlatformerConfig {
     pub difficulty: Difficulty,
     /// The set of levels `reset` draws from.
     pub split: LevelSplit,
-    /// Levels in the set (at least 1): `reset(seed)` plays level `seed % levels` of the split,
-    /// and [`super::Platformer::reset_to_level`] takes an index below it. 1 trains and
+    /// Levels in the set (at least 1): `reset(seed)` plays level `seed % levels` of the set
+    /// (the split's level `first_level + seed % levels`), and
+    /// [`super::Platformer::reset_to_level`] takes an index below it. 1 trains and
     /// evaluates on a single level, as the dissertation's ILPO experiments do.
     pub levels: u64,
     /// Index in the split of the set's first level: the set is levels `first_level` to
