@@ -39,7 +39,7 @@ fn main() -> anyhow::Result<()> {
         let wins: Vec<usize> = (0..episodes)
             .map(|k| record_demonstration(&mut env, level + levels * k, noisy))
             .filter_map(|episode| match episode {
-                Ok(episode) => episode.collected_coin.then(|| Ok(episode.actions.len())),
+                Ok(episode) => episode.collected_coin.then_some(Ok(episode.actions.len())),
                 Err(error) => Some(Err(error)),
             })
             .collect::<Result<_, _>>()?;
