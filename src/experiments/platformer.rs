@@ -75,9 +75,10 @@ impl PlatformerExperiment {
             velocity_patch: 4,
             easy_level: 0,
             // Under the evaluations' 10% random actions the expert reaches the coin on this
-            // level 19 times in 20, against 10 in 20 on level 0
-            // (examples/platformer_level_survey.rs, levels 0-39): a success rate there
-            // measures the imitation, not how often a random action throws the level away.
+            // level 19 and 16 times in 20, against 10 and 11 on level 0, in two surveys with
+            // different random actions (examples/platformer_level_survey.rs, levels 0-39 and
+            // 0-3): a success rate there measures the imitation more than how often a random
+            // action throws the level away.
             hard_level: 3,
             seeds: 10,
             demo_episodes: 1000,
