@@ -2,7 +2,8 @@
 //! dissertation's PVO (section 6.4.0.4) and ILPO (section 7.3.5) experiments. The agent runs and
 //! jumps over pits, crates and, in hard levels, saws and patrolling enemies to a coin at the
 //! far right of a procedurally generated level, and sees a camera that follows it, with its
-//! velocities in a corner of the picture.
+//! velocities in a corner of the picture and a sky that shades from one end of the level to the
+//! other.
 //!
 //! [`Platformer`] is the environment, [`PlatformerConfig`] its settings, [`PlatformerLevel`] one
 //! generated level, [`PlatformerState`] the agent's physical state that
@@ -36,6 +37,6 @@ pub use physics::{
     PlatformerState,
 };
 pub use render::{
-    AGENT_COLOUR, BACKGROUND_COLOUR, COIN_COLOUR, CRATE_COLOUR, ENEMY_COLOUR, GROUND_COLOUR,
-    SAW_COLOUR, VIEW_TILES, WALL_COLOUR,
+    AGENT_COLOUR, BACKGROUND_COLOUR, BACKGROUND_END_COLOUR, COIN_COLOUR, CRATE_COLOUR,
+    ENEMY_COLOUR, GROUND_COLOUR, SAW_COLOUR, VIEW_TILES, WALL_COLOUR, sky_colour,
 };

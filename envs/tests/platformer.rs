@@ -2,10 +2,10 @@
 //! expert.
 
 use perceptual_goals_envs::platformer::{
-    AGENT_COLOUR, AGENT_WIDTH, Action, BACKGROUND_COLOUR, COIN_COLOUR, CRATE_COLOUR, Difficulty,
-    ENEMY_COLOUR, GROUND_COLOUR, LevelSplit, Outcome, Platformer, PlatformerConfig,
-    PlatformerExpert, PlatformerExpertOptions, PlatformerLevel, PlatformerState, SAW_COLOUR, Tile,
-    WALL_COLOUR, record_demonstration,
+    AGENT_COLOUR, AGENT_WIDTH, Action, BACKGROUND_COLOUR, BACKGROUND_END_COLOUR, COIN_COLOUR,
+    CRATE_COLOUR, Difficulty, ENEMY_COLOUR, GROUND_COLOUR, LevelSplit, Outcome, Platformer,
+    PlatformerConfig, PlatformerExpert, PlatformerExpertOptions, PlatformerLevel, PlatformerState,
+    SAW_COLOUR, Tile, WALL_COLOUR, record_demonstration, sky_colour,
 };
 use perceptual_goals_envs::{Env, EnvError, Frame, ObservationSpace, make};
 use rand::rngs::StdRng;
@@ -98,7 +98,7 @@ fn observations_are_64_pixel_rgb_views_with_seven_actions_and_1000_steps() {
 fn the_picture_shows_the_agent_centred_the_coin_in_view_and_velocities_in_the_corner() {
     let mut env = easy();
     let frame = env.reset(0).as_image().unwrap().clone();
-    for colour in [AGENT_COLOUR, GROUND_COLOUR, BACKGROUND_COLOUR, WALL_COLOUR] {
+    for colour in [AGENT_COLOUR, GROUND_COLOUR, WALL_COLOUR] {
         assert!(!pixels_coloured(&frame, colour).is_empty(), "{colour:?}");
     }
     // At rest both velocity patches are mid grey.
@@ -146,10 +146,43 @@ fn the_picture_shows_the_agent_centred_the_coin_in_view_and_velocities_in_the_co
     assert!(!pixels_coloured(&env.frame(), COIN_COLOUR).is_empty());
 }
 
+/// The red channel of every sky pixel of `frame` (the sky alone has the green and blue of
+/// [`BACKGROUND_COLOUR`]).
+fn sky_reds(frame: &Frame) -> Vec<u8> {
+    let [_, green, blue] = BACKGROUND_COLOUR.0;
+    frame
+        .pixels
+        .chunks_exact(3)
+        .filter(|p| p[1] == green && p[2] == blue)
+        .map(|p| p[0])
+        .collect()
+}
+
+#[test]
+fn the_sky_shades_along_the_level_so_a_view_tells_how_far_the_agent_has_come() {
+    assert_eq!(sky_colour(0.0), BACKGROUND_COLOUR);
+    assert_eq!(sky_colour(-1.0), BACKGROUND_COLOUR);
+    assert_eq!(sky_colour(1.0), BACKGROUND_END_COLOUR);
+    assert_eq!(sky_colour(2.0), BACKGROUND_END_COLOUR);
+    let mut env = easy();
+    let start = sky_reds(env.reset(0).as_image().unwrap());
+    let (coin_x, _) = env.coin();
+    env.set_state(PlatformerState::at_rest(coin_x - 2.0, 10.0))
+        .unwrap();
+    let near_coin = sky_reds(&env.frame());
+    assert!(!start.is_empty() && !near_coin.is_empty());
+    let brightest_at_start = *start.iter().max().unwrap();
+    let darkest_near_coin = *near_coin.iter().min().unwrap();
+    assert!(
+        brightest_at_start < sky_colour(0.3).0[0] && darkest_near_coin > sky_colour(0.6).0[0],
+        "start sky up to {brightest_at_start}, sky by the coin from {darkest_near_coin}"
+    );
+}
+
 #[test]
 fn hazards_crates_and_every_kind_of_thing_have_their_own_colour() {
+    let [_, sky_green, sky_blue] = BACKGROUND_COLOUR.0;
     let colours = [
-        BACKGROUND_COLOUR,
         GROUND_COLOUR,
         CRATE_COLOUR,
         WALL_COLOUR,
@@ -161,6 +194,10 @@ fn hazards_crates_and_every_kind_of_thing_have_their_own_colour() {
     for (i, a) in colours.iter().enumerate() {
         assert!(colours[..i].iter().all(|b| b != a), "{a:?} twice");
         assert!(a.0[0] != a.0[1] || a.0[1] != a.0[2], "{a:?} is grey");
+        assert!(
+            a.0[1] != sky_green || a.0[2] != sky_blue,
+            "{a:?} is a sky colour"
+        );
     }
     let mut env = platformer(Difficulty::Hard, LevelSplit::Train);
     let index = find_level(&mut env, |l| !l.saws().is_empty());

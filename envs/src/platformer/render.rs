@@ -2,6 +2,12 @@
 //! a reused pixel buffer (tiles, then the coin, hazards and agent on top), with two grey
 //! patches in the top-left corner whose brightness tells the x and y velocities, as CoinRun's
 //! do.
+//!
+//! The sky shades along the level, from [`BACKGROUND_COLOUR`] at its left edge to
+//! [`BACKGROUND_END_COLOUR`] at its right, as CoinRun's scrolling background pictures tell one
+//! part of a level from another. Without it a view that follows the agent shows nothing of how
+//! far it has come, and a value learned from pictures (PVO) has only the coin, half a view
+//! ahead, to go by.
 
 use super::level::COIN_RADIUS;
 use super::{
@@ -14,7 +20,10 @@ use image::Rgb;
 /// sideways.
 pub const VIEW_TILES: f64 = super::LEVEL_HEIGHT as f64;
 
+/// The sky at the level's left edge.
 pub const BACKGROUND_COLOUR: Rgb<u8> = Rgb([24, 28, 56]);
+/// The sky at the level's right edge, behind the coin.
+pub const BACKGROUND_END_COLOUR: Rgb<u8> = Rgb([136, 28, 56]);
 pub const GROUND_COLOUR: Rgb<u8> = Rgb([70, 160, 70]);
 pub const CRATE_COLOUR: Rgb<u8> = Rgb([190, 125, 55]);
 pub const WALL_COLOUR: Rgb<u8> = Rgb([70, 70, 80]);
@@ -33,6 +42,8 @@ pub(super) struct Renderer {
     pixels: Vec<u8>,
     /// The tile column under each pixel column, refilled per view.
     columns: Vec<i64>,
+    /// The sky's colour in each pixel column, refilled per view.
+    skies: Vec<Rgb<u8>>,
 }
 
 /// Where the view sits in the level, and its scale.
@@ -50,6 +61,7 @@ impl Renderer {
             patch: side * patch_sixteenths / 16,
             pixels: vec![0; side * side * 3],
             columns: vec![0; side],
+            skies: vec![BACKGROUND_COLOUR; side],
         }
     }
 
@@ -71,15 +83,20 @@ impl Renderer {
             bottom: (state.y + AGENT_HEIGHT / 2.0 - VIEW_TILES / 2.0).clamp(0.0, highest_bottom),
             pixels_per_tile,
         };
-        for (px, column) in self.columns.iter_mut().enumerate() {
-            *column = (camera.left + (px as f64 + 0.5) / pixels_per_tile).floor() as i64;
+        let width = level.width() as f64;
+        for (px, (column, sky)) in self.columns.iter_mut().zip(&mut self.skies).enumerate() {
+            let x = camera.left + (px as f64 + 0.5) / pixels_per_tile;
+            *column = x.floor() as i64;
+            *sky = sky_colour(x / width);
         }
         for py in 0..side {
             let y = camera.bottom + (side as f64 - py as f64 - 0.5) / pixels_per_tile;
             let row = y.floor() as i64;
             let line = &mut self.pixels[py * side * 3..(py + 1) * side * 3];
-            for (pixel, &column) in line.chunks_exact_mut(3).zip(&self.columns) {
-                pixel.copy_from_slice(&tile_colour(level.tile(column, row)).0);
+            for ((pixel, &column), &sky) in
+                line.chunks_exact_mut(3).zip(&self.columns).zip(&self.skies)
+            {
+                pixel.copy_from_slice(&tile_colour(level.tile(column, row), sky).0);
             }
         }
         let (coin_x, coin_y) = level.coin();
@@ -168,9 +185,19 @@ impl Renderer {
     }
 }
 
-fn tile_colour(tile: Tile) -> Rgb<u8> {
+/// The sky `share` of the way along the level (clamped to its edges).
+pub fn sky_colour(share: f64) -> Rgb<u8> {
+    let share = share.clamp(0.0, 1.0);
+    let (start, end) = (BACKGROUND_COLOUR.0, BACKGROUND_END_COLOUR.0);
+    Rgb(std::array::from_fn(|channel| {
+        (start[channel] as f64 + share * (end[channel] as f64 - start[channel] as f64)).round()
+            as u8
+    }))
+}
+
+fn tile_colour(tile: Tile, sky: Rgb<u8>) -> Rgb<u8> {
     match tile {
-        Tile::Empty => BACKGROUND_COLOUR,
+        Tile::Empty => sky,
         Tile::Ground => GROUND_COLOUR,
         Tile::Crate => CRATE_COLOUR,
         Tile::Wall => WALL_COLOUR,
