@@ -5,7 +5,7 @@ pub mod cdpr;
 pub mod ilpo;
 mod parallel;
 pub mod platformer;
-mod platformer_pvo;
+pub mod platformer_pvo;
 pub mod prf;
 pub mod pvo;
 pub mod pvo_rl;
