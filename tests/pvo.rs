@@ -178,6 +178,7 @@ fn bad_inputs_are_clear_errors() {
 #[test]
 fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     use burn::module::Module;
+    use burn::tensor::Tensor;
     use perceptual_goals::dqn::{BootstrapTarget, RewardSource};
     use perceptual_goals::pvo::{PvoShaping, PvoValueTarget};
     use perceptual_goals::replay::{ReplayBuffer, Transition};
@@ -226,8 +227,36 @@ fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     assert!(rewards.all_close(batch.rewards.clone().mul_scalar(2.0), None, None));
 
     let mut shaping = PvoShaping::new(&value, demos.space, 0.9).unwrap();
-    let expected = v_next.mul_scalar(0.9) - v_now + 0.5;
+    let expected = v_next.clone().mul_scalar(0.9) - v_now.clone() + 0.5;
     assert!(shaping.rewards(&batch).all_close(expected, None, None));
+    // For a goal worth 10 the potential is in the task's units: ten times the value.
+    let mut tenfold = PvoShaping::new(&value, demos.space, 0.9)
+        .unwrap()
+        .scaled(10.0);
+    let expected = (v_next.mul_scalar(0.9) - v_now).mul_scalar(10.0) + 0.5;
+    assert!(tenfold.rewards(&batch).all_close(expected, None, None));
+
+    // A death (a termination without reward) ends at potential 0; the goal keeps its value.
+    let mut endings = ReplayBuffer::new(demos.space, 2).unwrap();
+    for (i, reward) in [(0, 0.0), (1, 1.0)] {
+        endings
+            .push(Transition {
+                observation: &frames[i],
+                action: 0,
+                reward,
+                next_observation: &frames[i + 1],
+                terminated: true,
+                truncated: false,
+            })
+            .unwrap();
+    }
+    let ended = endings.batch(&[0, 1], &device);
+    let v = images(&frames[..3])
+        .into_data()
+        .try_to_vec::<f32>()
+        .unwrap();
+    let expected = Tensor::<1>::from_floats([-v[0], 1.0 + 0.9 * v[2] - v[1]], &device);
+    assert!(shaping.rewards(&ended).all_close(expected, None, None));
 
     let other = ObservationSpace::Image {
         height: 12,

@@ -16,7 +16,7 @@ mod seeds;
 
 pub use astar::{optimal_move, shortest_path};
 pub use config::{MAX_IMAGE_SIDE, MAX_MAZE_SIZE, MazeConfig, MazeFamily};
-pub use env::{AGENT_COLOR, GOAL_COLOR, Maze, OBSTACLE_COLOR};
+pub use env::{AGENT_COLOR, GOAL_COLOR, GOAL_REWARD, Maze, OBSTACLE_COLOR};
 pub use expert::{Demonstration, ExpertOptions, MazeExpert, record_demonstration};
 pub use grid::{Cell, MazeLayout, Move};
 pub use seeds::MazeSplit;

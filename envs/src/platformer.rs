@@ -25,7 +25,7 @@ mod render;
 pub use crate::maze::MazeSplit as LevelSplit;
 pub use action::Action;
 pub use config::{Difficulty, MIN_IMAGE_SIDE, PlatformerConfig};
-pub use env::Platformer;
+pub use env::{COIN_REWARD, Platformer};
 pub use expert::{
     PlatformerDemonstration, PlatformerExpert, PlatformerExpertOptions, record_demonstration,
 };

@@ -26,8 +26,8 @@ use serde_json::{Value, json};
 use std::path::Path;
 use std::time::Instant;
 
-/// A coin is worth 10 and is the only reward, so an episode's return is 10 times its success.
-const COIN: f64 = 10.0;
+/// The coin is the only reward, so an episode's return is `COIN` times its success.
+const COIN: f64 = perceptual_goals_envs::platformer::COIN_REWARD;
 
 /// The scale of a run.
 #[derive(Debug, Clone, Serialize)]

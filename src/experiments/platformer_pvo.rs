@@ -13,7 +13,7 @@ use crate::pvo::{
 };
 use crate::rank_correlation::mean_rho;
 use burn::prelude::*;
-use perceptual_goals_envs::platformer::{LevelSplit, PlatformerExpertOptions};
+use perceptual_goals_envs::platformer::{COIN_REWARD, LevelSplit, PlatformerExpertOptions};
 use perceptual_goals_envs::{Env, FixedReset, Platformer, PlatformerConfig};
 use perceptual_goals_models::ValueNetwork;
 use serde::Serialize;
@@ -124,6 +124,7 @@ pub fn run(
             &experiment.dqn,
             method,
             needs_value.then_some(&value),
+            COIN_REWARD,
             seed,
             device,
         )?;
@@ -227,7 +228,9 @@ fn successful_demonstrations(levels: usize, game: &PlatformerConfig) -> Result<D
     })?;
     let mut demos =
         record_platformer_demonstrations(&mut env, levels, PlatformerExpertOptions::OPTIMAL, 0)?;
-    demos.episodes.retain(|e| e.episode_return == Some(10.0));
+    demos
+        .episodes
+        .retain(|e| e.episode_return == Some(COIN_REWARD));
     if demos.episodes.is_empty() {
         return Err(crate::Error::Config(
             "the expert reached the coin on none of the value network's levels".into(),

@@ -89,15 +89,21 @@ impl BootstrapTarget for PvoValueTarget {
 }
 
 /// Eq. 37: the potential-based shaping reward `r + gamma * Phi(s') - Phi(s)` (Ng et al. 1999),
-/// which keeps the optimal policy of the task reward `r` for any potential. The potential is the
-/// value in units of its training targets' spread, `Phi = V / spread`: with `V = gamma^d` a
-/// step towards the goal changes `V` by about 1% while a 25x25 maze's values spread over about
-/// 7%, and at that raw scale DQN's greedy policy lost the goal again after finding it.
+/// which keeps the optimal policy of the task reward `r`. The potential is the value in units of
+/// its training targets' spread, `Phi = V / spread`: with `V = gamma^d` a step towards the goal
+/// changes `V` by about 1% while a 25x25 maze's values spread over about 7%, and at that raw
+/// scale DQN's greedy policy lost the goal again after finding it.
+///
+/// A termination without task reward (a death) ends at potential 0. Its frame may look far
+/// along the way to the goal, and keeping its value would pay the agent for dying there. The
+/// goal keeps its value: with the goal as the only reward that adds the same bonus to every
+/// policy's goal reward, which leaves the optimal policy as it was.
 #[derive(Debug, Clone)]
 pub struct PvoShaping {
     values: Values,
     gamma: f64,
-    /// `1 / spread`, the targets' standard deviation the network was trained with.
+    /// `factor / spread`: the spread is the targets' standard deviation the network was trained
+    /// with, the factor that of [`PvoShaping::scaled`].
     potential_scale: f64,
 }
 
@@ -112,11 +118,22 @@ impl PvoShaping {
             potential_scale: 1.0 / spread,
         })
     }
+
+    /// The potential times `factor`: the goal's reward, for a task whose goal is worth more
+    /// than 1 (`V = gamma^d` is the value of a goal worth 1), so that the shaping is in the
+    /// units of the task reward it is added to.
+    pub fn scaled(self, factor: f64) -> Self {
+        Self {
+            potential_scale: self.potential_scale * factor,
+            ..self
+        }
+    }
 }
 
 impl RewardSource for PvoShaping {
     fn rewards(&mut self, batch: &TransitionBatch) -> Tensor<1> {
-        let next = self.values.of(&batch.next_observations);
+        let died = batch.terminated.clone() * batch.rewards.clone().lower_equal_elem(0.0).float();
+        let next = self.values.of(&batch.next_observations) * (died.neg() + 1.0);
         let now = self.values.of(&batch.observations);
         let shaping = (next.mul_scalar(self.gamma) - now).mul_scalar(self.potential_scale);
         batch.rewards.clone() + shaping

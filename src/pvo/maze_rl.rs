@@ -103,6 +103,7 @@ pub fn maze_rl_run(
         &config.dqn,
         method,
         value,
+        perceptual_goals_envs::maze::GOAL_REWARD,
         seed,
         device,
     )

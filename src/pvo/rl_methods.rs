@@ -35,16 +35,25 @@ impl PvoRlMethod {
 }
 
 /// One DQN run of `method` in `env`, evaluated on fresh `make_eval_env()` episodes; `value`
-/// is needed by PVO value and shaping.
+/// is needed by PVO value and shaping. `goal_reward` is what reaching the goal pays in `env`
+/// (the maze's 1, the platformer's coin 10): the values `gamma^d` are those of a goal worth 1,
+/// and both PVO methods multiply them by it to be in the units of the task's returns.
+#[allow(clippy::too_many_arguments)]
 pub fn pvo_dqn_run(
     env: &mut dyn Env,
     make_eval_env: &dyn Fn() -> Box<dyn Env>,
     dqn: &DqnConfig,
     method: PvoRlMethod,
     value: Option<&ValueNetwork>,
+    goal_reward: f64,
     seed: u64,
     device: &Device,
 ) -> Result<DqnOutcome> {
+    if !(goal_reward.is_finite() && goal_reward > 0.0) {
+        return Err(crate::Error::Config(format!(
+            "PVO needs the goal's reward to be positive, got {goal_reward}"
+        )));
+    }
     let space = env.spec().observation;
     let needs_value = || {
         value.ok_or_else(|| {
@@ -66,12 +75,13 @@ pub fn pvo_dqn_run(
             // steps) one seed in three ended its run off the goal.
             let value = needs_value()?;
             let units = 1.0 / value_spread(value)?;
-            let target = PvoValueTarget::new(value, space)?.scaled(units);
+            let target = PvoValueTarget::new(value, space)?.scaled(units * goal_reward);
             let mut rewards = ScaledReward(units);
             trainer.run(env, make_eval_env, &mut rewards, &target, &mut ())
         }
         PvoRlMethod::Shaping => {
-            let mut shaping = PvoShaping::new(needs_value()?, space, dqn.gamma)?;
+            let mut shaping =
+                PvoShaping::new(needs_value()?, space, dqn.gamma)?.scaled(goal_reward);
             trainer.run(
                 env,
                 make_eval_env,

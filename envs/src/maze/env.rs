@@ -18,7 +18,7 @@ pub const AGENT_COLOR: Rgb<u8> = Rgb([0, 0, 255]);
 /// The goal's colour in observations (hidden under the agent once it arrives).
 pub const GOAL_COLOR: Rgb<u8> = Rgb([0, 255, 0]);
 /// Reward for the step onto the goal, on top of the step reward.
-const GOAL_REWARD: f64 = 1.0;
+pub const GOAL_REWARD: f64 = 1.0;
 
 /// A procedurally generated grid maze. Actions move the agent up, down, left or right; a move
 /// into an obstacle or off the grid leaves it where it is. Reaching the goal terminates with

@@ -5,7 +5,7 @@ use super::{Action, LevelSplit, Outcome, PlatformerConfig, PlatformerLevel, Plat
 use crate::{Env, EnvError, EnvSpec, Frame, Observation, ObservationSpace, RgbImage, Step};
 
 /// Reward for the tick that touches the coin; every other tick earns nothing.
-const COIN_REWARD: f64 = 10.0;
+pub const COIN_REWARD: f64 = 10.0;
 
 /// A procedurally generated side-scrolling level, after CoinRun. Each step is one tick of
 /// [`PlatformerLevel::simulate`] under one of seven actions (no-op, right, left, jump,
