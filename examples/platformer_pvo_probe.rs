@@ -1,9 +1,10 @@
 //! The platformer's PVO part alone: the value network from the expert's frames, its Spearman
 //! correlation with time along the expert's path on unseen levels, then DQN with the sparse coin
-//! reward against PVO shaping there. The quick run's settings unless told otherwise:
+//! reward against PVO shaping (or PVO value) there. The quick run's settings unless told
+//! otherwise:
 //!
-//! cargo run --release --example platformer_pvo_probe -- [SEEDS] [ENV_STEPS] [OUT] [both|shaping]
-//!     [N_STEP] [TARGET_EVERY] [LEARNING_RATE] [MAX_STEPS]
+//! cargo run --release --example platformer_pvo_probe -- [SEEDS] [ENV_STEPS] [OUT]
+//!     [both|shaping|value|all] [N_STEP] [TARGET_EVERY] [LEARNING_RATE] [MAX_STEPS]
 
 use anyhow::Context;
 use perceptual_goals::device::DeviceChoice;
@@ -36,7 +37,11 @@ fn main() -> anyhow::Result<()> {
     match args.get(4).map(String::as_str) {
         None | Some("both") => {}
         Some("shaping") => pvo.methods = vec![PvoRlMethod::Shaping],
-        Some(other) => anyhow::bail!("methods: `both` or `shaping`, got {other:?}"),
+        Some("value") => pvo.methods = vec![PvoRlMethod::Value],
+        Some("all") => pvo.methods = PvoRlMethod::ALL.to_vec(),
+        Some(other) => {
+            anyhow::bail!("methods: `both`, `shaping`, `value` or `all`, got {other:?}")
+        }
     }
     pvo.dqn.n_step = arg(&args, 5, pvo.dqn.n_step)?;
     if let Some(every) = args.get(6) {
