@@ -65,8 +65,9 @@ impl PvoValueTarget {
         })
     }
 
-    /// Bootstraps from `factor * V(s')`, for a run whose rewards are scaled by the same
-    /// `factor` ([`crate::dqn::ScaledReward`]): the same task in other units.
+    /// Bootstraps from `factor * V(s')`: `factor` is the goal's reward (`V = gamma^d` is the
+    /// value of a goal worth 1) times the scale of the run's rewards, if they are scaled
+    /// ([`crate::dqn::ScaledReward`]): the same task in other units.
     pub fn scaled(self, factor: f64) -> Self {
         Self {
             scale: factor,
@@ -119,9 +120,9 @@ impl PvoShaping {
         })
     }
 
-    /// The potential times `factor`: the goal's reward, for a task whose goal is worth more
-    /// than 1 (`V = gamma^d` is the value of a goal worth 1), so that the shaping is in the
-    /// units of the task reward it is added to.
+    /// The potential times `factor`: the goal's reward, for a task whose goal is not worth 1
+    /// (`V = gamma^d` is the value of a goal worth 1), so that the shaping is in the units of
+    /// the task reward it is added to.
     pub fn scaled(self, factor: f64) -> Self {
         Self {
             potential_scale: self.potential_scale * factor,

@@ -92,3 +92,31 @@ pub fn pvo_dqn_run(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use perceptual_goals_envs::maze::{Maze, MazeConfig};
+
+    #[test]
+    fn a_goal_reward_that_is_not_positive_is_an_error() {
+        let device = crate::device::ndarray();
+        let mut env = Maze::new(MazeConfig::default()).unwrap();
+        let make_eval = || -> Box<dyn Env> { Box::new(Maze::new(MazeConfig::default()).unwrap()) };
+        for goal_reward in [0.0, -1.0, f64::NAN] {
+            let error = pvo_dqn_run(
+                &mut env,
+                &make_eval,
+                &super::super::maze_dqn(10),
+                PvoRlMethod::Sparse,
+                None,
+                goal_reward,
+                0,
+                &device,
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(error.contains("goal's reward"), "{error}");
+        }
+    }
+}
