@@ -16,7 +16,7 @@ use crate::{Error, Result};
 use burn::prelude::*;
 use image::{Rgb, RgbImage};
 use perceptual_goals_envs::platformer::{
-    LevelSplit, PlatformerExpertOptions, record_demonstration,
+    COIN_REWARD, LevelSplit, PlatformerExpertOptions, record_demonstration,
 };
 use perceptual_goals_envs::{Difficulty, Env, Observation, Platformer, PlatformerConfig};
 use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
@@ -25,9 +25,6 @@ use serde::Serialize;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::time::Instant;
-
-/// The coin is the only reward, so an episode's return is `COIN` times its success.
-const COIN: f64 = perceptual_goals_envs::platformer::COIN_REWARD;
 
 /// The scale of a run.
 #[derive(Debug, Clone, Serialize)]
@@ -275,7 +272,8 @@ pub fn run(
             )?
             .curve
         };
-        let curve = success_curve(&curve, |r| r / COIN);
+        // The coin is the only reward, so a return over the coin's reward is a success.
+        let curve = success_curve(&curve, |r| r / COIN_REWARD);
         println!(
             "  platformer, {} level: {} seed {seed} ends at success {:.2} ({:.0} s)",
             setting.difficulty.name(),
@@ -315,7 +313,10 @@ pub fn run(
             share(&bco_curve),
             format!("{expert:.2}"),
             format!("{random:.2}"),
-            format!("{:.2}", setting.demos.mean_return().unwrap_or(0.0) / COIN),
+            format!(
+                "{:.2}",
+                setting.demos.mean_return().unwrap_or(0.0) / COIN_REWARD
+            ),
         ]);
         let figure = format!("platformer/{name}_success.png");
         learning_curves(
@@ -443,7 +444,7 @@ fn references(experiment: &PlatformerExperiment, setting: &LevelSetting) -> Resu
     )?
     .mean_return()
     .unwrap_or(0.0)
-        / COIN;
+        / COIN_REWARD;
     let make = || -> Box<dyn Env> {
         Box::new(Platformer::new(setting.config.clone()).expect("validated above"))
     };
@@ -451,7 +452,8 @@ fn references(experiment: &PlatformerExperiment, setting: &LevelSetting) -> Resu
         num_actions: env.spec().num_actions(),
         rng: rand::rngs::StdRng::seed_from_u64(7),
     };
-    let random = evaluate(&make, &mut random, experiment.reference_episodes, 7).mean() / COIN;
+    let random =
+        evaluate(&make, &mut random, experiment.reference_episodes, 7).mean() / COIN_REWARD;
     Ok((expert, random))
 }
 

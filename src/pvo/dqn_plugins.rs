@@ -91,7 +91,8 @@ impl BootstrapTarget for PvoValueTarget {
 
 /// Eq. 37: the potential-based shaping reward `r + gamma * Phi(s') - Phi(s)` (Ng et al. 1999),
 /// which keeps the optimal policy of the task reward `r`. The potential is the value in units of
-/// its training targets' spread, `Phi = V / spread`: with `V = gamma^d` a step towards the goal
+/// its training targets' spread, `Phi = V / spread` (times the goal's reward,
+/// [`PvoShaping::scaled`]): with `V = gamma^d` a step towards the goal
 /// changes `V` by about 1% while a 25x25 maze's values spread over about 7%, and at that raw
 /// scale DQN's greedy policy lost the goal again after finding it.
 ///

@@ -40,10 +40,8 @@ pub(super) struct Renderer {
     patch: usize,
     /// HWC RGB bytes, top row first.
     pixels: Vec<u8>,
-    /// The tile column under each pixel column, refilled per view.
-    columns: Vec<i64>,
-    /// The sky's colour in each pixel column, refilled per view.
-    skies: Vec<Rgb<u8>>,
+    /// The tile column under each pixel column and the sky's colour there, refilled per view.
+    columns: Vec<(i64, Rgb<u8>)>,
 }
 
 /// Where the view sits in the level, and its scale.
@@ -60,8 +58,7 @@ impl Renderer {
             side,
             patch: side * patch_sixteenths / 16,
             pixels: vec![0; side * side * 3],
-            columns: vec![0; side],
-            skies: vec![BACKGROUND_COLOUR; side],
+            columns: vec![(0, BACKGROUND_COLOUR); side],
         }
     }
 
@@ -84,18 +81,15 @@ impl Renderer {
             pixels_per_tile,
         };
         let width = level.width() as f64;
-        for (px, (column, sky)) in self.columns.iter_mut().zip(&mut self.skies).enumerate() {
+        for (px, column) in self.columns.iter_mut().enumerate() {
             let x = camera.left + (px as f64 + 0.5) / pixels_per_tile;
-            *column = x.floor() as i64;
-            *sky = sky_colour(x / width);
+            *column = (x.floor() as i64, sky_colour(x / width));
         }
         for py in 0..side {
             let y = camera.bottom + (side as f64 - py as f64 - 0.5) / pixels_per_tile;
             let row = y.floor() as i64;
             let line = &mut self.pixels[py * side * 3..(py + 1) * side * 3];
-            for ((pixel, &column), &sky) in
-                line.chunks_exact_mut(3).zip(&self.columns).zip(&self.skies)
-            {
+            for (pixel, &(column, sky)) in line.chunks_exact_mut(3).zip(&self.columns) {
                 pixel.copy_from_slice(&tile_colour(level.tile(column, row), sky).0);
             }
         }
