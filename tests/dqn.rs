@@ -6,7 +6,7 @@ use perceptual_goals::dqn::{
     BootstrapTarget, DoubleQ, DqnConfig, DqnTrainer, EnvReward, MaxTargetQ, NetworkConfig,
     td_targets,
 };
-use perceptual_goals::envs::{Observation, ObservationSpace, make};
+use perceptual_goals::envs::{Env, FixedReset, Observation, ObservationSpace, make};
 use perceptual_goals::evaluation::evaluate;
 use perceptual_goals::policy::RandomPolicy;
 use perceptual_goals::replay::{ReplayBuffer, Transition};
@@ -176,9 +176,38 @@ fn bad_configs_are_refused_with_the_field_named() {
     assert!(err.contains("does not fit"), "{err}");
     let mut config = DqnConfig::for_env("cartpole");
     config.network = NetworkConfig::CentredMlp { hidden: vec![8, 0] };
-    let err = DqnTrainer::new(config, spec, 0, &ndarray())
+    let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("hidden widths"), "{err}");
+    let mut config = DqnConfig::for_env("cartpole");
+    config.eval_exploration = 1.5;
+    let err = DqnTrainer::new(config, spec, 0, &ndarray())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("eval_exploration"), "{err}");
+}
+
+#[test]
+fn evaluation_episodes_on_a_fixed_start_differ_only_through_random_actions() {
+    let make_fixed = || -> Box<dyn Env> { Box::new(FixedReset::new(make("cartpole").unwrap(), 3)) };
+    let spec = make_fixed().spec();
+    let lengths = |eval_exploration: f64| {
+        let config = DqnConfig {
+            eval_episodes: 8,
+            eval_exploration,
+            ..DqnConfig::for_env("cartpole")
+        };
+        let trainer = DqnTrainer::new(config, spec.clone(), 0, &ndarray()).unwrap();
+        trainer.evaluate(&make_fixed).lengths
+    };
+    let greedy = lengths(0.0);
+    assert!(greedy.iter().all(|&l| l == greedy[0]), "{greedy:?}");
+    let exploring = lengths(0.5);
+    assert!(
+        exploring.iter().any(|&l| l != exploring[0]),
+        "{exploring:?}"
+    );
 }

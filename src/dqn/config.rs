@@ -66,6 +66,11 @@ pub struct DqnConfig {
     /// Greedy evaluation every this many environment steps.
     pub eval_every: usize,
     pub eval_episodes: usize,
+    /// Share of random actions in evaluations (0: greedy). On a fixed level a greedy policy
+    /// plays one episode over and over, so a policy's several evaluation episodes differ only
+    /// through these (the DQN paper evaluates with 0.05).
+    #[serde(default)]
+    pub eval_exploration: f64,
     /// Stop once a greedy evaluation reaches this mean return (`None`: run to the end).
     pub stop_at_return: Option<f64>,
 }
@@ -104,6 +109,7 @@ impl DqnConfig {
                 },
                 eval_every: 2_000,
                 eval_episodes: 20,
+                eval_exploration: 0.0,
                 stop_at_return: Some(-100.0),
             },
             _ => Self {
@@ -130,6 +136,7 @@ impl DqnConfig {
                 },
                 eval_every: 1_000,
                 eval_episodes: 20,
+                eval_exploration: 0.0,
                 stop_at_return: Some(475.0),
             },
         }
@@ -180,6 +187,12 @@ impl DqnConfig {
         let e = self.exploration;
         if ![e.start, e.end].iter().all(|p| (0.0..=1.0).contains(p)) {
             return Err("exploration start and end must be probabilities in [0, 1]".into());
+        }
+        if !(0.0..=1.0).contains(&self.eval_exploration) {
+            return Err(format!(
+                "eval_exploration must be in [0, 1], got {}",
+                self.eval_exploration
+            ));
         }
         if let NetworkConfig::Mlp { hidden } | NetworkConfig::CentredMlp { hidden } = &self.network
             && hidden.contains(&0)

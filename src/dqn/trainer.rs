@@ -1,7 +1,7 @@
 //! The DQN interaction loop: act epsilon-greedily, store, sample, regress on TD targets.
 
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
-use crate::evaluation::{CurvePoint, EvalStats, evaluate};
+use crate::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::policy::{Greedy, Policy};
 use crate::replay::{NStepBatch, ReplayBuffer, Transition};
@@ -280,14 +280,16 @@ impl DqnTrainer {
         })
     }
 
-    /// Greedy returns of the current online network on fresh evaluation episodes.
+    /// Returns of the current online network's greedy policy (with the configuration's share
+    /// of random actions) on fresh evaluation episodes.
     pub fn evaluate(&self, make_eval_env: &dyn Fn() -> Box<dyn Env>) -> EvalStats {
         let mut policy = Greedy::new(&self.online, self.spec.observation, &self.device);
-        evaluate(
+        evaluate_exploring(
             make_eval_env,
             &mut policy,
             self.config.eval_episodes,
             self.seed,
+            self.config.eval_exploration,
         )
     }
 

@@ -146,6 +146,7 @@ pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
         },
         eval_every: 2_000,
         eval_episodes: 1,
+        eval_exploration: 0.0,
         stop_at_return: None,
     }
 }

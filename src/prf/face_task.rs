@@ -149,6 +149,7 @@ impl FaceTaskConfig {
                 },
                 eval_every: 100 * steps,
                 eval_episodes: 1,
+                eval_exploration: 0.0,
                 stop_at_return: None,
             },
         }

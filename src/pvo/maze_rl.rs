@@ -77,6 +77,7 @@ pub fn maze_dqn(total_env_steps: usize) -> DqnConfig {
         },
         eval_every: 500,
         eval_episodes: 1,
+        eval_exploration: 0.0,
         stop_at_return: None,
     }
 }
