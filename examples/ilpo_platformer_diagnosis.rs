@@ -3,17 +3,19 @@
 //! The demonstrations' actions are read only to score the latent network, never to train it.
 //!
 //! ```text
-//! cargo run --release --example ilpo_platformer_diagnosis -- easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding
+//! cargo run --release --example ilpo_platformer_diagnosis -- easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding [STEP1_LR [weighted]]
 //! ```
 //! `LEVEL` is the training level's index in its split.
-//! `RANDOM` is the demonstrations' share of random actions; the last argument picks the
-//! distance the remapping labels transitions by (eq. 43 or 44). It prints, on the demonstrated
+//! `RANDOM` is the demonstrations' share of random actions; `state|embedding` picks the
+//! distance the remapping labels transitions by (eq. 43 or 44); `STEP1_LR` is step 1's learning
+//! rate (2e-4 by default) and `weighted` turns on `IlpoConfig::remap_importance_weights`. It
+//! prints, on the demonstrated
 //! transitions, how the closest latent (eq. 44, in the
 //! embedding; and eq. 43, in pixels) and the prior's latent spread over each demonstrated
 //! action; the success of a "majority remapping" (each latent plays the action most often
 //! demonstrated where it was the closest by the chosen distance), the ceiling of a remapping
 //! that ignores the state;
-//! and the learned remapping's success curve.
+//! and the learned remapping's success curves for the quick run's two seeds.
 
 use burn::prelude::*;
 use perceptual_goals::data::record_platformer_demonstrations;
@@ -66,11 +68,18 @@ fn main() -> anyhow::Result<()> {
         batch,
         latents,
         distance,
+        rest @ ..,
     ] = args.as_slice()
     else {
         anyhow::bail!(
-            "usage: ilpo_platformer_diagnosis easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding"
+            "usage: ilpo_platformer_diagnosis easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding [STEP1_LR [weighted]]"
         );
+    };
+    let (learning_rate, remap_importance_weights) = match rest {
+        [] => (IlpoConfig::default().learning_rate, false),
+        [rate] => (rate.parse()?, false),
+        [rate, weighted] if weighted == "weighted" => (rate.parse()?, true),
+        _ => anyhow::bail!("after the distance: [STEP1_LR [weighted]]"),
     };
     let latent_distance = if distance == "state" {
         LatentDistance::State
@@ -110,6 +119,8 @@ fn main() -> anyhow::Result<()> {
         latent_distance,
         eval_every: 550,
         eval_episodes: 10,
+        learning_rate,
+        remap_importance_weights,
         ..IlpoConfig::default()
     };
     let scratch = std::env::temp_dir().join(format!("ilpo-platformer-{}", std::process::id()));
@@ -188,13 +199,16 @@ fn main() -> anyhow::Result<()> {
         "latent usage: closest {:.2?}, prior {:.2?}",
         usage.closest, usage.prior
     );
-    let mut env = make_env();
-    let remapped = remap_actions(&latent, env.as_mut(), &make_env, &ilpo, 0, &device)?;
-    let curve: Vec<f64> = remapped
-        .curve
-        .iter()
-        .map(|p| p.eval_return_mean / 10.0)
-        .collect();
-    println!("learned remapping, success every 550 env steps: {curve:.2?}");
+    // The quick run's two remapping seeds.
+    for seed in 0..2 {
+        let mut env = make_env();
+        let remapped = remap_actions(&latent, env.as_mut(), &make_env, &ilpo, seed, &device)?;
+        let curve: Vec<f64> = remapped
+            .curve
+            .iter()
+            .map(|p| p.eval_return_mean / 10.0)
+            .collect();
+        println!("learned remapping, seed {seed}, success every 550 env steps: {curve:.2?}");
+    }
     Ok(())
 }

@@ -66,6 +66,20 @@ fn ilpo_imitates_from_observations_and_a_few_interactions() {
         "ILPO after 300 env steps: {:?}",
         outcome.curve
     );
+
+    // The same remapping with each transition weighted by 1 / p(a | s) learns as well.
+    let weighted = IlpoConfig {
+        remap_importance_weights: true,
+        ..config
+    };
+    let mut env = make_env();
+    let outcome = remap_actions(&latent, env.as_mut(), &make_env, &weighted, 0, &device).unwrap();
+    let last = outcome.curve.last().unwrap().eval_return_mean;
+    assert!(
+        last > 150.0,
+        "weighted ILPO after 300 env steps: {:?}",
+        outcome.curve
+    );
 }
 
 #[test]

@@ -98,12 +98,60 @@ impl ActionRemapNetwork {
     ) -> Tensor<1> {
         cross_entropy(self.forward(states, latents), actions)
     }
+
+    /// Eq. 45 with a weight per transition: `sum_i w_i CE_i / sum_i w_i`. With weights
+    /// `1 / p(a_i | s_i)` of the policy that acted, it is the cross-entropy the same transitions
+    /// would give had every action been equally likely (see `ilpo::remap_actions`).
+    pub fn weighted_loss(
+        &self,
+        states: Tensor<2>,
+        latents: Tensor<1, Int>,
+        actions: Tensor<1, Int>,
+        weights: Tensor<1>,
+    ) -> Tensor<1> {
+        let log_probs = burn::tensor::activation::log_softmax(self.forward(states, latents), 1);
+        let taken = log_probs
+            .gather(1, actions.unsqueeze_dim(1))
+            .squeeze_dim::<1>(1);
+        -(taken * weights.clone()).sum() / weights.sum()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use burn::optim::{AdamConfig, GradientsParams};
+
+    #[test]
+    #[allow(deprecated)]
+    fn weighted_loss_with_equal_weights_is_the_loss_and_zero_weights_drop_transitions() {
+        let device = Device::ndarray();
+        let net = ActionRemapNetworkConfig::new(2, 3, 3).init(&device);
+        let states = Tensor::<2>::from_floats([[0.5, -1.0], [1.0, 0.0], [0.0, 2.0]], &device);
+        let latents = Tensor::<1, Int>::from_ints([0, 2, 1], &device);
+        let actions = Tensor::<1, Int>::from_ints([1, 0, 2], &device);
+        let value = |t: Tensor<1>| t.into_scalar::<f32>();
+        let plain = value(net.loss(states.clone(), latents.clone(), actions.clone()));
+        let equal = net.weighted_loss(
+            states.clone(),
+            latents.clone(),
+            actions.clone(),
+            Tensor::from_floats([2.0, 2.0, 2.0], &device),
+        );
+        assert!((value(equal) - plain).abs() < 1e-5);
+        let first_only = net.weighted_loss(
+            states.clone(),
+            latents.clone(),
+            actions.clone(),
+            Tensor::from_floats([1.0, 0.0, 0.0], &device),
+        );
+        let alone = net.loss(
+            states.slice([0..1]),
+            latents.slice([0..1]),
+            actions.slice([0..1]),
+        );
+        assert!((value(first_only) - value(alone)).abs() < 1e-5);
+    }
 
     #[test]
     #[allow(deprecated)]

@@ -96,6 +96,14 @@ pub struct IlpoConfig {
     pub remap_learning_rate: f64,
     /// Step 2: share of random actions while interacting.
     pub exploration: f64,
+    /// Step 2: weight each transition in eq. 45 by `1 / p(a | s)` of the policy that took it,
+    /// so that the remapping learns which action causes a latent as if every action had been
+    /// equally likely. Unweighted, the acting policy's own choices fill the data: where several
+    /// actions look like the same latent (on the platformer, no-op, jump and down all look most
+    /// like "right"), the remapping learns whichever it happened to play first, and keeps
+    /// playing it.
+    #[serde(default)]
+    pub remap_importance_weights: bool,
     /// Share of random actions in evaluations (0: greedy; A.4.2 takes 0.1 on the platformer).
     pub eval_exploration: f64,
     pub latent_distance: LatentDistance,
@@ -115,6 +123,7 @@ impl Default for IlpoConfig {
             remap_batch_size: 32,
             remap_learning_rate: 2e-3,
             exploration: 0.2,
+            remap_importance_weights: false,
             eval_exploration: 0.0,
             latent_distance: LatentDistance::State,
             eval_every: 50,

@@ -83,13 +83,20 @@ pub fn remap_actions(
     // stored (`labels[slot]`), rather than again every time it is sampled.
     let in_embedding = config.latent_distance == LatentDistance::Embedding;
     let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
+    // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy.
+    let mut weights: Vec<f32> = Vec::with_capacity(config.remap_env_steps);
     let mut play = Interaction::start(env, seed, 0);
     for step in 1..=config.remap_env_steps {
-        let action = if rng.random_bool(config.exploration) {
-            rng.random_range(0..spec.num_actions())
-        } else {
-            agent.act(&[play.observation()])[0]
+        let explore = rng.random_bool(config.exploration);
+        let greedy = (!explore || config.remap_importance_weights)
+            .then(|| agent.act(&[play.observation()])[0]);
+        let action = match greedy {
+            Some(greedy) if !explore => greedy,
+            _ => rng.random_range(0..spec.num_actions()),
         };
+        let uniform = config.exploration / spec.num_actions() as f64;
+        let taken = uniform + (1.0 - config.exploration) * f64::from(greedy == Some(action));
+        weights.push((1.0 / taken) as f32);
         let state = play.observation().clone();
         let next = play.step(action, &mut buffer)?.observation;
         let flat = |o: &_| {
@@ -112,11 +119,19 @@ pub fn remap_actions(
             let batch_labels: Vec<i64> = slots.iter().map(|&i| labels[i]).collect();
             let batch_labels =
                 Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), &inner);
-            let loss = remap.loss(
+            let (states, batch_labels, actions) = (
                 batch.observations.flatten().autodiff(),
                 batch_labels.autodiff(),
                 batch.actions.autodiff(),
             );
+            let loss = if config.remap_importance_weights {
+                let batch_weights: Vec<f32> = slots.iter().map(|&i| weights[i]).collect();
+                let batch_weights =
+                    Tensor::<1>::from_data(TensorData::new(batch_weights, [slots.len()]), &inner);
+                remap.weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
+            } else {
+                remap.loss(states, batch_labels, actions)
+            };
             let grads = GradientsParams::from_grads(loss.backward(), &remap);
             remap = optimizer.step(config.remap_learning_rate, remap, grads);
             agent.remap = remap.valid();
