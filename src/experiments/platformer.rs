@@ -2,7 +2,7 @@
 //! a random policy on one easy and one hard level (Fig. 28-29), ILPO's predicted next frames
 //! per latent (Fig. 30), the environment's speed and the expert's success on unseen levels.
 
-use super::platformer_pvo::{self, PlatformerPvoExperiment};
+use super::platformer_pvo::{self, PlatformerPvoExperiment, PvoPreparation};
 use super::{Report, mean_curve, parallel_map, success_curve};
 use crate::bco::{BcoConfig, train_bco};
 use crate::data::{Demonstrations, record_platformer_demonstrations};
@@ -12,6 +12,7 @@ use crate::learner::{Dashboard, TrainingPlan};
 use crate::observations::stack;
 use crate::plot::{Curve, Reference, learning_curves};
 use crate::policy::RandomPolicy;
+use crate::pvo::PvoRlMethod;
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::{Rgb, RgbImage};
@@ -92,6 +93,10 @@ impl PlatformerExperiment {
                 remap_batch_size: 100,
                 remap_learning_rate: 1e-3,
                 exploration: 0.2,
+                // With step 1's latents separating the expert's actions (a remapping playing
+                // each latent's most frequent demonstrated action scored 0.85), the unweighted
+                // remapping ended at 0.00 (examples/ilpo_platformer_diagnosis.rs).
+                remap_importance_weights: true,
                 eval_exploration: 0.1,
                 // Eq. 43, in pixels: with eq. 44 the closest latent in E_p's embedding did not
                 // tell the expert's actions apart in our runs, while in pixels it did
@@ -179,6 +184,34 @@ struct LevelSetting {
     latent: LatentPolicyNetwork,
 }
 
+/// A piece of stage 1. They run side by side: the PVO value network and the reference lines
+/// fill the core the shorter step-1 training leaves idle.
+enum Preparation {
+    Level(Difficulty),
+    Pvo,
+    References(Difficulty),
+}
+
+enum Prepared {
+    Level(LevelSetting),
+    Pvo(PvoPreparation),
+    /// The expert's and a random policy's success on the level.
+    References(Difficulty, (f64, f64)),
+}
+
+/// One training of stage 2. Imitation and DQN runs share one queue, so that neither kind's
+/// last run leaves a core idle while the other kind waits.
+#[derive(Clone, Copy)]
+enum Training {
+    /// ILPO's remapping (`is_ilpo`) or BCO on `settings[level]`.
+    Imitation {
+        level: usize,
+        is_ilpo: bool,
+        seed: u64,
+    },
+    Pvo(PvoRlMethod, u64),
+}
+
 /// Runs everything, writes figures under `out/platformer/` and returns the summary object.
 pub fn run(
     experiment: &PlatformerExperiment,
@@ -198,90 +231,57 @@ pub fn run(
         experiment.expert_levels
     ));
 
-    // Stage 1: demonstrations and one step-1 latent network per level, shared by its seeds
-    // (as the dissertation's code loads one step-1 checkpoint for every remapping run).
-    let difficulties = [Difficulty::Easy, Difficulty::Hard];
-    let settings = parallel_map(&difficulties, experiment.workers, |&difficulty| {
-        let started = Instant::now();
-        let config = experiment.level(difficulty);
-        let mut env = Platformer::new(config.clone())?;
-        let demos = record_platformer_demonstrations(
-            &mut env,
-            experiment.demo_episodes,
-            PlatformerExpertOptions {
-                random_action_share: experiment.demo_random_share,
-            },
-            0,
-        )?;
-        let scratch = dir.join(format!("{}_step1", difficulty.name()));
-        let plan = TrainingPlan {
-            dir: scratch,
-            epochs: experiment.ilpo.epochs,
-            dashboard: Dashboard::Silent,
-            checkpoints: false,
-            resume: false,
-        };
-        let actions = env.spec().num_actions();
-        let latent = train_latent_policy(&demos, actions, &experiment.ilpo, &plan, 0, device)?;
-        println!(
-            "  platformer, {} level: {} demonstrated transitions, ILPO step 1 in {:.0} s",
-            difficulty.name(),
-            demos.transitions(),
-            started.elapsed().as_secs_f64()
-        );
-        Ok(LevelSetting {
-            difficulty,
-            config,
-            demos,
-            latent,
-        })
+    // Stage 1: demonstrations and one step-1 latent network per level, shared by its seeds (as
+    // the dissertation's code loads one step-1 checkpoint for every remapping run), PVO's
+    // value network and the reference lines. The longest first.
+    let preparations = [
+        Preparation::Level(Difficulty::Hard),
+        Preparation::Level(Difficulty::Easy),
+        Preparation::Pvo,
+        Preparation::References(Difficulty::Easy),
+        Preparation::References(Difficulty::Hard),
+    ];
+    let prepared = parallel_map(&preparations, experiment.workers, |preparation| {
+        prepare(experiment, preparation, out, device)
     })?;
+    let (mut settings, mut references, mut pvo) = (Vec::new(), Vec::new(), None);
+    for outcome in prepared {
+        match outcome {
+            Prepared::Level(setting) => settings.push(setting),
+            Prepared::Pvo(prepared) => pvo = Some(prepared),
+            Prepared::References(difficulty, lines) => references.push((difficulty, lines)),
+        }
+    }
+    // The report and summary take the easy level first.
+    settings.sort_by_key(|s| s.difficulty != Difficulty::Easy);
+    let pvo = pvo.expect("stage 1 prepares PVO");
 
-    // Stage 2: every remapping and BCO run, side by side.
-    let jobs: Vec<(usize, bool, u64)> = (0..settings.len())
+    // Stage 2: every remapping, BCO and DQN run, side by side.
+    let trainings: Vec<Training> = (0..settings.len())
         .flat_map(|level| {
-            (0..experiment.seeds as u64)
-                .flat_map(move |seed| [(level, true, seed), (level, false, seed)])
+            (0..experiment.seeds as u64).flat_map(move |seed| {
+                [true, false].map(|is_ilpo| Training::Imitation {
+                    level,
+                    is_ilpo,
+                    seed,
+                })
+            })
         })
+        .chain(
+            platformer_pvo::runs(&experiment.pvo)
+                .into_iter()
+                .map(|(method, seed)| Training::Pvo(method, seed)),
+        )
         .collect();
-    let curves = parallel_map(&jobs, experiment.workers, |&(level, is_ilpo, seed)| {
-        let started = Instant::now();
-        let setting = &settings[level];
-        let mut env = Platformer::new(setting.config.clone())?;
-        let make_eval = || -> Box<dyn Env> {
-            Box::new(Platformer::new(setting.config.clone()).expect("validated above"))
-        };
-        let curve = if is_ilpo {
-            remap_actions(
-                &setting.latent,
-                &mut env,
-                &make_eval,
-                &experiment.ilpo,
-                seed,
-                device,
-            )?
-            .curve
-        } else {
-            train_bco(
-                &setting.demos,
-                &mut env,
-                &make_eval,
-                &experiment.bco,
-                seed,
-                device,
-            )?
-            .curve
-        };
-        // The coin is the only reward, so a return over the coin's reward is a success.
-        let curve = success_curve(&curve, |r| r / COIN_REWARD);
-        println!(
-            "  platformer, {} level: {} seed {seed} ends at success {:.2} ({:.0} s)",
-            setting.difficulty.name(),
-            if is_ilpo { "ILPO" } else { "BCO" },
-            curve.last().map_or(0.0, |p| p.eval_return_mean),
-            started.elapsed().as_secs_f64()
-        );
-        Ok(curve)
+    let curves = parallel_map(&trainings, experiment.workers, |&training| match training {
+        Training::Imitation {
+            level,
+            is_ilpo,
+            seed,
+        } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
+        Training::Pvo(method, seed) => {
+            platformer_pvo::dqn_run(&experiment.pvo, &pvo, method, seed, device)
+        }
     })?;
 
     let mut summary = serde_json::Map::new();
@@ -292,14 +292,22 @@ pub fn run(
     for (index, setting) in settings.iter().enumerate() {
         let name = setting.difficulty.name();
         let runs_of = |want_ilpo: bool| -> Vec<Vec<CurvePoint>> {
-            jobs.iter()
+            trainings
+                .iter()
                 .zip(&curves)
-                .filter(|((level, is_ilpo, _), _)| *level == index && *is_ilpo == want_ilpo)
+                .filter(|(training, _)| {
+                    matches!(training, Training::Imitation { level, is_ilpo, .. }
+                        if *level == index && *is_ilpo == want_ilpo)
+                })
                 .map(|(_, curve)| curve.clone())
                 .collect()
         };
         let (ilpo_curve, bco_curve) = (mean_curve(&runs_of(true)), mean_curve(&runs_of(false)));
-        let (expert, random) = references(experiment, setting)?;
+        let (expert, random) = references
+            .iter()
+            .find(|(difficulty, _)| *difficulty == setting.difficulty)
+            .map(|(_, lines)| *lines)
+            .expect("stage 1 scores every level");
         let final_of = |curve: &[(f64, f64, f64)]| curve.last().map(|p| p.1);
         // Two decimals, like the reference columns: with two seeds a share can be 0.15.
         let share = |curve: &[(f64, f64, f64)]| {
@@ -386,16 +394,126 @@ pub fn run(
     );
     summary.insert("ilpo".into(), Value::Object(ilpo));
     summary.insert("bco".into(), Value::Object(bco));
-    let pvo = platformer_pvo::run(
-        &experiment.pvo,
-        &experiment.game(),
-        experiment.workers,
-        out,
-        device,
-        report,
-    )?;
+    let pvo_curves: Vec<Vec<CurvePoint>> = trainings
+        .iter()
+        .zip(curves)
+        .filter(|(training, _)| matches!(training, Training::Pvo(..)))
+        .map(|(_, curve)| curve)
+        .collect();
+    let pvo = platformer_pvo::summarize(&experiment.pvo, &pvo, &pvo_curves, out, report)?;
     summary.insert("pvo".into(), pvo);
     Ok(Value::Object(summary))
+}
+
+/// Runs one piece of stage 1.
+fn prepare(
+    experiment: &PlatformerExperiment,
+    preparation: &Preparation,
+    out: &Path,
+    device: &Device,
+) -> Result<Prepared> {
+    Ok(match *preparation {
+        Preparation::Level(difficulty) => {
+            Prepared::Level(level_setting(experiment, difficulty, out, device)?)
+        }
+        Preparation::Pvo => Prepared::Pvo(platformer_pvo::prepare(
+            &experiment.pvo,
+            &experiment.game(),
+            out,
+            device,
+        )?),
+        Preparation::References(difficulty) => Prepared::References(
+            difficulty,
+            references(experiment, &experiment.level(difficulty))?,
+        ),
+    })
+}
+
+/// A level's demonstrations and ILPO's step-1 network trained on them.
+fn level_setting(
+    experiment: &PlatformerExperiment,
+    difficulty: Difficulty,
+    out: &Path,
+    device: &Device,
+) -> Result<LevelSetting> {
+    let started = Instant::now();
+    let config = experiment.level(difficulty);
+    let mut env = Platformer::new(config.clone())?;
+    let demos = record_platformer_demonstrations(
+        &mut env,
+        experiment.demo_episodes,
+        PlatformerExpertOptions {
+            random_action_share: experiment.demo_random_share,
+        },
+        0,
+    )?;
+    let plan = TrainingPlan {
+        dir: out.join(format!("platformer/{}_step1", difficulty.name())),
+        epochs: experiment.ilpo.epochs,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    };
+    let actions = env.spec().num_actions();
+    let latent = train_latent_policy(&demos, actions, &experiment.ilpo, &plan, 0, device)?;
+    println!(
+        "  platformer, {} level: {} demonstrated transitions, ILPO step 1 in {:.0} s",
+        difficulty.name(),
+        demos.transitions(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(LevelSetting {
+        difficulty,
+        config,
+        demos,
+        latent,
+    })
+}
+
+/// One ILPO remapping (`is_ilpo`) or BCO run on `setting`'s level: its success curve.
+fn imitation_run(
+    experiment: &PlatformerExperiment,
+    setting: &LevelSetting,
+    is_ilpo: bool,
+    seed: u64,
+    device: &Device,
+) -> Result<Vec<CurvePoint>> {
+    let started = Instant::now();
+    let mut env = Platformer::new(setting.config.clone())?;
+    let make_eval = || -> Box<dyn Env> {
+        Box::new(Platformer::new(setting.config.clone()).expect("validated above"))
+    };
+    let curve = if is_ilpo {
+        remap_actions(
+            &setting.latent,
+            &mut env,
+            &make_eval,
+            &experiment.ilpo,
+            seed,
+            device,
+        )?
+        .curve
+    } else {
+        train_bco(
+            &setting.demos,
+            &mut env,
+            &make_eval,
+            &experiment.bco,
+            seed,
+            device,
+        )?
+        .curve
+    };
+    // The coin is the only reward, so a return over the coin's reward is a success.
+    let curve = success_curve(&curve, |r| r / COIN_REWARD);
+    println!(
+        "  platformer, {} level: {} seed {seed} ends at success {:.2} ({:.0} s)",
+        setting.difficulty.name(),
+        if is_ilpo { "ILPO" } else { "BCO" },
+        curve.last().map_or(0.0, |p| p.eval_return_mean),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(curve)
 }
 
 /// Steps per second of the default (64x64, easy) platformer under random actions, rendering
@@ -430,10 +548,10 @@ fn expert_success(experiment: &PlatformerExperiment) -> Result<f64> {
     Ok(won.iter().filter(|&&w| w).count() as f64 / levels.len().max(1) as f64)
 }
 
-/// The expert's and a random policy's success on a setting's level, with the evaluations'
-/// share of random actions for the expert.
-fn references(experiment: &PlatformerExperiment, setting: &LevelSetting) -> Result<(f64, f64)> {
-    let mut env = Platformer::new(setting.config.clone())?;
+/// The expert's and a random policy's success on `level`, with the evaluations' share of random
+/// actions for the expert.
+fn references(experiment: &PlatformerExperiment, level: &PlatformerConfig) -> Result<(f64, f64)> {
+    let mut env = Platformer::new(level.clone())?;
     let expert = record_platformer_demonstrations(
         &mut env,
         experiment.reference_episodes,
@@ -445,9 +563,8 @@ fn references(experiment: &PlatformerExperiment, setting: &LevelSetting) -> Resu
     .mean_return()
     .unwrap_or(0.0)
         / COIN_REWARD;
-    let make = || -> Box<dyn Env> {
-        Box::new(Platformer::new(setting.config.clone()).expect("validated above"))
-    };
+    let make =
+        || -> Box<dyn Env> { Box::new(Platformer::new(level.clone()).expect("validated above")) };
     let mut random = RandomPolicy {
         num_actions: env.spec().num_actions(),
         rng: rand::rngs::StdRng::seed_from_u64(7),

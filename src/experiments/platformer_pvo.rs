@@ -68,28 +68,40 @@ impl PlatformerPvoExperiment {
     }
 }
 
-/// The maze runs' DQN with `network`, a longer warm-up and an evaluation every 1,000 steps
-/// (one greedy episode: a fixed level plays the same way every time).
+/// The maze runs' DQN with `network`, a longer warm-up and an evaluation every 1,000 steps.
+/// Each evaluation plays 10 episodes, as Fig. 23's do, with the DQN paper's 5% random actions:
+/// on a fixed level a greedy policy plays one episode over and over, which scores a policy that
+/// reaches the coin by a hair as one that always does.
 fn platformer_dqn(total_env_steps: usize, network: NetworkConfig) -> DqnConfig {
     DqnConfig {
         network,
         learning_starts: 1_000,
         eval_every: 1_000,
+        eval_episodes: 10,
+        eval_exploration: 0.05,
         ..maze_dqn(total_env_steps)
     }
 }
 
-/// Trains the value network, runs every method on every unseen level of `game`'s kind (its
-/// pictures and step limit), draws the return curves into `out/platformer/pvo_return.png` and
-/// returns the summary's `pvo` object.
-pub fn run(
+/// What every DQN run of the comparison shares: the value network, learned before them, and
+/// how well it follows time on the unseen levels they play.
+pub struct PvoPreparation {
+    value: ValueNetwork,
+    /// Episodes the value network learned from (those that reached the coin).
+    demo_episodes: usize,
+    /// The unseen levels: seed `i` plays level `i`.
+    unseen: PlatformerConfig,
+    along_expert: Vec<Option<f64>>,
+}
+
+/// Trains the value network on `game`'s kind of level (its pictures and step limit) and scores
+/// it along the expert's path on the unseen levels the DQN runs will play.
+pub fn prepare(
     experiment: &PlatformerPvoExperiment,
     game: &PlatformerConfig,
-    workers: usize,
     out: &Path,
     device: &Device,
-    report: &mut Report,
-) -> Result<Value> {
+) -> Result<PvoPreparation> {
     let demos = successful_demonstrations(experiment.demo_levels, game)?;
     let value = train_value_network(
         &demos,
@@ -105,43 +117,91 @@ pub fn run(
         ..game.clone()
     };
     let along_expert = values_along_expert(&value, &unseen, experiment.seeds, device)?;
-    let runs_to_make: Vec<(PvoRlMethod, u64)> = experiment
+    Ok(PvoPreparation {
+        value,
+        demo_episodes: demos.episodes.len(),
+        unseen,
+        along_expert,
+    })
+}
+
+/// Every (method, seed) DQN run of the comparison, in the order [`summarize`] takes them.
+pub fn runs(experiment: &PlatformerPvoExperiment) -> Vec<(PvoRlMethod, u64)> {
+    experiment
         .methods
         .iter()
         .flat_map(|&m| (0..experiment.seeds as u64).map(move |s| (m, s)))
-        .collect();
-    let finished = parallel_map(&runs_to_make, workers, |&(method, seed)| {
-        let started = std::time::Instant::now();
-        let mut env = FixedReset::new(Platformer::new(unseen.clone())?, seed);
-        let make_eval = || -> Box<dyn Env> {
-            let game = Platformer::new(unseen.clone()).expect("validated above");
-            Box::new(FixedReset::new(game, seed))
-        };
-        let needs_value = method != PvoRlMethod::Sparse;
-        let outcome = pvo_dqn_run(
-            &mut env,
-            &make_eval,
-            &experiment.dqn,
-            method,
-            needs_value.then_some(&value),
-            COIN_REWARD,
-            seed,
-            device,
-        )?;
-        let curve: Vec<CurvePoint> = outcome
-            .evaluations
-            .iter()
-            .map(|p| p.curve_point())
-            .collect();
-        println!(
-            "  platformer PVO: {} on unseen level {seed} ends at return {:.1} ({:.0} s)",
-            method.name(),
-            curve.last().map_or(0.0, |p| p.eval_return_mean),
-            started.elapsed().as_secs_f64()
-        );
-        Ok(curve)
-    })?;
+        .collect()
+}
 
+/// One DQN run of `method` on unseen level `seed`: its evaluation return curve.
+pub fn dqn_run(
+    experiment: &PlatformerPvoExperiment,
+    prepared: &PvoPreparation,
+    method: PvoRlMethod,
+    seed: u64,
+    device: &Device,
+) -> Result<Vec<CurvePoint>> {
+    let started = std::time::Instant::now();
+    let unseen = &prepared.unseen;
+    let mut env = FixedReset::new(Platformer::new(unseen.clone())?, seed);
+    let make_eval = || -> Box<dyn Env> {
+        let game = Platformer::new(unseen.clone()).expect("validated above");
+        Box::new(FixedReset::new(game, seed))
+    };
+    let needs_value = method != PvoRlMethod::Sparse;
+    let outcome = pvo_dqn_run(
+        &mut env,
+        &make_eval,
+        &experiment.dqn,
+        method,
+        needs_value.then_some(&prepared.value),
+        COIN_REWARD,
+        seed,
+        device,
+    )?;
+    let curve: Vec<CurvePoint> = outcome
+        .evaluations
+        .iter()
+        .map(|p| p.curve_point())
+        .collect();
+    println!(
+        "  platformer PVO: {} on unseen level {seed} ends at return {:.1} ({:.0} s)",
+        method.name(),
+        curve.last().map_or(0.0, |p| p.eval_return_mean),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(curve)
+}
+
+/// Trains the value network, runs every method on every unseen level of `game`'s kind, draws
+/// the return curves into `out/platformer/pvo_return.png` and returns the summary's `pvo`
+/// object.
+pub fn run(
+    experiment: &PlatformerPvoExperiment,
+    game: &PlatformerConfig,
+    workers: usize,
+    out: &Path,
+    device: &Device,
+    report: &mut Report,
+) -> Result<Value> {
+    let prepared = prepare(experiment, game, out, device)?;
+    let finished = parallel_map(&runs(experiment), workers, |&(method, seed)| {
+        dqn_run(experiment, &prepared, method, seed, device)
+    })?;
+    summarize(experiment, &prepared, &finished, out, report)
+}
+
+/// The summary's `pvo` object, the report's section and `out/platformer/pvo_return.png`, from
+/// the curves of [`runs`] in their order.
+pub fn summarize(
+    experiment: &PlatformerPvoExperiment,
+    prepared: &PvoPreparation,
+    finished: &[Vec<CurvePoint>],
+    out: &Path,
+    report: &mut Report,
+) -> Result<Value> {
+    let along_expert = &prepared.along_expert;
     let mut summary = serde_json::Map::new();
     let value_spearman = mean_rho(along_expert.iter().copied());
     summary.insert(
@@ -150,9 +210,9 @@ pub fn run(
     );
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &method in &experiment.methods {
-        let runs: Vec<Vec<CurvePoint>> = runs_to_make
+        let runs: Vec<Vec<CurvePoint>> = runs(experiment)
             .iter()
-            .zip(&finished)
+            .zip(finished)
             .filter(|((m, _), _)| *m == method)
             .map(|(_, run)| run.clone())
             .collect();
@@ -178,7 +238,7 @@ pub fn run(
         &out.join(figure),
         "DQN on unseen easy platformer levels",
         "environment steps",
-        "greedy return (10 for the coin)",
+        "evaluation return (10 for the coin)",
         &curves,
         &[],
     )?;
@@ -186,11 +246,15 @@ pub fn run(
     report.paragraph(&format!(
         "The value network learned from {} expert episodes on as many training levels (those \
          that reached the coin); {} seeds per method, each on its own unseen easy level, {} \
-         environment steps. Along the optimal expert's path on those unseen levels the values \
-         follow time with a Spearman correlation of {value_spearman:.3} (per level {}).",
-        demos.episodes.len(),
+         environment steps, evaluated every {} steps on {} episodes with {:.0}% random actions. \
+         Along the optimal expert's path on those unseen levels the values follow time with a \
+         Spearman correlation of {value_spearman:.3} (per level {}).",
+        prepared.demo_episodes,
         experiment.seeds,
         experiment.dqn.total_env_steps,
+        experiment.dqn.eval_every,
+        experiment.dqn.eval_episodes,
+        100.0 * experiment.dqn.eval_exploration,
         along_expert
             .iter()
             .map(|r| r.map_or("undefined".into(), |r| format!("{r:.2}")))
@@ -198,7 +262,7 @@ pub fn run(
             .join(" / ")
     ));
     report.table(&["DQN", "final return", "mean return over the run"], &rows);
-    report.figure("Greedy return on unseen levels", figure);
+    report.figure("Evaluation return on unseen levels", figure);
     Ok(Value::Object(summary))
 }
 
