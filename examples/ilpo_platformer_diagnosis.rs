@@ -121,7 +121,6 @@ fn main() -> anyhow::Result<()> {
         eval_episodes: 10,
         learning_rate,
         remap_importance_weights,
-        ..IlpoConfig::default()
     };
     let scratch = std::env::temp_dir().join(format!("ilpo-platformer-{}", std::process::id()));
     let plan = TrainingPlan {

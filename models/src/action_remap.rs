@@ -146,9 +146,9 @@ mod tests {
             Tensor::from_floats([1.0, 0.0, 0.0], &device),
         );
         let alone = net.loss(
-            states.slice([0..1]),
-            latents.slice([0..1]),
-            actions.slice([0..1]),
+            states.narrow(0, 0, 1),
+            latents.narrow(0, 0, 1),
+            actions.narrow(0, 0, 1),
         );
         assert!((value(first_only) - value(alone)).abs() < 1e-5);
     }

@@ -193,8 +193,8 @@ enum Preparation {
 }
 
 enum Prepared {
-    Level(LevelSetting),
-    Pvo(PvoPreparation),
+    Level(Box<LevelSetting>),
+    Pvo(Box<PvoPreparation>),
     /// The expert's and a random policy's success on the level.
     References(Difficulty, (f64, f64)),
 }
@@ -247,8 +247,8 @@ pub fn run(
     let (mut settings, mut references, mut pvo) = (Vec::new(), Vec::new(), None);
     for outcome in prepared {
         match outcome {
-            Prepared::Level(setting) => settings.push(setting),
-            Prepared::Pvo(prepared) => pvo = Some(prepared),
+            Prepared::Level(setting) => settings.push(*setting),
+            Prepared::Pvo(prepared) => pvo = Some(*prepared),
             Prepared::References(difficulty, lines) => references.push((difficulty, lines)),
         }
     }
@@ -413,15 +413,15 @@ fn prepare(
     device: &Device,
 ) -> Result<Prepared> {
     Ok(match *preparation {
-        Preparation::Level(difficulty) => {
-            Prepared::Level(level_setting(experiment, difficulty, out, device)?)
-        }
-        Preparation::Pvo => Prepared::Pvo(platformer_pvo::prepare(
+        Preparation::Level(difficulty) => Prepared::Level(Box::new(level_setting(
+            experiment, difficulty, out, device,
+        )?)),
+        Preparation::Pvo => Prepared::Pvo(Box::new(platformer_pvo::prepare(
             &experiment.pvo,
             &experiment.game(),
             out,
             device,
-        )?),
+        )?)),
         Preparation::References(difficulty) => Prepared::References(
             difficulty,
             references(experiment, &experiment.level(difficulty))?,
