@@ -2,7 +2,7 @@
 //! `pi_xi(a | z, E_a(s))`, which turns the latent policy's choice into an action of the real
 //! environment.
 
-use crate::cross_entropy::cross_entropy;
+use crate::cross_entropy::{cross_entropy, weighted_cross_entropy};
 use crate::{ConvEncoderConfig, ObservationEncoder, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
@@ -99,9 +99,9 @@ impl ActionRemapNetwork {
         cross_entropy(self.forward(states, latents), actions)
     }
 
-    /// Eq. 45 with a weight per transition: `sum_i w_i CE_i / sum_i w_i`. With weights
-    /// `1 / p(a_i | s_i)` of the policy that acted, it is the cross-entropy the same transitions
-    /// would give had every action been equally likely (see `ilpo::remap_actions`).
+    /// Eq. 45 with a weight per transition. With weights `1 / p(a_i | s_i)` of the policy that
+    /// acted, it is the cross-entropy the same transitions would give had every action been
+    /// equally likely (see `ilpo::remap_actions`).
     pub fn weighted_loss(
         &self,
         states: Tensor<2>,
@@ -109,11 +109,7 @@ impl ActionRemapNetwork {
         actions: Tensor<1, Int>,
         weights: Tensor<1>,
     ) -> Tensor<1> {
-        let log_probs = burn::tensor::activation::log_softmax(self.forward(states, latents), 1);
-        let taken = log_probs
-            .gather(1, actions.unsqueeze_dim(1))
-            .squeeze_dim::<1>(1);
-        -(taken * weights.clone()).sum() / weights.sum()
+        weighted_cross_entropy(self.forward(states, latents), actions, weights)
     }
 }
 

@@ -209,8 +209,9 @@ pub fn summarize(
         json!({ "mean": value_spearman, "per_level": along_expert }),
     );
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
+    let made = runs(experiment);
     for &method in &experiment.methods {
-        let runs: Vec<Vec<CurvePoint>> = runs(experiment)
+        let runs: Vec<Vec<CurvePoint>> = made
             .iter()
             .zip(finished)
             .filter(|((m, _), _)| *m == method)

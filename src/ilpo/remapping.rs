@@ -83,20 +83,24 @@ pub fn remap_actions(
     // stored (`labels[slot]`), rather than again every time it is sampled.
     let in_embedding = config.latent_distance == LatentDistance::Embedding;
     let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
-    // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy.
-    let mut weights: Vec<f32> = Vec::with_capacity(config.remap_env_steps);
+    // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy;
+    // otherwise it stays empty.
+    let mut weights: Vec<f32> = Vec::new();
     let mut play = Interaction::start(env, seed, 0);
     for step in 1..=config.remap_env_steps {
         let explore = rng.random_bool(config.exploration);
+        // The weights need the greedy action on exploring steps too.
         let greedy = (!explore || config.remap_importance_weights)
             .then(|| agent.act(&[play.observation()])[0]);
         let action = match greedy {
             Some(greedy) if !explore => greedy,
             _ => rng.random_range(0..spec.num_actions()),
         };
-        let uniform = config.exploration / spec.num_actions() as f64;
-        let taken = uniform + (1.0 - config.exploration) * f64::from(greedy == Some(action));
-        weights.push((1.0 / taken) as f32);
+        if let Some(greedy) = greedy.filter(|_| config.remap_importance_weights) {
+            let probability =
+                epsilon_greedy_probability(action, greedy, config.exploration, spec.num_actions());
+            weights.push((1.0 / probability) as f32);
+        }
         let state = play.observation().clone();
         let next = play.step(action, &mut buffer)?.observation;
         let flat = |o: &_| {
@@ -145,4 +149,15 @@ pub fn remap_actions(
         curve,
         env_steps: config.remap_env_steps,
     })
+}
+
+/// `p(action | s)` under a policy that plays `greedy`, or a uniformly random one of
+/// `num_actions` with probability `epsilon`.
+fn epsilon_greedy_probability(
+    action: usize,
+    greedy: usize,
+    epsilon: f64,
+    num_actions: usize,
+) -> f64 {
+    epsilon / num_actions as f64 + (1.0 - epsilon) * f64::from(action == greedy)
 }
