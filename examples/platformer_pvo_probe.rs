@@ -5,7 +5,7 @@
 //!
 //! cargo run --release --example platformer_pvo_probe -- [SEEDS] [ENV_STEPS] [OUT]
 //!     [both|shaping|value|all] [N_STEP] [TARGET_EVERY] [LEARNING_RATE] [MAX_STEPS]
-//!     [HUBER_DELTA]
+//!     [HUBER_DELTA] [TRAIN_FREQ]
 
 use anyhow::Context;
 use perceptual_goals::device::DeviceChoice;
@@ -52,6 +52,7 @@ fn main() -> anyhow::Result<()> {
     }
     pvo.dqn.learning_rate = arg(&args, 7, pvo.dqn.learning_rate)?;
     pvo.dqn.huber_delta = arg(&args, 9, pvo.dqn.huber_delta)?;
+    pvo.dqn.train_freq = arg(&args, 10, pvo.dqn.train_freq)?;
     let game = PlatformerConfig {
         image_side: experiment.image_side,
         max_steps: arg(&args, 8, experiment.max_steps)?,

@@ -50,7 +50,7 @@ impl PlatformerPvoExperiment {
 
     /// 100 expert levels, the narrowed value network of the quick maze runs for 4,000 steps,
     /// and a fully connected Q-network on the 32x32 pictures: sparse against shaping, 3 seeds
-    /// of 15,000 environment steps.
+    /// of 30,000 environment steps.
     pub fn quick() -> Self {
         Self {
             demo_levels: 100,
@@ -63,7 +63,7 @@ impl PlatformerPvoExperiment {
             },
             methods: vec![PvoRlMethod::Sparse, PvoRlMethod::Shaping],
             seeds: 3,
-            dqn: platformer_dqn(15_000, NetworkConfig::Mlp { hidden: vec![256] }),
+            dqn: platformer_dqn(30_000, NetworkConfig::Mlp { hidden: vec![256] }),
         }
     }
 }
@@ -72,10 +72,16 @@ impl PlatformerPvoExperiment {
 /// Each evaluation plays 10 episodes, as Fig. 23's do, with the DQN paper's 5% random actions:
 /// on a fixed level a greedy policy plays one episode over and over, which scores a policy that
 /// reaches the coin by a hair as one that always does.
+///
+/// A gradient step every 4 environment steps, as in the DQN paper, whose DQN A.3 names. With a
+/// step every environment step a quick run of 15,000 steps took about 180 s of a core; every 4
+/// steps over 30,000, 60 to 90 s, and shaping still ended above sparse
+/// (examples/platformer_pvo_probe.rs).
 fn platformer_dqn(total_env_steps: usize, network: NetworkConfig) -> DqnConfig {
     DqnConfig {
         network,
         learning_starts: 1_000,
+        train_freq: 4,
         eval_every: 1_000,
         eval_episodes: 10,
         eval_exploration: 0.05,
