@@ -13,13 +13,7 @@ use burn::prelude::*;
 use burn::train::Learner;
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
-
-/// One observed transition, without its action (pictures stay u8 until batched).
-#[derive(Debug, Clone)]
-pub struct TransitionPair {
-    pub state: Observation,
-    pub next_state: Observation,
-}
+use std::sync::Arc;
 
 /// A batch of transitions as flat `[batch, dim]` tensors.
 #[derive(Debug, Clone)]
@@ -28,21 +22,29 @@ pub struct PairBatch {
     pub next_states: Tensor<2>,
 }
 
+/// Batches transitions given as the index of their state in one copy of the demonstrations'
+/// frames; the next state is the frame after it. Items holding both of their frames copied every
+/// picture twice, 5 GB a level of A.4.2's 64x64 demonstrations; this copies it once.
 #[derive(Debug, Clone)]
 struct PairBatcher {
     space: ObservationSpace,
+    frames: Arc<Vec<Observation>>,
 }
 
-impl Batcher<TransitionPair, PairBatch> for PairBatcher {
-    fn batch(&self, items: Vec<TransitionPair>, device: &Device) -> PairBatch {
-        let flat = |observations: Vec<&Observation>| {
-            stack(observations, self.space, device)
-                .map(ObservationBatch::flatten)
-                .expect("demonstrations checked to share one space")
+impl Batcher<usize, PairBatch> for PairBatcher {
+    fn batch(&self, items: Vec<usize>, device: &Device) -> PairBatch {
+        let flat = |offset: usize| {
+            stack(
+                items.iter().map(|&i| &self.frames[i + offset]),
+                self.space,
+                device,
+            )
+            .map(ObservationBatch::flatten)
+            .expect("demonstrations checked to share one space")
         };
         PairBatch {
-            states: flat(items.iter().map(|i| &i.state).collect()),
-            next_states: flat(items.iter().map(|i| &i.next_state).collect()),
+            states: flat(0),
+            next_states: flat(1),
         }
     }
 }
@@ -62,18 +64,18 @@ impl LatentPolicyModel {
 
 crate::loss_only_steps!(LatentPolicyModel, PairBatch, total_loss);
 
-/// Every `(s, s')` of `episodes`.
-fn transition_pairs<'a>(
+/// Appends `episodes`' frames to `frames` and returns the index of every transition's state.
+fn transition_starts<'a>(
     episodes: impl IntoIterator<Item = &'a crate::data::Episode>,
-) -> Vec<TransitionPair> {
-    episodes
-        .into_iter()
-        .flat_map(|e| e.observations.windows(2))
-        .map(|w| TransitionPair {
-            state: w[0].clone(),
-            next_state: w[1].clone(),
-        })
-        .collect()
+    frames: &mut Vec<Observation>,
+) -> Vec<usize> {
+    let mut starts = Vec::new();
+    for episode in episodes {
+        let first = frames.len();
+        starts.extend((first..).take(episode.transitions()));
+        frames.extend(episode.observations.iter().cloned());
+    }
+    starts
 }
 
 /// Trains the latent policy network on the demonstrations' transitions (no actions are read)
@@ -93,8 +95,9 @@ pub fn train_latent_policy(
         ));
     }
     let (train, valid) = demos.split_episodes(0.1);
-    let train = transition_pairs(train);
-    let valid = transition_pairs(valid);
+    let mut frames = Vec::new();
+    let train = transition_starts(train, &mut frames);
+    let valid = transition_starts(valid, &mut frames);
     if train.len() < config.batch_size {
         return Err(Error::Config(format!(
             "{} demonstration transitions are fewer than one batch of {}",
@@ -108,14 +111,12 @@ pub fn train_latent_policy(
         valid
     };
     let device = device.clone().autodiff();
-    let (train_loader, valid_loader) = loaders(
-        PairBatcher { space: demos.space },
-        train,
-        valid,
-        config.batch_size,
-        seed,
-        &device,
-    );
+    let batcher = PairBatcher {
+        space: demos.space,
+        frames: Arc::new(frames),
+    };
+    let (train_loader, valid_loader) =
+        loaders(batcher, train, valid, config.batch_size, seed, &device);
     let model = LatentPolicyModel {
         network: initialise_seeded(network.init(&device), &device, seed),
     };
