@@ -74,8 +74,8 @@ impl PlatformerPvoExperiment {
 /// reaches the coin by a hair as one that always does.
 ///
 /// A gradient step every 4 environment steps, as in the DQN paper, whose DQN A.3 names. With a
-/// step every environment step a quick run of 15,000 steps took about 180 s of a core; every 4
-/// steps over 30,000, 60 to 90 s, and shaping still ended above sparse
+/// step every environment step a quick run of 15,000 steps took 96-115 s, two side by side on
+/// two cores; every 4 steps over 30,000, 61-87 s, and shaping still ended above sparse
 /// (examples/platformer_pvo_probe.rs).
 fn platformer_dqn(total_env_steps: usize, network: NetworkConfig) -> DqnConfig {
     DqnConfig {

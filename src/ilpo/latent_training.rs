@@ -128,3 +128,46 @@ pub fn train_latent_policy(
     }
     Ok(result.model.network)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::Episode;
+
+    fn episode(values: &[f32]) -> Episode {
+        Episode {
+            observations: values
+                .iter()
+                .map(|&v| Observation::Vector(vec![v]))
+                .collect(),
+            actions: None,
+            episode_return: None,
+        }
+    }
+
+    #[test]
+    fn each_state_index_is_followed_by_its_next_state_and_no_pair_spans_two_episodes() {
+        let (first, second, single) = (
+            episode(&[0.0, 1.0, 2.0]),
+            episode(&[10.0, 11.0]),
+            episode(&[20.0]),
+        );
+        let mut frames = Vec::new();
+        let train = transition_starts([&first, &single], &mut frames);
+        let valid = transition_starts([&second], &mut frames);
+        assert_eq!(frames.len(), 6, "every frame once");
+        let pairs = |starts: &[usize]| -> Vec<(f32, f32)> {
+            starts
+                .iter()
+                .map(|&i| {
+                    (
+                        frames[i].as_vector().unwrap()[0],
+                        frames[i + 1].as_vector().unwrap()[0],
+                    )
+                })
+                .collect()
+        };
+        assert_eq!(pairs(&train), vec![(0.0, 1.0), (1.0, 2.0)]);
+        assert_eq!(pairs(&valid), vec![(10.0, 11.0)]);
+    }
+}
