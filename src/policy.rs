@@ -103,6 +103,17 @@ impl Policy for EpsilonGreedy<'_> {
     }
 }
 
+/// `p(action | s)` under [`EpsilonGreedy`] over a policy that plays `greedy` in `s`: the random
+/// action may be the greedy one too.
+pub fn epsilon_greedy_probability(
+    action: usize,
+    greedy: usize,
+    epsilon: f64,
+    num_actions: usize,
+) -> f64 {
+    epsilon / num_actions as f64 + (1.0 - epsilon) * f64::from(action == greedy)
+}
+
 /// Uniformly random actions.
 pub struct RandomPolicy {
     pub num_actions: usize,

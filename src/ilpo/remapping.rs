@@ -6,7 +6,7 @@ use crate::adam::tensorflow_adam;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::observations::stack;
-use crate::policy::{Policy, check_random_action_shares};
+use crate::policy::{Policy, check_random_action_shares, epsilon_greedy_probability};
 use crate::replay::ReplayBuffer;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
@@ -149,15 +149,4 @@ pub fn remap_actions(
         curve,
         env_steps: config.remap_env_steps,
     })
-}
-
-/// `p(action | s)` under a policy that plays `greedy`, or a uniformly random one of
-/// `num_actions` with probability `epsilon`.
-fn epsilon_greedy_probability(
-    action: usize,
-    greedy: usize,
-    epsilon: f64,
-    num_actions: usize,
-) -> f64 {
-    epsilon / num_actions as f64 + (1.0 - epsilon) * f64::from(action == greedy)
 }
