@@ -8,6 +8,7 @@
 //! `Dec(Enc1(target))`, and the alignment of `z3` with `Enc1(target)`. The reward of an agent
 //! state `s` is `-||Enc1(s) - z3||^2`: features of the state against those of the translated goal.
 
+use crate::MatmulConv;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
@@ -120,7 +121,7 @@ impl Encoder {
     fn forward(&self, images: Tensor<4>, activation: &LeakyRelu) -> Tensor<2> {
         let mut x = images;
         for convolution in &self.convolutions {
-            x = activation.forward(convolution.forward(x));
+            x = activation.forward(convolution.matmul_forward(x));
         }
         self.output.forward(x.flatten(1, 3))
     }

@@ -1,6 +1,7 @@
 //! The convolutional state embedding of appendix A.4.2: 4x4 stride-2 convolutions with leaky
 //! ReLUs between them, each halving the picture's side.
 
+use crate::MatmulConv;
 use crate::glorot::glorot_conv;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{LeakyRelu, LeakyReluConfig, PaddingConfig2d};
@@ -123,7 +124,7 @@ impl ConvEncoder {
         let last = self.convs.len() - 1;
         let mut maps: Vec<Tensor<4>> = Vec::with_capacity(self.convs.len());
         for (i, conv) in self.convs.iter().enumerate() {
-            let x = conv.forward(maps.last().cloned().unwrap_or_else(|| images.clone()));
+            let x = conv.matmul_forward(maps.last().cloned().unwrap_or_else(|| images.clone()));
             maps.push(if i < last {
                 self.activation.forward(x)
             } else {

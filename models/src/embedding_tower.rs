@@ -2,7 +2,7 @@
 //! embedding, `Conv1 -> maxpool -> Conv2 -> maxpool -> FC1 -> FC2`, with batch normalisation then
 //! ELU after Conv1, Conv2 and FC1.
 
-use crate::patch_conv;
+use crate::MatmulConv;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
 use burn::nn::{BatchNorm, BatchNormConfig, Elu, EluConfig, Linear, LinearConfig, PaddingConfig2d};
@@ -144,11 +144,11 @@ impl EmbeddingTower {
     /// autodiff device the batch norms use the batch's statistics (training); after `valid()`,
     /// their running ones.
     pub fn forward(&self, images: Tensor<4>) -> Tensor<2> {
-        let x = patch_conv(&self.conv1, images);
+        let x = self.conv1.matmul_forward(images);
         let x = self
             .pool
             .forward(self.activation.forward(self.norm1.forward(x)));
-        let x = self.conv2.forward(x);
+        let x = self.conv2.matmul_forward(x);
         let x = self
             .pool
             .forward(self.activation.forward(self.norm2.forward(x)));

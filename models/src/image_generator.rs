@@ -2,6 +2,7 @@
 //! last feature map and transposed convolutions paint the predicted frame difference, each
 //! reading the encoder's map of its size too (U-Net skip connections).
 
+use crate::MatmulConv;
 use crate::glorot::glorot_conv;
 use crate::glorot_linear;
 use crate::latent_policy::one_hot;
@@ -14,7 +15,7 @@ use burn::prelude::*;
 /// generator shared by all latents. Every 4x4 stride-2 layer doubles the side, so as many
 /// layers as the encoder has take its last map back to the picture's size.
 ///
-/// The skip connections are the allowance beyond A.4.2.1's plain stack: through a
+/// The skip connections go beyond A.4.2.1's plain stack (U-Net style): through a
 /// one-pixel bottleneck alone, a transposed convolution cannot place a small sprite where it
 /// moved (tested on a moving dot, which the plain stack averaged over both moves).
 #[derive(Module, Debug)]
@@ -95,13 +96,13 @@ impl ImageLatentGenerator {
             .repeat_dim(3, h)
             .repeat_dim(4, w)
             .reshape([batch * num_latents, code_width, h, w]);
-        let mut x = self.deconvs[0].forward(Tensor::cat(
+        let mut x = self.deconvs[0].matmul_forward(Tensor::cat(
             vec![per_latent(bottleneck, num_latents), codes],
             1,
         ));
         for layer in &self.deconvs[1..] {
             let skip = per_latent(maps.pop().expect("one map per layer"), num_latents);
-            x = layer.forward(self.activation.forward(Tensor::cat(vec![x, skip], 1)));
+            x = layer.matmul_forward(self.activation.forward(Tensor::cat(vec![x, skip], 1)));
         }
         let [_, channels, height, width] = x.dims();
         x.reshape([batch, num_latents, channels * height * width])

@@ -12,15 +12,19 @@ mod context_translator;
 mod conv_encoder;
 mod cross_entropy;
 mod embedding_tower;
+mod freed_memory;
 mod glorot;
 mod hog;
 mod image_generator;
 mod latent_policy;
+mod matmul_conv;
+mod matmul_conv2d;
+mod matmul_conv_transpose2d;
 mod mlp_q_network;
 mod nature_cnn;
 mod observation_batch;
 mod observation_encoder;
-mod patch_conv;
+mod patch_index;
 mod polyak;
 mod q_network;
 mod state_embedding;
@@ -41,11 +45,13 @@ pub use latent_policy::{
     LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig,
     LatentPrediction,
 };
+pub use matmul_conv::{
+    CONV_SWITCH, ConvImplementation, MatmulConv, conv_implementation, set_conv_implementation,
+};
 pub use mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
 pub use nature_cnn::{NatureCnn, NatureCnnConfig};
 pub use observation_batch::ObservationBatch;
 pub use observation_encoder::ObservationEncoder;
-pub use patch_conv::patch_conv;
 pub use polyak::soft_update;
 pub use q_network::QNetwork;
 pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};

@@ -1,5 +1,6 @@
 //! The convolutional Q-network of Mnih et al. (2015), used on image observations.
 
+use crate::MatmulConv;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Linear, LinearConfig, Relu};
 use burn::prelude::*;
@@ -88,9 +89,9 @@ impl NatureCnnConfig {
 impl NatureCnn {
     /// `[batch, channels, height, width]` images in [0, 1] to `[batch, num_actions]` Q-values.
     pub fn forward(&self, images: Tensor<4>) -> Tensor<2> {
-        let x = self.activation.forward(self.conv1.forward(images));
-        let x = self.activation.forward(self.conv2.forward(x));
-        let x = self.activation.forward(self.conv3.forward(x));
+        let x = self.activation.forward(self.conv1.matmul_forward(images));
+        let x = self.activation.forward(self.conv2.matmul_forward(x));
+        let x = self.activation.forward(self.conv3.matmul_forward(x));
         let x = self.activation.forward(self.fc.forward(x.flatten(1, 3)));
         self.output.forward(x)
     }

@@ -41,6 +41,11 @@ impl StateEmbeddingConfig {
 }
 
 impl StateEmbedding {
+    /// The two layers, for hand-written backward passes.
+    pub(crate) fn layers(&self) -> [&Linear; 2] {
+        [&self.fc1, &self.fc2]
+    }
+
     /// `[batch, input_dim]` to `[batch, output_dim]`.
     pub fn forward(&self, states: Tensor<2>) -> Tensor<2> {
         self.fc2

@@ -2,6 +2,7 @@
 //! learned from expert observations alone. Its body is A.3's convolutions, or for grid mazes
 //! a value-iteration planner ([`crate::ValuePlanner`]).
 
+use crate::MatmulConv;
 use crate::value_planner::{ValuePlanner, ValuePlannerConfig};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
@@ -181,7 +182,7 @@ impl ConvolutionalValue {
     fn forward(&self, images: Tensor<4>) -> Tensor<1> {
         let mut x = images;
         for convolution in &self.convolutions {
-            x = self.activation.forward(convolution.forward(x));
+            x = self.activation.forward(convolution.matmul_forward(x));
         }
         let mut x: Tensor<2> = x.flatten(1, 3);
         for layer in &self.hidden {

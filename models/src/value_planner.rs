@@ -8,6 +8,7 @@
 //! Manhattan distance. Value iteration computes shortest paths on any maze size, so what the
 //! planner learns from small mazes carries over to larger ones.
 
+use crate::MatmulConv;
 use burn::module::Param;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{LeakyRelu, LeakyReluConfig};
@@ -212,8 +213,8 @@ impl PixelReader {
 
     /// `[batch, channels, height, width]` to `[batch, 1, height, width]` logits.
     fn forward(&self, images: Tensor<4>) -> Tensor<4> {
-        let hidden = self.activation.forward(self.hidden.forward(images));
-        self.output.forward(hidden)
+        let hidden = self.activation.forward(self.hidden.matmul_forward(images));
+        self.output.matmul_forward(hidden)
     }
 }
 

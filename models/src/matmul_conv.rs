@@ -1,0 +1,169 @@
+//! Convolutions whose whole training step is matrix products, on the CPU devices.
+//!
+//! burn-flex runs a convolution's forward pass natively but has no backward pass of its own:
+//! burn derives the input gradient as a transposed convolution and the kernel gradient as a
+//! convolution of the input by the output gradient (for an 8x8 stride-4 kernel, a 20x20 kernel
+//! at dilation 4), slow for large kernels: the Nature CNN's first layer trained in 12.4 ms a
+//! step that way against 5.2 ms here (`docs/notes/conv-gemm.md`). Here, with `P` the batch's
+//! patch matrix
+//! (`[batch * out_h * out_w, channels * k_h * k_w]`, one row per output pixel, gathered by one
+//! `select` through a precomputed index, see [`crate::patch_index`]) and `K` the kernel as
+//! `[filters, channels * k_h * k_w]`:
+//!
+//! - forward: `Y = P Kᵀ + b`, one product over the whole batch;
+//! - kernel gradient: `dK = dYᵀ P`, one product; bias gradient: `db = Σ_rows dY`;
+//! - input gradient: `dP = dY K`, folded back onto the picture by the `select`'s backward pass,
+//!   a scatter-add (col2im).
+//!
+//! A transposed convolution is the same map read backwards: with `X` the input as
+//! `[batch * h * w, channels_in]` and `K` as `[channels_in, channels_out * k_h * k_w]`, the
+//! output is `X K` scattered-added onto the output picture (`select_assign` with `Add`), and
+//! the backward pass is a gather and two products.
+//!
+//! burn's autodiff derives all of these from `select`, `select_assign` and `matmul`, whose
+//! backward passes burn-flex runs as a scatter-add, a gather and strided GEMMs.
+//!
+//! The device decides: on Flex and NdArray these run where they are the faster (see below); on
+//! other devices (wgpu, whose CubeCL kernels have implicit-GEMM gradients of their own) burn's
+//! `Conv2d::forward` and `ConvTranspose2d::forward` do, as they do for grouped layers. The
+//! environment variable `PGS_CONV` overrides the choice for the whole process:
+//!
+//! - unset (or any other value): [`ConvImplementation::Fastest`], convolutions as matrix
+//!   products and transposed convolutions burn's own. On Flex burn's transposed convolution
+//!   (a native GEMM and col2im per picture) with its derived gradients beat the scatter-add
+//!   and gather through `select`: ILPO's image step took 1.02 s with it against 1.11 s
+//!   (`docs/notes/conv-gemm.md`);
+//! - `PGS_CONV=matmul`: [`ConvImplementation::MatrixProducts`], both as matrix products;
+//! - `PGS_CONV=burn`: [`ConvImplementation::Burn`], burn's own everywhere.
+//!
+//! So every timing can be taken each way on one build; benchmarks that time them in one
+//! process use [`set_conv_implementation`]. Either way the parameters stay in burn's `Conv2d`
+//! and `ConvTranspose2d`, so saved models load unchanged. The first convolution on a CPU device
+//! also keeps freed memory in the process (`crate::freed_memory`), whichever code runs it.
+
+use crate::freed_memory::keep_freed_memory;
+use burn::prelude::*;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+/// `forward`, computed as matrix products on the CPU devices (see the module documentation).
+pub trait MatmulConv {
+    /// The same function as the layer's `forward`, with the same gradients.
+    fn matmul_forward(&self, input: Tensor<4>) -> Tensor<4>;
+}
+
+/// Which code runs the convolutions on the CPU devices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConvImplementation {
+    /// burn's own `Conv2d::forward` and `ConvTranspose2d::forward` (`PGS_CONV=burn`).
+    Burn,
+    /// The faster on Flex for each kind of layer: convolutions as matrix products, transposed
+    /// convolutions burn's own (the default).
+    Fastest,
+    /// Both kinds as matrix products (`PGS_CONV=matmul`).
+    MatrixProducts,
+}
+
+/// The two kinds of layer [`MatmulConv`] covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Layer {
+    Conv,
+    TransposedConv,
+}
+
+/// The environment variable that overrides the implementation: `burn` or `matmul`.
+pub const CONV_SWITCH: &str = "PGS_CONV";
+
+/// Not yet read from the environment.
+const UNREAD: u8 = 0;
+const BURN: u8 = 1;
+const FASTEST: u8 = 2;
+const MATRIX_PRODUCTS: u8 = 3;
+
+static CHOICE: AtomicU8 = AtomicU8::new(UNREAD);
+
+fn encode(choice: ConvImplementation) -> u8 {
+    match choice {
+        ConvImplementation::Burn => BURN,
+        ConvImplementation::Fastest => FASTEST,
+        ConvImplementation::MatrixProducts => MATRIX_PRODUCTS,
+    }
+}
+
+/// The implementation in force: [`CONV_SWITCH`] as read on first use, unless
+/// [`set_conv_implementation`] changed it since.
+pub fn conv_implementation() -> ConvImplementation {
+    let mut choice = CHOICE.load(Ordering::Relaxed);
+    if choice == UNREAD {
+        let from_env = match std::env::var(CONV_SWITCH).as_deref() {
+            Ok("burn") => BURN,
+            Ok("matmul") => MATRIX_PRODUCTS,
+            _ => FASTEST,
+        };
+        // A concurrent `set_conv_implementation` wins over the environment.
+        choice =
+            match CHOICE.compare_exchange(UNREAD, from_env, Ordering::Relaxed, Ordering::Relaxed) {
+                Ok(_) => from_env,
+                Err(set) => set,
+            };
+    }
+    match choice {
+        BURN => ConvImplementation::Burn,
+        MATRIX_PRODUCTS => ConvImplementation::MatrixProducts,
+        _ => ConvImplementation::Fastest,
+    }
+}
+
+/// Overrides [`CONV_SWITCH`] for the rest of the process, for benchmarks that time the
+/// implementations in one run. Layers read it at every call.
+pub fn set_conv_implementation(choice: ConvImplementation) {
+    CHOICE.store(encode(choice), Ordering::Relaxed);
+}
+
+/// Whether `layer` on `device` runs as matrix products: on the CPU devices (Flex, NdArray), as
+/// the implementation in force says.
+pub(crate) fn runs_as_matrix_products(layer: Layer, device: &Device) -> bool {
+    if !is_cpu(device) {
+        return false;
+    }
+    keep_freed_memory();
+    match conv_implementation() {
+        ConvImplementation::Burn => false,
+        ConvImplementation::Fastest => layer == Layer::Conv,
+        ConvImplementation::MatrixProducts => true,
+    }
+}
+
+/// Whether `device` (with or without autodiff) is one of burn's own CPU backends.
+fn is_cpu(device: &Device) -> bool {
+    let hardware = device.clone().inner();
+    #[allow(deprecated)] // NdArray is deprecated upstream; the tests run on it
+    let ndarray = Device::ndarray();
+    hardware == Device::flex() || hardware == ndarray
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cpu_devices_pick_by_layer_with_or_without_autodiff() {
+        #[allow(deprecated)]
+        let ndarray = Device::ndarray();
+        let choice = conv_implementation();
+        for device in [Device::flex(), ndarray] {
+            assert!(is_cpu(&device.clone().autodiff()), "{device:?}");
+            for layer in [Layer::Conv, Layer::TransposedConv] {
+                let expected = match choice {
+                    ConvImplementation::Burn => false,
+                    ConvImplementation::Fastest => layer == Layer::Conv,
+                    ConvImplementation::MatrixProducts => true,
+                };
+                assert_eq!(runs_as_matrix_products(layer, &device), expected);
+                assert_eq!(
+                    runs_as_matrix_products(layer, &device.clone().autodiff()),
+                    expected
+                );
+            }
+        }
+    }
+}
