@@ -1,17 +1,60 @@
-//! ILPO speed: step-1 gradient steps (latent policy network, Acrobot-sized states, batch 32) on
-//! NdArray and Flex, the latency of one step-2 remapping update (label + gradient step), and
+//! ILPO speed: a whole step-1 epoch as `pgs reproduce ilpo --quick` trains it (50,000
+//! Acrobot transitions, batch 32, through burn's Learner) on Flex; step-1 gradient steps
+//! (Acrobot-sized latent policy network, batch 32) as step 1 takes them (hand-written gradients
+//! and [`HostAdam`]) on NdArray and Flex, and with autodiff and burn's Adam (how step 1 took them
+//! before) on Flex; the latency of one step-2 remapping update (label + gradient step); and
 //! image step-1 gradient steps (A.4.2's network on platformer-sized pictures) on Flex.
 
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
+use perceptual_goals::data::record_demonstrations;
+use perceptual_goals::envs::make;
+use perceptual_goals::experiments::ilpo::IlpoExperiment;
+use perceptual_goals::ilpo::{HostAdam, train_latent_policy};
+use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::policy::RandomPolicy;
 use perceptual_goals_models::{
     ActionRemapNetworkConfig, ConvEncoderConfig, LatentPolicyNetworkConfig,
 };
+use rand::SeedableRng;
 
 fn batch(device: &Device, rows: usize) -> (Tensor<2>, Tensor<2>) {
     let s = Tensor::<2>::random([rows, 6], burn::tensor::Distribution::Default, device);
     (s.clone(), s + 0.1)
+}
+
+/// One epoch of step 1 with the quick run's settings on 50,000 transitions of a random policy
+/// on Acrobot (500-step episodes): 1,563 batches of 32 (with `validation_share` 0).
+fn step_one_epoch(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ilpo_step1_epoch_acrobot_50k_batch32");
+    group.sample_size(10);
+    let mut env = make("acrobot").unwrap();
+    let mut random = RandomPolicy {
+        num_actions: 3,
+        rng: rand::rngs::StdRng::seed_from_u64(0),
+    };
+    let demos = record_demonstrations(env.as_mut(), &mut random, 1, 50_000, 0.0, 0)
+        .unwrap()
+        .without_actions();
+    let config = perceptual_goals::ilpo::IlpoConfig {
+        epochs: 1,
+        validation_share: 0.0,
+        ..IlpoExperiment::quick().ilpo
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let plan = TrainingPlan {
+        dir: dir.path().to_path_buf(),
+        epochs: 1,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    };
+    let device = Device::flex();
+    group.bench_function("flex", |b| {
+        b.iter(|| train_latent_policy(&demos, 3, &config, &plan, 0, &device).unwrap())
+    });
+    group.finish();
 }
 
 fn step_one(c: &mut Criterion) {
@@ -22,17 +65,27 @@ fn step_one(c: &mut Criterion) {
     ] {
         let device = device.autodiff();
         let mut net = LatentPolicyNetworkConfig::new(6, 3).init(&device);
-        let mut optim = AdamConfig::new().with_beta_1(0.5).init();
+        let mut optim = ModuleOptimizer::from(HostAdam::new(0.5, 0.999, 1e-8));
         let (s, next) = batch(&device, 32);
         group.bench_function(name, |b| {
             b.iter(|| {
-                let losses = net.losses(s.clone(), next.clone());
-                let grads =
-                    GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+                let (_, grads) = net.losses_and_gradients(s.clone(), next.clone()).unwrap();
                 net = optim.step(2e-4, net.clone(), grads);
             })
         });
     }
+    let device = Device::flex().autodiff();
+    let mut net = LatentPolicyNetworkConfig::new(6, 3).init(&device);
+    let mut optim = AdamConfig::new().with_beta_1(0.5).with_epsilon(1e-8).init();
+    let (s, next) = batch(&device, 32);
+    group.bench_function("flex_autodiff_burn_adam", |b| {
+        b.iter(|| {
+            let losses = net.losses(s.clone(), next.clone());
+            let grads =
+                GradientsParams::from_grads((losses.min + losses.expectation).backward(), &net);
+            net = optim.step(2e-4, net.clone(), grads);
+        })
+    });
     group.finish();
 }
 
@@ -86,5 +139,11 @@ fn image_step_one(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step_one, remap_update, image_step_one);
+criterion_group!(
+    benches,
+    step_one_epoch,
+    step_one,
+    remap_update,
+    image_step_one
+);
 criterion_main!(benches);

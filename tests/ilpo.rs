@@ -8,7 +8,7 @@ use perceptual_goals::data::{Demonstrations, record_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::make;
 use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
 
 /// Observation-only demonstrations of the controller with 25% random actions.
 fn demos() -> Demonstrations {
@@ -51,7 +51,16 @@ fn ilpo_imitates_from_observations_and_a_few_interactions() {
 
     let make_env = || make("cartpole").unwrap();
     let mut env = make_env();
-    let outcome = remap_actions(&latent, env.as_mut(), &make_env, &config, 0, &device).unwrap();
+    let outcome = remap_actions(
+        &latent,
+        env.as_mut(),
+        &make_env,
+        &config,
+        0,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .unwrap();
     assert_eq!(
         outcome
             .curve
@@ -73,7 +82,16 @@ fn ilpo_imitates_from_observations_and_a_few_interactions() {
         ..config
     };
     let mut env = make_env();
-    let outcome = remap_actions(&latent, env.as_mut(), &make_env, &weighted, 0, &device).unwrap();
+    let outcome = remap_actions(
+        &latent,
+        env.as_mut(),
+        &make_env,
+        &weighted,
+        0,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .unwrap();
     let last = outcome.curve.last().unwrap().eval_return_mean;
     assert!(
         last > 150.0,
@@ -94,7 +112,16 @@ fn bco_beats_random_within_its_budget() {
         eval_episodes: 5,
         ..BcoConfig::default()
     };
-    let outcome = train_bco(&demos(), env.as_mut(), &make_env, &config, 0, &device).unwrap();
+    let outcome = train_bco(
+        &demos(),
+        env.as_mut(),
+        &make_env,
+        &config,
+        0,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .unwrap();
     assert_eq!(
         outcome.curve.len(),
         4,
@@ -139,6 +166,7 @@ fn bad_input_is_refused_clearly() {
         &BcoConfig::default(),
         0,
         &device,
+        &mut StepProgress::silent(),
     )
     .err()
     .unwrap()

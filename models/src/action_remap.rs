@@ -25,12 +25,17 @@ pub struct ActionRemapNetworkConfig {
     /// Leak of every leaky ReLU.
     #[config(default = 0.2)]
     pub negative_slope: f64,
+    /// A leaky ReLU after the second hidden layer too: the dissertation's code has one,
+    /// A.4.1.1's text does not.
+    #[config(default = false)]
+    pub activate_second_hidden: bool,
     /// For pictures: the convolutional `E_a`; `None` for vector states.
     pub image: Option<ConvEncoderConfig>,
 }
 
 /// `pi_xi(a|z, s) = softmax(FC_|A|(FC_32(lrelu(FC_64(lrelu([FC_256(onehot z), E_a(s)]))))))`, with its
-/// own state embedding `E_a` shaped like `E_p`.
+/// own state embedding `E_a` shaped like `E_p` (and `lrelu` after `FC_32` when
+/// `activate_second_hidden`).
 #[derive(Module, Debug)]
 pub struct ActionRemapNetwork {
     embedding: ObservationEncoder,
@@ -40,6 +45,7 @@ pub struct ActionRemapNetwork {
     output: Linear,
     activation: LeakyRelu,
     num_latents: usize,
+    activate_second_hidden: bool,
 }
 
 impl ActionRemapNetworkConfig {
@@ -73,6 +79,7 @@ impl ActionRemapNetworkConfig {
                 .with_negative_slope(self.negative_slope)
                 .init(),
             num_latents: self.num_latents,
+            activate_second_hidden: self.activate_second_hidden,
         }
     }
 }
@@ -86,7 +93,13 @@ impl ActionRemapNetwork {
         let x = Tensor::cat(vec![codes, self.embedding.forward(states)], 1);
         let x = self.activation.forward(x);
         let x = self.activation.forward(self.fc1.forward(x));
-        self.output.forward(self.fc2.forward(x))
+        let x = self.fc2.forward(x);
+        let x = if self.activate_second_hidden {
+            self.activation.forward(x)
+        } else {
+            x
+        };
+        self.output.forward(x)
     }
 
     /// Eq. 45: cross-entropy of the actions taken, given the latent each transition looked like.

@@ -9,6 +9,8 @@ use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
 
+mod gradients;
+
 /// Configuration of [`LatentPolicyNetwork`].
 #[derive(Config, Debug)]
 pub struct LatentPolicyNetworkConfig {
@@ -47,25 +49,53 @@ pub struct LatentGenerator {
     activation: LeakyRelu,
 }
 
+/// The generator's activations on the way to its predictions, which the hand-written backward
+/// pass (`gradients.rs`) reads.
+struct GeneratorPass {
+    /// `FC_256(onehot z)` and its leaky ReLU, `[Z, h]`.
+    latent_pre: Tensor<2>,
+    latent_codes: Tensor<2>,
+    /// The first layer on the concatenation, before its leaky ReLU, `[B * Z, h]` (row
+    /// `b * Z + z` is state `b` with latent `z`).
+    first_pre: Tensor<2>,
+    first: Tensor<2>,
+    /// The second layer before and after its leaky ReLU, `[B * Z, 128]`.
+    second_pre: Tensor<2>,
+    second: Tensor<2>,
+    /// Predicted differences `[B, Z, dim]`.
+    deltas: Tensor<3>,
+}
+
 impl LatentGenerator {
     /// Predicted differences `[batch, |Z|, dim]` for every latent, from `lrelu(E_p(s))`.
     fn forward(&self, embedded: Tensor<2>, num_latents: usize) -> Tensor<3> {
+        self.pass(embedded, num_latents).deltas
+    }
+
+    fn pass(&self, embedded: Tensor<2>, num_latents: usize) -> GeneratorPass {
         let batch = embedded.dims()[0];
         let latents = Tensor::<1, Int>::arange(0..num_latents as i64, &embedded.device());
-        let codes = self
-            .activation
-            .forward(self.latent_encoder.forward(one_hot(latents, num_latents)));
-        let codes = self.fc1_latent.forward(codes); // [Z, h]
+        let latent_pre = self.latent_encoder.forward(one_hot(latents, num_latents));
+        let latent_codes = self.activation.forward(latent_pre.clone());
+        let codes = self.fc1_latent.forward(latent_codes.clone()); // [Z, h]
         let states = self.fc1_state.forward(embedded); // [B, h]
         let x: Tensor<3> = states.unsqueeze_dim::<3>(1) + codes.unsqueeze_dim::<3>(0); // [B, Z, h]
         let width = x.dims()[2];
-        let x = self
-            .activation
-            .forward(x.reshape([batch * num_latents, width]));
-        let x = self.activation.forward(self.fc2.forward(x));
-        let out = self.output.forward(x);
+        let first_pre = x.reshape([batch * num_latents, width]);
+        let first = self.activation.forward(first_pre.clone());
+        let second_pre = self.fc2.forward(first.clone());
+        let second = self.activation.forward(second_pre.clone());
+        let out = self.output.forward(second.clone());
         let dim = out.dims()[1];
-        out.reshape([batch, num_latents, dim])
+        GeneratorPass {
+            latent_pre,
+            latent_codes,
+            first_pre,
+            first,
+            second_pre,
+            second,
+            deltas: out.reshape([batch, num_latents, dim]),
+        }
     }
 }
 
@@ -284,10 +314,15 @@ impl LatentPolicyNetwork {
         distances.argmin(1).squeeze_dim(1)
     }
 
+    /// Logits of `pi(z|s)`, `[batch, |Z|]` (the generator is not run).
+    pub fn prior_logits(&self, states: Tensor<2>) -> Tensor<2> {
+        let embedded = self.activation.forward(self.embedding.forward(states));
+        self.prior.forward(embedded)
+    }
+
     /// The most likely latent `argmax_z pi(z|s)` per state (the generator is not run).
     pub fn greedy_latent(&self, states: Tensor<2>) -> Tensor<1, Int> {
-        let embedded = self.activation.forward(self.embedding.forward(states));
-        self.prior.forward(embedded).argmax(1).squeeze_dim(1)
+        self.prior_logits(states).argmax(1).squeeze_dim(1)
     }
 }
 

@@ -1,16 +1,17 @@
 //! ILPO step 1 through burn's Learner: the latent policy network trained on `(s, s')` pairs
 //! with `L_min + L_exp` (eq. 42), Adam with beta1 = 0.5.
 
-use super::{IlpoConfig, latent_network_config};
-use crate::adam::tensorflow_adam;
+use super::host_adam::HostAdam;
+use super::{IlpoConfig, latent_network};
 use crate::data::Demonstrations;
-use crate::learner::{TrainingPlan, loaders, supervised_training};
+use crate::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
 use crate::observations::stack;
 use crate::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
+use burn::optim::ModuleOptimizer;
 use burn::prelude::*;
-use burn::train::Learner;
+use burn::train::{InferenceStep, Learner, TrainOutput, TrainStep};
 use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
 use std::sync::Arc;
@@ -62,7 +63,52 @@ impl LatentPolicyModel {
     }
 }
 
-crate::loss_only_steps!(LatentPolicyModel, PairBatch, total_loss);
+/// burn's autodiff frees the graph entries of dropped tensors (such as each step's replaced
+/// parameters, some 18 KB a step here) only when some backward pass runs. The hand-written
+/// backward pass never calls one, so a backward pass over one tracked zero does.
+fn free_dropped_graph_entries(device: &Device) {
+    let _ = Tensor::<1>::zeros([1], device)
+        .require_grad()
+        .sum()
+        .backward();
+}
+
+/// Vector networks take their gradients from the hand-written backward pass, pictures from
+/// autodiff.
+impl TrainStep for LatentPolicyModel {
+    type Input = PairBatch;
+    type Output = LossOutput;
+
+    fn step(&self, batch: PairBatch) -> TrainOutput<LossOutput> {
+        free_dropped_graph_entries(&batch.states.device());
+        match self
+            .network
+            .losses_and_gradients(batch.states.clone(), batch.next_states.clone())
+        {
+            Some((losses, grads)) => TrainOutput {
+                grads,
+                item: LossOutput {
+                    loss: losses.min + losses.expectation,
+                },
+            },
+            None => {
+                let loss = self.total_loss(batch);
+                TrainOutput::new(self, loss.backward(), LossOutput { loss })
+            }
+        }
+    }
+}
+
+impl InferenceStep for LatentPolicyModel {
+    type Input = PairBatch;
+    type Output = LossOutput;
+
+    fn step(&self, batch: PairBatch) -> LossOutput {
+        LossOutput {
+            loss: self.total_loss(batch),
+        }
+    }
+}
 
 /// Appends `episodes`' frames to `frames` and returns the index of every transition's state.
 fn transition_starts<'a>(
@@ -88,13 +134,23 @@ pub fn train_latent_policy(
     seed: u64,
     device: &Device,
 ) -> Result<LatentPolicyNetwork> {
-    let network = latent_network_config(demos.space, config.num_latents.unwrap_or(num_actions))?;
+    let network = latent_network(demos.space, num_actions, config)?;
     if config.epochs == 0 || config.batch_size == 0 {
         return Err(Error::Config(
             "ILPO step 1 needs epochs >= 1 and batch_size >= 1".into(),
         ));
     }
-    let (train, valid) = demos.split_episodes(0.1);
+    if !(0.0..1.0).contains(&config.validation_share) {
+        return Err(Error::Config(format!(
+            "ILPO step 1's validation_share must lie in [0, 1), not {}",
+            config.validation_share
+        )));
+    }
+    let (train, valid) = if config.validation_share > 0.0 {
+        demos.split_episodes(config.validation_share)
+    } else {
+        (demos.episodes.iter().collect(), Vec::new())
+    };
     let mut frames = Vec::new();
     let train = transition_starts(train, &mut frames);
     let valid = transition_starts(valid, &mut frames);
@@ -105,8 +161,10 @@ pub fn train_latent_policy(
             config.batch_size
         )));
     }
+    // The validation loss is only logged: without held-out episodes, every tenth training
+    // transition costs a tenth of an epoch's forward passes.
     let valid = if valid.is_empty() {
-        train.clone()
+        train.iter().copied().step_by(10).collect()
     } else {
         valid
     };
@@ -120,7 +178,8 @@ pub fn train_latent_policy(
     let model = LatentPolicyModel {
         network: initialise_seeded(network.init(&device), &device, seed),
     };
-    let optimizer = tensorflow_adam().with_beta_1(0.5).init();
+    // TensorFlow's Adam defaults (as `tensorflow_adam`) with beta1 = 0.5.
+    let optimizer = ModuleOptimizer::from(HostAdam::new(0.5, 0.999, 1e-8));
     let result = supervised_training::<LatentPolicyModel>(plan, train_loader, valid_loader)
         .launch(Learner::new(model, optimizer, config.learning_rate));
     if let Some(error) = result.error {

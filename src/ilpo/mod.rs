@@ -5,10 +5,14 @@
 //! action causes each latent transition ([`remap_actions`]). The agent then acts with
 //! `a = argmax_a pi_xi(a | z*, s)`, `z* = argmax_z pi(z|s)`.
 
+mod host_adam;
 mod latent_training;
+mod latent_usage;
 mod remapping;
 
+pub use host_adam::HostAdam;
 pub use latent_training::train_latent_policy;
+pub use latent_usage::{LatentUsage, latent_usage};
 pub use remapping::{RemapOutcome, remap_actions};
 
 use crate::observations::stack;
@@ -57,16 +61,28 @@ fn latent_network_config(
     })
 }
 
+/// The latent policy network step 1 trains with `config` on observations of `space`, for an
+/// environment of `num_actions` actions (the default |Z|); the same network loads a saved one.
+pub fn latent_network(
+    space: ObservationSpace,
+    num_actions: usize,
+    config: &IlpoConfig,
+) -> Result<LatentPolicyNetworkConfig> {
+    latent_network_config(space, config.num_latents.unwrap_or(num_actions))
+}
+
 /// The action remapping network for observations of `space` (A.4.1.1 or A.4.2.1).
 fn remap_network_config(
     space: ObservationSpace,
     num_latents: usize,
     num_actions: usize,
+    config: &IlpoConfig,
 ) -> Result<ActionRemapNetworkConfig> {
-    Ok(match image_encoder(space)? {
+    let network = match image_encoder(space)? {
         Some(encoder) => ActionRemapNetworkConfig::image(encoder, num_latents, num_actions),
         None => ActionRemapNetworkConfig::new(space.len(), num_latents, num_actions),
-    })
+    };
+    Ok(network.with_activate_second_hidden(config.remap_second_hidden_activation))
 }
 
 /// Where step 2 measures which latent a transition looks like.
@@ -90,6 +106,11 @@ pub struct IlpoConfig {
     pub batch_size: usize,
     /// Step 1: Adam learning rate (beta1 = 0.5).
     pub learning_rate: f64,
+    /// Step 1: share of the demonstration episodes (the last ones) held out to log a
+    /// validation loss. At 0 every transition trains, as in the dissertation's code, and the
+    /// loss is logged on every tenth training transition.
+    #[serde(default = "default_validation_share")]
+    pub validation_share: f64,
     /// Step 2: environment steps of interaction.
     pub remap_env_steps: usize,
     pub remap_batch_size: usize,
@@ -110,6 +131,24 @@ pub struct IlpoConfig {
     /// Step 2: greedy evaluation every this many environment steps (never counted).
     pub eval_every: usize,
     pub eval_episodes: usize,
+    /// Step 2: start a new training episode after every evaluation. The dissertation's code
+    /// evaluated on its training environment and then reset it, so none of its training
+    /// episodes was longer than `eval_every` steps.
+    #[serde(default)]
+    pub reset_after_eval: bool,
+    /// Step 2: evaluate every point from start states of its own, as the dissertation's code
+    /// did (one fresh episode per point), instead of the same `eval_episodes` starts at every
+    /// point of a run.
+    #[serde(default)]
+    pub eval_fresh_starts: bool,
+    /// The remapping network's leaky ReLU after its second hidden layer: the dissertation's
+    /// code has it, A.4.1.1's text ("FC_64 -> lrelu -> FC_32 -> FC_|A|") does not.
+    #[serde(default)]
+    pub remap_second_hidden_activation: bool,
+}
+
+fn default_validation_share() -> f64 {
+    0.1
 }
 
 impl Default for IlpoConfig {
@@ -119,6 +158,7 @@ impl Default for IlpoConfig {
             epochs: 10,
             batch_size: 32,
             learning_rate: 2e-4,
+            validation_share: default_validation_share(),
             remap_env_steps: 1000,
             remap_batch_size: 32,
             remap_learning_rate: 2e-3,
@@ -128,57 +168,10 @@ impl Default for IlpoConfig {
             latent_distance: LatentDistance::State,
             eval_every: 50,
             eval_episodes: 10,
+            reset_after_eval: false,
+            eval_fresh_starts: false,
+            remap_second_hidden_activation: false,
         }
-    }
-}
-
-/// How a trained latent policy network uses its latents on demonstration transitions: the share
-/// each latent has as the closest prediction (eq. 43) and as the prior's choice. One latent with
-/// (nearly) all of both is mode collapse.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LatentUsage {
-    pub closest: Vec<f64>,
-    pub prior: Vec<f64>,
-}
-
-/// [`LatentUsage`] over every transition of `demos`.
-pub fn latent_usage(
-    latent: &LatentPolicyNetwork,
-    demos: &crate::data::Demonstrations,
-    device: &Device,
-) -> LatentUsage {
-    let device = device.clone().inner();
-    let latent = latent.valid();
-    let z = latent.num_latents();
-    let (mut closest, mut prior) = (vec![0usize; z], vec![0usize; z]);
-    let pairs: Vec<_> = demos.pairs().collect();
-    let chunk_size = if demos.space.len() > 1024 { 64 } else { 4096 };
-    for chunk in pairs.chunks(chunk_size) {
-        let states =
-            stack(chunk.iter().map(|p| p.0), demos.space, &device).map(ObservationBatch::flatten);
-        let next =
-            stack(chunk.iter().map(|p| p.1), demos.space, &device).map(ObservationBatch::flatten);
-        let (Some(states), Some(next)) = (states, next) else {
-            continue;
-        };
-        for k in latent
-            .closest_latent(states.clone(), next, false)
-            .into_data()
-            .iter::<i64>()
-        {
-            closest[k as usize] += 1;
-        }
-        for k in latent.greedy_latent(states).into_data().iter::<i64>() {
-            prior[k as usize] += 1;
-        }
-    }
-    let share = |counts: Vec<usize>| {
-        let total = counts.iter().sum::<usize>().max(1) as f64;
-        counts.into_iter().map(|c| c as f64 / total).collect()
-    };
-    LatentUsage {
-        closest: share(closest),
-        prior: share(prior),
     }
 }
 

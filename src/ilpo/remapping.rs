@@ -5,6 +5,7 @@ use super::{IlpoConfig, IlpoPolicy, LatentDistance, remap_network_config};
 use crate::adam::tensorflow_adam;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
+use crate::learner::StepProgress;
 use crate::observations::stack;
 use crate::policy::{Policy, check_random_action_shares, epsilon_greedy_probability};
 use crate::replay::ReplayBuffer;
@@ -25,6 +26,12 @@ pub struct RemapOutcome {
     pub env_steps: usize,
 }
 
+/// The evaluation seed of the point after `steps` env steps of a run seeded `seed`, when
+/// every point has start states of its own (distinct for each point of each run).
+fn fresh_eval_seed(seed: u64, steps: usize) -> u64 {
+    seed.wrapping_add((steps as u64 + 1) << 32)
+}
+
 /// Learns the action remapping for a trained latent policy network in `env`.
 pub fn remap_actions(
     latent: &LatentPolicyNetwork,
@@ -33,6 +40,7 @@ pub fn remap_actions(
     config: &IlpoConfig,
     seed: u64,
     device: &Device,
+    progress: &mut StepProgress,
 ) -> Result<RemapOutcome> {
     let spec = env.spec();
     if config.remap_batch_size == 0 || config.eval_every == 0 || config.eval_episodes == 0 {
@@ -58,7 +66,12 @@ pub fn remap_actions(
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
     let latent = latent.valid();
-    let network = remap_network_config(spec.observation, latent.num_latents(), spec.num_actions())?;
+    let network = remap_network_config(
+        spec.observation,
+        latent.num_latents(),
+        spec.num_actions(),
+        config,
+    )?;
     let mut remap = initialise_seeded(network.init(&train_device), &train_device, seed);
     let mut optimizer = tensorflow_adam().init();
     let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
@@ -67,13 +80,18 @@ pub fn remap_actions(
     // The acting copy (no autodiff) is refreshed after each update, not rebuilt every step.
     let mut agent = IlpoPolicy::new(&latent, &remap, spec.observation, &inner);
     let evaluate_now = |agent: &mut IlpoPolicy, steps: usize| {
+        let starts = if config.eval_fresh_starts {
+            fresh_eval_seed(seed, steps)
+        } else {
+            seed
+        };
         CurvePoint::new(
             steps,
             &evaluate_exploring(
                 make_eval_env,
                 agent,
                 config.eval_episodes,
-                seed,
+                starts,
                 config.eval_exploration,
             ),
         )
@@ -140,8 +158,17 @@ pub fn remap_actions(
             remap = optimizer.step(config.remap_learning_rate, remap, grads);
             agent.remap = remap.valid();
         }
+        progress.set(step as u64);
         if step % config.eval_every == 0 || step == config.remap_env_steps {
-            curve.push(evaluate_now(&mut agent, step));
+            let point = evaluate_now(&mut agent, step);
+            progress.report(format!(
+                "env_steps {:>7}  eval {:8.2} ± {:6.2}",
+                point.env_steps, point.eval_return_mean, point.eval_return_std
+            ));
+            curve.push(point);
+            if config.reset_after_eval {
+                play.restart();
+            }
         }
     }
     Ok(RemapOutcome {
