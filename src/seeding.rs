@@ -1,8 +1,45 @@
-//! Reproducible network initialisation when trainings run side by side.
+//! Reproducible randomness: network initialisation when trainings run side by side, and the
+//! interaction loops' generator, whose position a checkpoint saves.
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::prelude::*;
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
+
+/// The generator of exploration and replay sampling: ChaCha12, the algorithm of rand's
+/// `StdRng` (the same stream for the same seed), under its own name because `StdRng` hides its
+/// position and this type can report and restore it ([`RngPosition`]).
+pub type RunRng = chacha20::ChaCha12Rng;
+
+/// A [`RunRng`] seeded from `seed` as `StdRng::seed_from_u64(seed)` would be.
+pub fn run_rng(seed: u64) -> RunRng {
+    RunRng::seed_from_u64(seed)
+}
+
+/// Where a [`RunRng`] is in its stream: enough to continue it exactly, after a restart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RngPosition {
+    seed: [u8; 32],
+    /// Words of the stream drawn so far (the stream has 2^68; a run draws far fewer than 2^64).
+    word: u64,
+}
+
+impl RngPosition {
+    pub fn of(rng: &RunRng) -> Self {
+        Self {
+            seed: rng.get_seed(),
+            word: u64::try_from(rng.get_word_pos()).expect("fewer than 2^64 words drawn"),
+        }
+    }
+
+    /// The generator at this position.
+    pub fn restore(&self) -> RunRng {
+        let mut rng = RunRng::from_seed(self.seed);
+        rng.set_word_pos(u128::from(self.word));
+        rng
+    }
+}
 
 /// burn's CPU backends keep one random generator per process: seeding it and drawing a
 /// network's initial weights must not interleave with another thread doing the same.
@@ -34,6 +71,32 @@ pub fn initialise_seeded<M: Module>(module: M, device: &Device, seed: u64) -> M 
 mod tests {
     use super::*;
     use burn::nn::LinearConfig;
+    use rand::RngExt;
+    use rand::rngs::StdRng;
+
+    #[test]
+    fn the_run_generator_draws_std_rng_s_stream_and_resumes_where_it_stopped() {
+        let mut standard = StdRng::seed_from_u64(42);
+        let mut ours = run_rng(42);
+        let draws = |rng: &mut dyn FnMut() -> u64| (0..1000).map(|_| rng()).collect::<Vec<_>>();
+        let a = draws(&mut || standard.random_range(0..1_000_000u64));
+        let b = draws(&mut || ours.random_range(0..1_000_000u64));
+        assert_eq!(a, b, "the same stream as StdRng for the same seed");
+
+        // Mixed draws, then a save: the restored generator continues the stream exactly.
+        let _ = (
+            ours.random_bool(0.3),
+            ours.random_range(0..7usize),
+            ours.random::<u32>(),
+        );
+        let saved = RngPosition::of(&ours);
+        let json = serde_json::to_string(&saved).unwrap();
+        let mut restored = serde_json::from_str::<RngPosition>(&json)
+            .unwrap()
+            .restore();
+        let next = |rng: &mut RunRng| (0..100).map(|_| rng.random::<u64>()).collect::<Vec<_>>();
+        assert_eq!(next(&mut restored), next(&mut ours));
+    }
 
     fn weights(device: &Device, seed: u64) -> Vec<f32> {
         let layer = initialise_seeded(LinearConfig::new(8, 8).init(device), device, seed);

@@ -4,6 +4,8 @@
 //! apart so a learner bootstraps through a time limit but not through a terminal state. Images
 //! stay u8 (4x smaller than f32) and become f32 tensors only when a batch is sampled.
 
+mod file;
+
 use crate::observations::{batch_from_f32, batch_from_u8};
 use crate::{Error, Result};
 use burn::prelude::*;
@@ -51,7 +53,7 @@ pub struct NStepBatch {
 }
 
 /// Observations of one space, stored flat.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 enum Storage {
     Vectors(Vec<f32>),
     Images(Vec<u8>),
