@@ -24,9 +24,12 @@ fn expression_actions(expression: Expression, steps: usize) -> Vec<usize> {
     actions
 }
 
+/// No-ops, then `unit` as often as it moves the face, ending the episode: the episode's last
+/// motion is the one its template keeps longest (a template erases motion older than `delta`).
 fn unit_actions(unit: ActionUnit, steps: usize) -> Vec<usize> {
-    let mut actions = vec![FaceAction::Unit(unit).index(); unit.applications_to_bound()];
-    actions.resize(steps, FaceAction::NoOp.index());
+    let moves = unit.applications_to_bound().min(steps);
+    let mut actions = vec![FaceAction::NoOp.index(); steps - moves];
+    actions.resize(steps, FaceAction::Unit(unit).index());
     actions
 }
 
@@ -130,7 +133,7 @@ fn a_short_dqn_run_reports_a_complete_result() {
     config.dqn.batch_size = 4;
     config.dqn.eval_every = 20;
     let goals = FaceGoals::rendered(Expression::Happiness, &config).unwrap();
-    let run = train_face(RewardKind::Face, &goals, &config, 3, &device()).unwrap();
+    let run = train_face(RewardKind::Face, &goals, &config, 3, &device(), &mut ()).unwrap();
     assert_eq!(run.episodes.len(), 4);
     assert!(
         run.episodes
@@ -196,7 +199,14 @@ fn dqn_sees_the_shrunk_picture_while_the_reward_reads_the_full_one() {
         dqn_input_side: Some(20),
         ..config
     };
-    let err = train_face(RewardKind::Standard, &goals, &too_small, 0, &device())
-        .expect_err("20 pixels are below the Nature CNN's 36");
+    let err = train_face(
+        RewardKind::Standard,
+        &goals,
+        &too_small,
+        0,
+        &device(),
+        &mut (),
+    )
+    .expect_err("20 pixels are below the Nature CNN's 36");
     assert!(err.to_string().contains("at least 36x36"), "{err}");
 }

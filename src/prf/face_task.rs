@@ -4,12 +4,12 @@
 
 use super::motion_observation::grey_image;
 use super::{
-    Cropping, EpisodeLog, EpisodeRecord, MotionTemplate, MotionTemplateConfig,
+    Cropping, DurationUnits, EpisodeLog, EpisodeRecord, MotionTemplate, MotionTemplateConfig,
     MotionTemplateObservation, PerceptualReward, PerceptualRewardEnv, Template,
 };
 use crate::dqn::{
-    DqnConfig, DqnTrainer, EnvReward, EvalPoint, NetworkConfig, RewardSource, StandardisedReward,
-    TargetUpdate,
+    DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint, NetworkConfig, RewardSource,
+    StandardisedReward, TargetUpdate,
 };
 use crate::policy::{Greedy, Policy};
 use crate::schedule::LinearSchedule;
@@ -59,8 +59,8 @@ pub struct FaceTaskConfig {
     pub goal_person: u64,
     /// HOG cell side as a fraction of the template height. Appendix A.1 uses 0.05 h of a
     /// cropped face; on these whole 64-pixel frames 0.15 h (10-pixel cells) is the finest that
-    /// tolerates the human's off-centre framing (`examples/prf_reward_probe.rs` shows the
-    /// reward of each action unit for any setting).
+    /// tolerates the human's off-centre framing (`examples/diagnostics/prf_reward_probe.rs`
+    /// shows the reward of each action unit for any setting).
     pub cell_fraction: f64,
     /// The motion PRF's cropping of both templates to their motion ("the cropped templates"
     /// of eq. 25), so a face framed elsewhere or larger still matches; off by default, because
@@ -78,8 +78,9 @@ pub struct FaceTaskConfig {
     pub dqn_input_side: Option<usize>,
     /// Random steps that measure the training reward's mean and spread, so DQN learns from
     /// the standardised reward ([`StandardisedReward`]); 0 learns from the raw reward. Raw,
-    /// the motion PRF's one-smile and two-smile faces (rewards 0.773 and 0.817) were too
-    /// close for the Q-network: it stopped after one lip corner puller.
+    /// the motion PRF's one-smile and two-smile faces (rewards 0.773 and 0.817 a step, measured
+    /// with the earlier templates; the current ones pay 0.759 and 0.830) were too close for the
+    /// Q-network: it stopped after one lip corner puller.
     #[serde(default)]
     pub reward_standardisation_steps: usize,
     /// The agent's template `T_A = Psi(S)`: tau from 0.1 by 0.1, delta = |S| / 3, blur 2 px,
@@ -90,8 +91,8 @@ pub struct FaceTaskConfig {
     /// 1 px of blur and 2 grey levels, the PRF paid more for a lip pressor between the two
     /// lip corner pullers (8.335 an episode) than for the smile itself (8.126), and the full
     /// run's DQN found it; here the smile beats that sequence (8.301 against 7.939), though a
-    /// beam search (`PRF_PROBE_SEARCH` in `examples/prf_reward_probe.rs`) finds longer faces
-    /// far from the goal that this PRF pays more (8.518).
+    /// beam search (`--search` in `examples/diagnostics/prf_reward_probe.rs`) finds longer
+    /// faces far from the goal that this PRF pays more (8.518).
     pub goal_template: MotionTemplateConfig,
     pub dqn: DqnConfig,
 }
@@ -113,6 +114,7 @@ impl FaceTaskConfig {
             tau_start: 0.1,
             tau_step,
             duration,
+            duration_units: DurationUnits::Frames,
             blur_sigma: 2.0,
         };
         Self {
@@ -325,6 +327,7 @@ pub fn train_face(
     config: &FaceTaskConfig,
     seed: u64,
     device: &Device,
+    monitor: &mut dyn DqnMonitor,
 ) -> Result<FaceRun> {
     let mut env = EpisodeLog::new(face_env(kind, goals, config, true, device)?);
     let spec = env.spec();
@@ -350,7 +353,7 @@ pub fn train_face(
         &make_eval_env,
         rewards.as_mut(),
         config.dqn.bootstrap_target(),
-        &mut (),
+        monitor,
     )?;
 
     let mut policy = Greedy::new(&outcome.last, spec.observation, device);

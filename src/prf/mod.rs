@@ -17,6 +17,6 @@ mod perceptual_reward_env;
 
 pub use episode_log::{EpisodeLog, EpisodeRecord};
 pub use motion_observation::MotionTemplateObservation;
-pub use motion_template::{MotionTemplate, MotionTemplateConfig};
+pub use motion_template::{DurationUnits, MotionTemplate, MotionTemplateConfig};
 pub use perceptual_reward::{Cropping, PerceptualReward, Template};
 pub use perceptual_reward_env::PerceptualRewardEnv;

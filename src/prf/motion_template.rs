@@ -15,15 +15,53 @@ pub struct MotionTemplateConfig {
     pub tau_start: f32,
     /// ...and its increase per frame (appendix A.1: 0.1 for the agent's `T_S`, 0.3 for the goal's).
     pub tau_step: f32,
-    /// `delta`, the template's duration: motion older than `tau - delta` is erased (appendix
-    /// A.1: a third of the agent's sequence length, a quarter of the goal's, in frames).
+    /// `delta`, the template's duration (appendix A.1: a third of the agent's sequence length,
+    /// a quarter of the goal's), in the units `duration_units` names.
     pub duration: f32,
+    /// How `duration` is counted: in frames (the default), so motion more than `delta` frames
+    /// old is erased, or in `tau`'s own units.
+    #[serde(default)]
+    pub duration_units: DurationUnits,
     /// Standard deviation in pixels of the Gaussian blur applied to each frame before
     /// differencing (appendix A.1 blurs both sequences to remove noise); 0 for none.
     pub blur_sigma: f32,
 }
 
+/// The two readings of §2.5.1's `delta`.
+///
+/// The rule erases a pixel once `mu < tau - delta`. Appendix A.1 sets `delta` to a third of the
+/// agent's sequence length (20 frames: 6.67) while `tau` grows by 0.1 a frame and never passes
+/// 2.0; in `tau`'s units nothing would ever be erased, yet the appendix says the 10 neutral
+/// lead-in frames were needed so that "the agent's template did not decay too quickly". Counted
+/// in frames (`tau - delta * tau_step`), motion fades after 6.67 frames and that remark holds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DurationUnits {
+    /// `delta` frames: erase when `mu < tau - delta * tau_step`.
+    #[default]
+    Frames,
+    /// `delta` in `tau`'s units: erase when `mu < tau - delta`.
+    Tau,
+}
+
+impl DurationUnits {
+    pub fn name(self) -> &'static str {
+        match self {
+            DurationUnits::Frames => "frames",
+            DurationUnits::Tau => "tau",
+        }
+    }
+}
+
 impl MotionTemplateConfig {
+    /// `delta` in `tau`'s units, whichever way `duration` is counted.
+    fn duration_in_tau(&self) -> f32 {
+        match self.duration_units {
+            DurationUnits::Frames => self.duration * self.tau_step,
+            DurationUnits::Tau => self.duration,
+        }
+    }
+
     pub fn validate(&self) -> Result<()> {
         let finite = [
             self.threshold,
@@ -115,7 +153,7 @@ impl MotionTemplate {
         let current = blurred(frame, self.config.blur_sigma);
         if let Some(previous) = &self.previous {
             let tau = self.config.tau_start + self.config.tau_step * self.silhouettes as f32;
-            let erase_below = tau - self.config.duration;
+            let erase_below = tau - self.config.duration_in_tau();
             for ((mu, now), before) in self.values.iter_mut().zip(&current).zip(previous) {
                 if (now - before).abs() > self.config.threshold {
                     *mu = tau;
@@ -180,8 +218,44 @@ mod tests {
             tau_start: 0.1,
             tau_step: 0.1,
             duration,
+            duration_units: DurationUnits::Tau,
             blur_sigma: 0.0,
         }
+    }
+
+    #[test]
+    fn motion_counted_in_frames_is_kept_for_delta_frames_then_erased() {
+        // Pixel 1 moves once (a flash at frame 1), then nothing moves for many frames. With
+        // delta = 2.5 frames the pixel is still lit 1 and 2 frames after its motion and gone
+        // from 3 on; read in tau's units (0.1 a frame), delta = 2.45 keeps it for 24 frames.
+        let frames_config = MotionTemplateConfig {
+            duration: 2.5,
+            duration_units: DurationUnits::Frames,
+            ..config(0.0)
+        };
+        let mut frames = MotionTemplate::new(frames_config, 4, 1).unwrap();
+        let mut tau = MotionTemplate::new(config(2.45), 4, 1).unwrap();
+        // Frame 0 dark, frame 1 lit (silhouette 1: the flash), frame 2 dark (silhouette 2: it
+        // goes out), then still frames.
+        for template in [&mut frames, &mut tau] {
+            template.push(&strip(None)).unwrap();
+            template.push(&strip(Some(1))).unwrap();
+            template.push(&strip(None)).unwrap();
+        }
+        // The last motion at pixel 1 is silhouette 2. Age k = frames since then.
+        for age in 1..=30 {
+            frames.push(&strip(None)).unwrap();
+            tau.push(&strip(None)).unwrap();
+            let kept = frames.values()[1] > 0.0;
+            assert_eq!(
+                kept,
+                age < 3,
+                "frames reading at age {age}: {:?}",
+                frames.values()
+            );
+            assert_eq!(tau.values()[1] > 0.0, age < 25, "tau reading at age {age}");
+        }
+        assert!(frames.values().iter().all(|&v| v == 0.0));
     }
 
     /// A 4x1 strip whose pixel `lit` is white.
