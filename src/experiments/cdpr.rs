@@ -10,7 +10,8 @@ use crate::cdpr::{
     level_mazes, random_walk_pictures, reward_map, room_accuracy, train_cdpr, train_ifo,
 };
 use crate::dqn::{
-    DqnConfig, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource, TargetUpdate,
+    DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource,
+    TargetUpdate,
 };
 use crate::evaluation::CurvePoint;
 use crate::heat_map::heat_map;
@@ -51,6 +52,8 @@ pub struct CdprExperiment {
     pub seeds: usize,
     /// Runs trained side by side.
     pub workers: usize,
+    /// Seed of the towers and translators, and the first seed of the RL runs (run `i`:
+    /// `seed + i`).
     pub seed: u64,
 }
 
@@ -121,8 +124,8 @@ const RL_STEPS: usize = 100_000;
 /// first reached at 42,000-64,000 steps and goal 2's at 12,000-16,000 (`pgs cdpr rl`). The Nature
 /// CNN with a 6x6 stride-3 first convolution on the 45x45 pictures took 4-6 minutes for 30,000
 /// steps and had not solved goal 1 by then, and a plain MLP learned the same value on every cell
-/// (`examples/rooms_dqn_probe.rs`). Gamma 0.9 learned the standard reward sooner, but with a
-/// handshape CDPR it stopped short of goal 2's room, where gamma 0.95 reached it.
+/// (`examples/diagnostics/rooms_dqn_probe.rs`). Gamma 0.9 learned the standard reward sooner,
+/// but with a handshape CDPR it stopped short of goal 2's room, where gamma 0.95 reached it.
 pub fn rooms_dqn(total_env_steps: usize) -> DqnConfig {
     DqnConfig {
         total_env_steps,
@@ -255,7 +258,7 @@ fn score_reward(
         write_png(&out.join(&file), &picture)?;
         report.figure(
             &format!(
-                "{name} reward for goal {} (the {} room outlined), {domain} goal",
+                "{name} reward for goal {} (the {} room outlined), {domain} goal (Fig. 16)",
                 i + 1,
                 goal.colour
             ),
@@ -332,6 +335,7 @@ pub fn rl_run(
     reward: Option<(&dyn GoalReward, GoalDomain)>,
     seed: u64,
     device: &Device,
+    monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
     let rooms = &experiment.cdpr.rooms;
     let small = RoomsConfig {
@@ -367,7 +371,7 @@ pub fn rl_run(
         &make_eval_env,
         source.as_mut(),
         experiment.dqn.bootstrap_target(),
-        &mut (),
+        monitor,
     )
 }
 
@@ -405,7 +409,11 @@ pub fn rl_experiment(
     let jobs: Vec<RlJob> = (0..experiment.goals.len())
         .flat_map(|goal| {
             choices.iter().flat_map(move |&reward| {
-                (0..experiment.seeds as u64).map(move |seed| RlJob { goal, reward, seed })
+                (0..experiment.seeds as u64).map(move |i| RlJob {
+                    goal,
+                    reward,
+                    seed: experiment.seed + i,
+                })
             })
         })
         .collect();
@@ -420,6 +428,7 @@ pub fn rl_experiment(
             reward,
             job.seed,
             device,
+            &mut (),
         )?;
         Ok(outcome
             .evaluations
@@ -476,7 +485,10 @@ pub fn rl_experiment(
         experiment.seeds, experiment.dqn.total_env_steps
     ));
     report.table(&["reward", "goal 1", "goal 2", "both goals"], &rows);
-    report.figure("Greedy success rate over both goals", "cdpr_rl_success.png");
+    report.figure(
+        "Greedy success rate over both goals (Fig. 17)",
+        "cdpr_rl_success.png",
+    );
     Ok(Value::Object(summary))
 }
 

@@ -3,14 +3,15 @@
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
 use super::report::cell;
-use super::{Report, final_mean, mean_curve, parallel_map};
+use super::statistics::seed_entries;
+use super::{Report, final_mean, final_returns, mean_curve, parallel_map};
 use crate::bc::{BcConfig, train_bc};
 use crate::bco::{BcoConfig, train_bco};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
 use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
 use crate::evaluation::{CurvePoint, evaluate};
 use crate::ilpo::{IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy};
-use crate::learner::{Dashboard, TrainingPlan};
+use crate::learner::{Dashboard, StepProgress, TrainingPlan};
 use crate::plot::{Curve, Reference, bars, learning_curves};
 use crate::policy::{Greedy, RandomPolicy};
 use crate::{Error, Result};
@@ -18,12 +19,13 @@ use burn::prelude::*;
 use perceptual_goals_envs::{Env, make};
 use perceptual_goals_models::LatentPolicyNetwork;
 use rand::SeedableRng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
 /// The scale of a run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct IlpoExperiment {
     pub envs: Vec<String>,
     /// `(name, share of random actions)` of each demonstration regime.
@@ -33,6 +35,10 @@ pub struct IlpoExperiment {
     /// |Z| values of the sweep (noisy regime) and seeds per value.
     pub sweep_latents: Vec<usize>,
     pub sweep_seeds: usize,
+    /// Step-1 epochs of the sweep's networks (`None`: `ilpo.epochs`). |Z| = |A| reuses the main
+    /// runs, trained `ilpo.epochs`.
+    #[serde(default)]
+    pub sweep_epochs: Option<usize>,
     /// Demonstration transitions recorded per regime.
     pub demo_transitions: usize,
     /// Episodes behind the BC and random reference lines.
@@ -48,13 +54,16 @@ pub struct IlpoExperiment {
     /// seed's remapping, as the dissertation's code ran it (one network trained 1000 epochs,
     /// then 100 remapping runs); otherwise each seed trains its own.
     pub shared_latent_policy: bool,
+    /// The first seed of the ILPO and BCO runs: run `i` of a setting takes `seed + i` (the
+    /// experts and demonstrations stay the same).
+    pub seed: u64,
 }
 
 impl IlpoExperiment {
     /// `--quick`: the full run's protocol at a smaller scale: 5 remapping seeds (1 per |Z|)
     /// sharing one latent policy network per setting, trained 25 epochs. Ten epochs per seed
     /// cost the same but left near-optimal Acrobot's prior on the zero-torque latent
-    /// (`examples/ilpo_acrobot_diagnosis.rs`).
+    /// (`examples/diagnostics/ilpo_acrobot_diagnosis.rs`).
     pub fn quick() -> Self {
         Self {
             seeds: 5,
@@ -76,6 +85,7 @@ impl IlpoExperiment {
             seeds: 50,
             sweep_latents: vec![1, 2, 3, 4, 6],
             sweep_seeds: 5,
+            sweep_epochs: None,
             demo_transitions: 50_000,
             reference_episodes: 50,
             ilpo: IlpoConfig {
@@ -87,14 +97,17 @@ impl IlpoExperiment {
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
             expert_env_steps: None,
             shared_latent_policy: true,
+            seed: 0,
         }
     }
 }
 
-/// One ILPO run: the curve over remapping steps and how the latents were used.
+/// One ILPO run: the curve over remapping steps, how the latents were used, and the wall time
+/// per epoch of the step-1 training it used.
 struct IlpoRun {
     curve: Vec<CurvePoint>,
     usage: LatentUsage,
+    step1_seconds_per_epoch: f64,
 }
 
 fn silent_plan(dir: &Path, epochs: usize) -> TrainingPlan {
@@ -111,7 +124,8 @@ fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
     move || make(name).expect("the environment was made once already")
 }
 
-/// A DQN expert with the environment's default configuration, trained to its solved return.
+/// A DQN expert with the environment's default configuration, trained to its solved return
+/// (CartPole: to its maximum).
 fn train_expert(
     env_name: &str,
     env_steps: Option<usize>,
@@ -121,6 +135,12 @@ fn train_expert(
     let mut env = make_env();
     let spec = env.spec();
     let mut config = DqnConfig::for_env(env_name);
+    // CartPole's solved line (475 over 20 episodes) admits experts that fall over as soon as
+    // random actions push them off their path: 77 against 487 for noisy demonstrations of an
+    // expert trained on to the maximum, 500, which costs about 50% more env steps.
+    if env_name == "cartpole" {
+        config.stop_at_return = Some(500.0);
+    }
     if let Some(steps) = env_steps {
         config.total_env_steps = steps;
         config.eval_every = config.eval_every.min(steps);
@@ -143,31 +163,40 @@ fn train_expert(
     Ok(Greedy::new(&network, spec.observation, device))
 }
 
-/// A trained step-1 network and how it uses its latents on the demonstrations.
+/// A trained step-1 network, how it uses its latents on the demonstrations, and its training's
+/// wall time per epoch.
 struct LatentModel {
     network: LatentPolicyNetwork,
     usage: LatentUsage,
+    seconds_per_epoch: f64,
 }
 
+/// Trains step 1 on `setting`'s demonstrations without their actions; the actions only score
+/// the latents afterwards.
 fn train_latent_model(
-    demos: &Demonstrations,
-    env_name: &str,
+    setting: &Setting,
     config: &IlpoConfig,
     seed: u64,
     scratch: &Path,
     device: &Device,
 ) -> Result<LatentModel> {
-    let actions = make(env_name)?.spec().num_actions();
+    let actions = make(&setting.env_name)?.spec().num_actions();
+    let began = std::time::Instant::now();
     let network = train_latent_policy(
-        demos,
+        &setting.observed,
         actions,
         config,
         &silent_plan(scratch, config.epochs),
         seed,
         device,
     )?;
-    let usage = latent_usage(&network, demos, device);
-    Ok(LatentModel { network, usage })
+    let seconds_per_epoch = began.elapsed().as_secs_f64() / config.epochs.max(1) as f64;
+    let usage = latent_usage(&network, &setting.recorded, device);
+    Ok(LatentModel {
+        network,
+        usage,
+        seconds_per_epoch,
+    })
 }
 
 /// Step 2 of one ILPO run on a trained latent policy network.
@@ -187,10 +216,12 @@ fn remap_run(
         config,
         seed,
         device,
+        &mut StepProgress::silent(),
     )?;
     Ok(IlpoRun {
         curve: outcome.curve,
         usage: model.usage.clone(),
+        step1_seconds_per_epoch: model.seconds_per_epoch,
     })
 }
 
@@ -224,6 +255,10 @@ struct Setting {
     dir: PathBuf,
     /// The demonstrations without their actions (what ILPO and BCO see).
     observed: Demonstrations,
+    /// The demonstrations with their actions, which score how ILPO's latents match them.
+    recorded: Demonstrations,
+    /// The expert's own greedy return (the demonstrations add random actions to it).
+    expert: f64,
     demo: f64,
     bc: f64,
     random: f64,
@@ -239,6 +274,7 @@ fn prepare(
 ) -> Result<Vec<Setting>> {
     let mut expert = train_expert(env_name, experiment.expert_env_steps, device)?;
     let make_env = env_factory(env_name);
+    let expert_return = evaluate(&make_env, &mut expert, experiment.reference_episodes, 0).mean();
     let spec = make_env().spec();
     let mut settings = Vec::new();
     for (regime, share) in &experiment.regimes {
@@ -286,22 +322,13 @@ fn prepare(
             0,
         )
         .mean();
-        let observed = Demonstrations {
-            episodes: demos
-                .episodes
-                .iter()
-                .map(|e| crate::data::Episode {
-                    actions: None,
-                    ..e.clone()
-                })
-                .collect(),
-            ..demos
-        };
         settings.push(Setting {
             env_name: env_name.to_string(),
             regime: regime.clone(),
             dir,
-            observed,
+            observed: demos.without_actions(),
+            recorded: demos,
+            expert: expert_return,
             demo,
             bc,
             random,
@@ -343,38 +370,46 @@ enum JobResult {
 fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -> Vec<IlpoRunKey> {
     let mut runs: Vec<IlpoRunKey> = (0..settings)
         .flat_map(|setting| {
-            (0..experiment.seeds as u64).map(move |seed| IlpoRunKey {
+            (0..experiment.seeds as u64).map(move |i| IlpoRunKey {
                 setting,
                 latents: None,
-                seed,
+                seed: experiment.seed + i,
             })
         })
         .collect();
     let default_latents = experiment.ilpo.num_latents.unwrap_or(num_actions);
     for &z in &experiment.sweep_latents {
         if z != default_latents || experiment.sweep_seeds > experiment.seeds {
-            runs.extend((0..experiment.sweep_seeds as u64).map(|seed| IlpoRunKey {
+            runs.extend((0..experiment.sweep_seeds as u64).map(|i| IlpoRunKey {
                 setting: 0,
                 latents: Some(z),
-                seed,
+                seed: experiment.seed + i,
             }));
         }
     }
     runs
 }
 
-/// The step-1 training a run uses: its own, or its setting's shared one (seed 0).
+/// The step-1 training a run uses: its own, or its setting's shared one (the first seed's).
 fn latent_job_of(experiment: &IlpoExperiment, run: IlpoRunKey) -> IlpoRunKey {
     if experiment.shared_latent_policy {
-        IlpoRunKey { seed: 0, ..run }
+        IlpoRunKey {
+            seed: experiment.seed,
+            ..run
+        }
     } else {
         run
     }
 }
 
 fn ilpo_config(experiment: &IlpoExperiment, latents: Option<usize>) -> IlpoConfig {
+    let epochs = match latents {
+        Some(_) => experiment.sweep_epochs.unwrap_or(experiment.ilpo.epochs),
+        None => experiment.ilpo.epochs,
+    };
     IlpoConfig {
         num_latents: latents.or(experiment.ilpo.num_latents),
+        epochs,
         ..experiment.ilpo.clone()
     }
 }
@@ -403,8 +438,7 @@ fn run_pool(
             Some(z) => format!("scratch/sweep_{z}_{}", job.seed),
         };
         train_latent_model(
-            &s.observed,
-            &s.env_name,
+            s,
             &ilpo_config(experiment, job.latents),
             job.seed,
             &s.dir.join(scratch),
@@ -422,7 +456,10 @@ fn run_pool(
         })
         .collect();
     jobs.extend((0..settings.len()).flat_map(|setting| {
-        (0..experiment.seeds as u64).map(move |seed| Job::Bco { setting, seed })
+        (0..experiment.seeds as u64).map(move |i| Job::Bco {
+            setting,
+            seed: experiment.seed + i,
+        })
     }));
     // BCO first: each BCO run is longer than one remapping.
     jobs.sort_by_key(|job| matches!(job, Job::Ilpo { .. }));
@@ -449,6 +486,7 @@ fn run_pool(
                 &experiment.bco,
                 seed,
                 device,
+                &mut StepProgress::silent(),
             )?;
             Ok(JobResult::Bco(outcome.curve))
         }
@@ -487,7 +525,22 @@ fn write_setting(
         .find(|p| p.1 >= setting.demo)
         .map(|p| p.0 as usize);
     let best_mean = ilpo_mean.iter().map(|p| p.1).reduce(f64::max);
+    // The whole remapping's level, not one noisy point: the mean curve over t = 100..1000.
+    let late: Vec<f64> = ilpo_mean
+        .iter()
+        .filter(|p| (100.0..=1000.0).contains(&p.0))
+        .map(|p| p.1)
+        .collect();
+    let mean_100_1000 = (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64);
     let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(bco_runs));
+    // Runs sharing a step-1 network count its training once.
+    let mut step1_times: Vec<f64> = ilpo_runs
+        .iter()
+        .map(|r| r.step1_seconds_per_epoch)
+        .collect();
+    step1_times.dedup();
+    let step1_seconds_per_epoch = (!step1_times.is_empty())
+        .then(|| step1_times.iter().sum::<f64>() / step1_times.len() as f64);
     let figure = format!("ilpo/{env_name}/{regime}/returns.png");
     let reference = |label: &str, value: f64| Reference {
         label: label.into(),
@@ -500,29 +553,59 @@ fn write_setting(
         "greedy return",
         &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", bco_runs)],
         &[
+            reference("expert", setting.expert),
             reference("demonstrations", setting.demo),
             reference("BC", setting.bc),
             reference("random", setting.random),
         ],
     )?;
-    report.figure(&format!("{env_name}, {regime}"), &figure);
+    report.figure(
+        &format!("{env_name}, {regime} demonstrations: greedy return over env steps (Fig. 26)"),
+        &figure,
+    );
     let row = vec![
         format!("{env_name} {regime}"),
         cell(ilpo),
+        cell(mean_100_1000),
         cell(best_mean),
         cell(bco),
         cell(Some(setting.bc)),
+        cell(Some(setting.expert)),
         cell(Some(setting.demo)),
         cell(Some(setting.random)),
         steps_to_demo.map_or("not reached".into(), |s| s.to_string()),
+        step1_seconds_per_epoch.map_or("-".into(), |s| format!("{s:.2}")),
     ];
-    let summary = json!({
-        "ilpo": ilpo, "ilpo_best_mean": best_mean, "bco": bco, "bc": setting.bc,
-        "demo": setting.demo, "random": setting.random,
+    // Each seed's own level over t = 100..1000, for the claims' intervals.
+    let mean_100_1000_per_seed: Vec<f64> = ilpo_curves
+        .iter()
+        .filter_map(|run| {
+            let late: Vec<f64> = run
+                .iter()
+                .filter(|p| (100..=1000).contains(&p.env_steps))
+                .map(|p| p.eval_return_mean)
+                .collect();
+            (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64)
+        })
+        .collect();
+    let mut summary = json!({
+        "ilpo": ilpo, "ilpo_mean_100_1000": mean_100_1000, "ilpo_best_mean": best_mean,
+        "bco": bco, "bc": setting.bc,
+        "expert": setting.expert, "demo": setting.demo, "random": setting.random,
         "steps_to_demo": steps_to_demo,
         "remap_env_steps": experiment.ilpo.remap_env_steps,
+        "step1_epochs": experiment.ilpo.epochs,
+        "step1_seconds_per_epoch": step1_seconds_per_epoch,
         "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
     });
+    let entries = [
+        seed_entries("ilpo", &final_returns(&ilpo_curves)),
+        seed_entries("bco", &final_returns(bco_runs)),
+        seed_entries("ilpo_mean_100_1000", &mean_100_1000_per_seed),
+    ];
+    if let Value::Object(object) = &mut summary {
+        object.extend(entries.into_iter().flatten());
+    }
     Ok((row, summary))
 }
 
@@ -566,7 +649,10 @@ fn write_sweep(
             value: setting.demo,
         }],
     )?;
-    report.figure(&format!("{env_name}: |Z| sweep"), &figure);
+    report.figure(
+        &format!("{env_name}: greedy return for each number of latents |Z| (Fig. 27)"),
+        &figure,
+    );
     Ok(Value::Object(sweep))
 }
 
@@ -589,7 +675,7 @@ pub fn run(
     report.paragraph(&format!(
         "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
          BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean. \
-         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps. ILPO's step 1: {}, {} epochs.",
+         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps. ILPO's step 1: {}, {} epochs ({} for the |Z| sweep).",
         experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes,
         experiment.ilpo.remap_env_steps,
         if experiment.shared_latent_policy {
@@ -598,6 +684,7 @@ pub fn run(
             "each seed trains its own latent policy network"
         },
         experiment.ilpo.epochs,
+        experiment.sweep_epochs.unwrap_or(experiment.ilpo.epochs),
     ));
     // The experts train side by side, one environment per thread.
     let prepared = parallel_map(&experiment.envs, experiment.workers, |env_name| {
@@ -640,12 +727,15 @@ pub fn run(
             &[
                 "setting",
                 "ILPO",
+                "ILPO, mean over t = 100..1000",
                 "ILPO best",
                 "BCO",
                 "BC",
+                "expert",
                 "demonstrations",
                 "random",
                 "ILPO steps to demonstrations",
+                "step 1 s/epoch",
             ],
             &rows,
         );
@@ -691,6 +781,7 @@ mod tests {
             seeds: 2,
             sweep_latents: vec![1, 2],
             sweep_seeds: 1,
+            sweep_epochs: Some(1),
             demo_transitions: 1_000,
             reference_episodes: 2,
             ilpo: IlpoConfig {
@@ -713,6 +804,7 @@ mod tests {
             workers: 2,
             expert_env_steps: Some(1_500),
             shared_latent_policy: false,
+            seed: 0,
         };
         let root = tempfile::tempdir().unwrap();
         let mut report = Report::default();
@@ -726,13 +818,17 @@ mod tests {
         let noisy = &summary["cartpole"]["noisy"];
         for key in [
             "ilpo",
+            "ilpo_mean_100_1000",
             "ilpo_best_mean",
             "bco",
             "bc",
+            "expert",
             "demo",
             "random",
             "steps_to_demo",
             "remap_env_steps",
+            "step1_epochs",
+            "step1_seconds_per_epoch",
             "latent_usage",
         ] {
             assert!(

@@ -2,6 +2,7 @@
 //! section and the figures its issue names into a summary (`null` where a figure was not reached).
 
 pub mod cdpr;
+mod claims;
 pub mod ilpo;
 mod parallel;
 pub mod platformer;
@@ -10,7 +11,9 @@ pub mod prf;
 pub mod pvo;
 pub mod pvo_rl;
 mod report;
+pub mod statistics;
 
+pub use claims::{Claim, check_claims, write_claims};
 pub use parallel::parallel_map;
 pub use report::Report;
 
@@ -65,6 +68,13 @@ pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
 /// Mean return of the last point of each run (runs share their evaluation steps).
 pub fn final_mean(runs: &[Vec<CurvePoint>]) -> Option<f64> {
     mean_curve(runs).last().map(|p| p.1)
+}
+
+/// The return of the last point of each run: one value per seed, for intervals.
+pub fn final_returns(runs: &[Vec<CurvePoint>]) -> Vec<f64> {
+    runs.iter()
+        .filter_map(|run| run.last().map(|p| p.eval_return_mean))
+        .collect()
 }
 
 #[cfg(test)]

@@ -3,12 +3,13 @@
 //! per latent (Fig. 30), the environment's speed and the expert's success on unseen levels.
 
 use super::platformer_pvo::{self, PlatformerPvoExperiment, PvoPreparation};
-use super::{Report, mean_curve, parallel_map, success_curve};
+use super::statistics::seed_entries;
+use super::{Report, final_returns, mean_curve, parallel_map, success_curve};
 use crate::bco::{BcoConfig, train_bco};
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::evaluation::{CurvePoint, evaluate};
 use crate::ilpo::{IlpoConfig, LatentDistance, remap_actions, train_latent_policy};
-use crate::learner::{Dashboard, TrainingPlan};
+use crate::learner::{Dashboard, StepProgress, TrainingPlan};
 use crate::observations::stack;
 use crate::plot::{Curve, Reference, learning_curves};
 use crate::policy::RandomPolicy;
@@ -22,13 +23,14 @@ use perceptual_goals_envs::platformer::{
 use perceptual_goals_envs::{Difficulty, Env, Observation, Platformer, PlatformerConfig};
 use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
 use rand::SeedableRng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 use std::time::Instant;
 
 /// The scale of a run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlatformerExperiment {
     /// Side of the observation pictures in pixels (CoinRun's 64).
     pub image_side: usize,
@@ -58,6 +60,9 @@ pub struct PlatformerExperiment {
     pub pvo: PlatformerPvoExperiment,
     /// Threads running trainings side by side.
     pub workers: usize,
+    /// The first seed of the ILPO, BCO and DQN runs: run `i` takes `seed + i` (levels and
+    /// demonstrations stay the same).
+    pub seed: u64,
 }
 
 impl PlatformerExperiment {
@@ -69,14 +74,14 @@ impl PlatformerExperiment {
             image_side: 64,
             max_steps: 1000,
             // With CoinRun's small patches, ILPO's latents did not tell the expert's actions
-            // apart (examples/ilpo_platformer_diagnosis.rs); with these they do.
+            // apart (examples/diagnostics/ilpo_platformer_diagnosis.rs); with these they do.
             velocity_patch: 4,
             easy_level: 0,
             // Under the evaluations' 10% random actions the expert reaches the coin on this
             // level 19 and 16 times in 20, against 10 and 11 on level 0, in two surveys with
-            // different random actions (examples/platformer_level_survey.rs, levels 0-39 and
-            // 0-3): a success rate there measures the imitation more than how often a random
-            // action throws the level away.
+            // different random actions (examples/diagnostics/platformer_level_survey.rs, levels
+            // 0-39 and 0-3): a success rate there measures the imitation more than how often a
+            // random action throws the level away.
             hard_level: 3,
             seeds: 10,
             demo_episodes: 1000,
@@ -95,15 +100,16 @@ impl PlatformerExperiment {
                 exploration: 0.2,
                 // With step 1's latents separating the expert's actions (a remapping playing
                 // each latent's most frequent demonstrated action scored 0.85), the unweighted
-                // remapping ended at 0.00 (examples/ilpo_platformer_diagnosis.rs).
+                // remapping ended at 0.00 (examples/diagnostics/ilpo_platformer_diagnosis.rs).
                 remap_importance_weights: true,
                 eval_exploration: 0.1,
                 // Eq. 43, in pixels: with eq. 44 the closest latent in E_p's embedding did not
                 // tell the expert's actions apart in our runs, while in pixels it did
-                // (examples/ilpo_platformer_diagnosis.rs).
+                // (examples/diagnostics/ilpo_platformer_diagnosis.rs).
                 latent_distance: LatentDistance::State,
                 eval_every: 200,
                 eval_episodes: 10,
+                ..IlpoConfig::default()
             },
             bco: BcoConfig {
                 env_steps: 2200,
@@ -118,6 +124,7 @@ impl PlatformerExperiment {
             },
             pvo: PlatformerPvoExperiment::full(),
             workers: 2,
+            seed: 0,
         }
     }
 
@@ -259,18 +266,18 @@ pub fn run(
     // Stage 2: every remapping, BCO and DQN run, side by side.
     let trainings: Vec<Training> = (0..settings.len())
         .flat_map(|level| {
-            (0..experiment.seeds as u64).flat_map(move |seed| {
+            (0..experiment.seeds as u64).flat_map(move |i| {
                 [true, false].map(|is_ilpo| Training::Imitation {
                     level,
                     is_ilpo,
-                    seed,
+                    seed: experiment.seed + i,
                 })
             })
         })
         .chain(
             platformer_pvo::runs(&experiment.pvo)
                 .into_iter()
-                .map(|(method, seed)| Training::Pvo(method, seed)),
+                .map(|(method, level)| Training::Pvo(method, level)),
         )
         .collect();
     let curves = parallel_map(&trainings, experiment.workers, |&training| match training {
@@ -279,9 +286,14 @@ pub fn run(
             is_ilpo,
             seed,
         } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
-        Training::Pvo(method, seed) => {
-            platformer_pvo::dqn_run(&experiment.pvo, &pvo, method, seed, device)
-        }
+        Training::Pvo(method, level) => platformer_pvo::dqn_run(
+            &experiment.pvo,
+            &pvo,
+            method,
+            level,
+            experiment.seed + level,
+            device,
+        ),
     })?;
 
     let mut summary = serde_json::Map::new();
@@ -313,8 +325,19 @@ pub fn run(
         let share = |curve: &[(f64, f64, f64)]| {
             final_of(curve).map_or("no evaluation".into(), |v| format!("{v:.2}"))
         };
-        ilpo.insert(name.into(), json!({ "success": final_of(&ilpo_curve) }));
-        bco.insert(name.into(), json!({ "success": final_of(&bco_curve) }));
+        let with_seeds = |success: Option<f64>, runs: Vec<Vec<CurvePoint>>| {
+            let mut entry = serde_json::Map::from_iter([("success".to_string(), json!(success))]);
+            entry.extend(seed_entries("success", &final_returns(&runs)));
+            Value::Object(entry)
+        };
+        ilpo.insert(
+            name.into(),
+            with_seeds(final_of(&ilpo_curve), runs_of(true)),
+        );
+        bco.insert(
+            name.into(),
+            with_seeds(final_of(&bco_curve), runs_of(false)),
+        );
         rows.push(vec![
             name.to_string(),
             share(&ilpo_curve),
@@ -491,6 +514,7 @@ fn imitation_run(
             &experiment.ilpo,
             seed,
             device,
+            &mut StepProgress::silent(),
         )?
         .curve
     } else {
@@ -501,6 +525,7 @@ fn imitation_run(
             &experiment.bco,
             seed,
             device,
+            &mut StepProgress::silent(),
         )?
         .curve
     };
@@ -712,6 +737,7 @@ mod tests {
                 },
             },
             workers: 2,
+            seed: 0,
         };
         let root = tempfile::tempdir().unwrap();
         let mut report = Report::default();

@@ -2,7 +2,8 @@
 //! expert's frames on training levels, then DQN on unseen levels with the sparse coin reward
 //! against DQN with PVO value or PVO shaping.
 
-use super::{Report, mean_curve, one_epoch_plan, parallel_map};
+use super::statistics::seed_entries;
+use super::{Report, final_returns, mean_curve, one_epoch_plan, parallel_map};
 use crate::Result;
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::dqn::{DqnConfig, NetworkConfig};
@@ -16,12 +17,13 @@ use burn::prelude::*;
 use perceptual_goals_envs::platformer::{COIN_REWARD, LevelSplit, PlatformerExpertOptions};
 use perceptual_goals_envs::{Env, FixedReset, Platformer, PlatformerConfig};
 use perceptual_goals_models::ValueNetwork;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
 /// What the PVO comparison runs.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlatformerPvoExperiment {
     /// Easy training levels the expert plays once each for the value network's frames.
     pub demo_levels: usize,
@@ -76,7 +78,7 @@ impl PlatformerPvoExperiment {
 /// A gradient step every 4 environment steps, as in the DQN paper, whose DQN A.3 names. With a
 /// step every environment step a quick run of 15,000 steps took 96-115 s, two side by side on
 /// two cores; every 4 steps over 30,000, 61-87 s, and shaping still ended above sparse
-/// (examples/platformer_pvo_probe.rs).
+/// (examples/diagnostics/platformer_pvo_probe.rs).
 fn platformer_dqn(total_env_steps: usize, network: NetworkConfig) -> DqnConfig {
     DqnConfig {
         network,
@@ -131,7 +133,7 @@ pub fn prepare(
     })
 }
 
-/// Every (method, seed) DQN run of the comparison, in the order [`summarize`] takes them.
+/// Every (method, unseen level) DQN run of the comparison, in the order [`summarize`] takes them.
 pub fn runs(experiment: &PlatformerPvoExperiment) -> Vec<(PvoRlMethod, u64)> {
     experiment
         .methods
@@ -140,20 +142,21 @@ pub fn runs(experiment: &PlatformerPvoExperiment) -> Vec<(PvoRlMethod, u64)> {
         .collect()
 }
 
-/// One DQN run of `method` on unseen level `seed`: its evaluation return curve.
+/// One DQN run of `method` on unseen level `level` with `seed`: its evaluation return curve.
 pub fn dqn_run(
     experiment: &PlatformerPvoExperiment,
     prepared: &PvoPreparation,
     method: PvoRlMethod,
+    level: u64,
     seed: u64,
     device: &Device,
 ) -> Result<Vec<CurvePoint>> {
     let started = std::time::Instant::now();
     let unseen = &prepared.unseen;
-    let mut env = FixedReset::new(Platformer::new(unseen.clone())?, seed);
+    let mut env = FixedReset::new(Platformer::new(unseen.clone())?, level);
     let make_eval = || -> Box<dyn Env> {
         let game = Platformer::new(unseen.clone()).expect("validated above");
-        Box::new(FixedReset::new(game, seed))
+        Box::new(FixedReset::new(game, level))
     };
     let needs_value = method != PvoRlMethod::Sparse;
     let outcome = pvo_dqn_run(
@@ -165,6 +168,7 @@ pub fn dqn_run(
         COIN_REWARD,
         seed,
         device,
+        &mut (),
     )?;
     let curve: Vec<CurvePoint> = outcome
         .evaluations
@@ -192,8 +196,8 @@ pub fn run(
     report: &mut Report,
 ) -> Result<Value> {
     let prepared = prepare(experiment, game, out, device)?;
-    let finished = parallel_map(&runs(experiment), workers, |&(method, seed)| {
-        dqn_run(experiment, &prepared, method, seed, device)
+    let finished = parallel_map(&runs(experiment), workers, |&(method, level)| {
+        dqn_run(experiment, &prepared, method, level, level, device)
     })?;
     summarize(experiment, &prepared, &finished, out, report)
 }
@@ -226,10 +230,12 @@ pub fn summarize(
         let curve = mean_curve(&runs);
         let final_return = curve.last().map(|p| p.1);
         let mean_return = mean(&curve.iter().map(|p| p.1).collect::<Vec<_>>());
-        summary.insert(
-            method.name().into(),
-            json!({ "final_return": final_return, "mean_return": mean_return }),
-        );
+        let mut entry = serde_json::Map::from_iter([
+            ("final_return".to_string(), json!(final_return)),
+            ("mean_return".to_string(), json!(mean_return)),
+        ]);
+        entry.extend(seed_entries("final_return", &final_returns(&runs)));
+        summary.insert(method.name().into(), Value::Object(entry));
         rows.push(vec![
             method.name().to_string(),
             super::report::cell(final_return),
@@ -269,7 +275,7 @@ pub fn summarize(
             .join(" / ")
     ));
     report.table(&["DQN", "final return", "mean return over the run"], &rows);
-    report.figure("Evaluation return on unseen levels", figure);
+    report.figure("Evaluation return on unseen levels (Fig. 23)", figure);
     Ok(Value::Object(summary))
 }
 

@@ -1,6 +1,7 @@
 //! Chapter 4's experiment: a robot face learns happiness and surprise with DQN, from the
 //! standard reward, the motion PRF and the face PRF (Fig. 8-12).
 
+use super::statistics::seed_entries;
 use super::{Report, mean_curve, parallel_map};
 use crate::Result;
 use crate::atomic::write_png;
@@ -14,35 +15,42 @@ use burn::prelude::*;
 use perceptual_goals_envs::face::{
     Expression, FaceAction, FaceState, HumanStyle, render_human_face,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
 /// The scale of a reproduction.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PrfExperiment {
     /// The task and DQN settings shared by every run (the episodes are in `task.dqn`).
     pub task: FaceTaskConfig,
     /// Runs per (expression, reward).
     pub seeds: usize,
     /// The remedy section 4.3.2 suggests for surprise, a motion template that decays faster:
-    /// the agent template's `delta` in this variant (the default is |S| / 3).
+    /// the agent template's `delta` in this variant, in its `duration_units` (the default
+    /// `delta` is |S| / 3 = 6.67 frames; the variant's |S| / 6 halves it).
     pub fast_decay_duration: f32,
     /// Episodes averaged in the reward and distance curves.
     pub smoothing: usize,
     /// Runs trained side by side.
     pub workers: usize,
+    /// The first seed: run `i` of a setting takes `seed + i`.
+    pub seed: u64,
 }
 
 impl PrfExperiment {
     /// The dissertation's scale: 2500 episodes x 3 runs.
     pub fn full() -> Self {
+        let task = FaceTaskConfig::appendix(2500);
+        let sequence = (task.lead_in + task.face.episode_steps) as f32;
         Self {
-            task: FaceTaskConfig::appendix(2500),
+            fast_decay_duration: sequence / 6.0,
+            task,
             seeds: 3,
-            fast_decay_duration: 0.5,
             smoothing: 50,
             workers: 2,
+            seed: 0,
         }
     }
 
@@ -84,7 +92,7 @@ fn jobs(experiment: &PrfExperiment) -> Vec<Job> {
         fast,
     ));
     let mut jobs = Vec::new();
-    for seed in 0..experiment.seeds as u64 {
+    for seed in (0..experiment.seeds as u64).map(|i| experiment.seed + i) {
         for (expression, kind, label, task) in &variants {
             jobs.push(Job {
                 expression: *expression,
@@ -125,10 +133,12 @@ pub fn run(
             &job.task,
             job.seed,
             device,
+            &mut (),
         )
     })?;
 
     let mut summary = serde_json::Map::new();
+    let mut per_seed = serde_json::Map::new();
     let mut rows = Vec::new();
     for expression in Expression::ALL {
         let goal = goals_of(expression);
@@ -143,6 +153,7 @@ pub fn run(
             "neutral".into(),
             json!(FaceState::NEUTRAL.distance(&goal.standard)),
         );
+        let mut seeds = serde_json::Map::new();
         let mut best_rows = Vec::new();
         let mut distance_curves = Vec::new();
         for label in &labels {
@@ -152,6 +163,7 @@ pub fn run(
                 .collect();
             let finals: Vec<f64> = group.iter().map(|(_, r)| r.goal_state_distance).collect();
             distances.insert((*label).into(), json!(mean(&finals)));
+            seeds.extend(seed_entries(label, &finals));
             let first = group[0];
             rows.push(vec![
                 expression.name().to_string(),
@@ -199,6 +211,7 @@ pub fn run(
             &file,
         );
         summary.insert(name.into(), Value::Object(distances));
+        per_seed.insert(name.into(), Value::Object(seeds));
     }
     report.table(
         &[
@@ -210,9 +223,10 @@ pub fn run(
         ],
         &rows,
     );
-    report_checks(&summary, report);
     Ok(json!({
         "goal_state_distance": summary,
+        "goal_state_distance_seeds": per_seed,
+        "motion_template_delta_units": experiment.task.agent_template.duration_units.name(),
         "runs": runs.iter().zip(&jobs).map(|(r, j)| json!({
             "expression": j.expression.name(),
             "reward": j.label,
@@ -224,37 +238,6 @@ pub fn run(
         })).collect::<Vec<_>>(),
         "config": experiment,
     }))
-}
-
-/// The figures the issue asks of the happiness motion PRF, stated plainly in the report.
-fn report_checks(summary: &serde_json::Map<String, Value>, report: &mut Report) {
-    let get = |e: &str, k: &str| {
-        summary
-            .get(e)
-            .and_then(|v| v.get(k))
-            .and_then(Value::as_f64)
-    };
-    if let (Some(motion), Some(standard), Some(neutral)) = (
-        get("happiness", "motion"),
-        get("happiness", "standard"),
-        get("happiness", "neutral"),
-    ) {
-        let closer = if motion < neutral {
-            "closer"
-        } else {
-            "not closer"
-        };
-        let within = if motion <= 1.5 * standard {
-            "met"
-        } else {
-            "not met"
-        };
-        report.paragraph(&format!(
-            "Happiness, motion PRF: final face at {motion:.3} from the standard goal, against \
-             {neutral:.3} for the neutral face ({closer}); the standard reward's is {standard:.3}, \
-             and the target of at most 1.5 times it is {within}."
-        ));
-    }
 }
 
 fn unique<T: PartialEq + Copy>(items: impl Iterator<Item = T>) -> Vec<T> {

@@ -19,12 +19,13 @@ use burn::prelude::*;
 use perceptual_goals_envs::maze::{ExpertOptions, MazeFamily};
 use perceptual_goals_envs::pouring::PouringConfig;
 use perceptual_goals_models::{ValueNetwork, ValuePlannerConfig};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
 /// What one reproduction trains and scores.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PvoExperiment {
     /// A* demonstrations per maze family (the dissertation: 1000).
     pub maze_episodes: usize,
@@ -44,6 +45,7 @@ pub struct PvoExperiment {
     pub rl: PvoRlExperiment,
     /// Trainings run at once: the four maze value networks, then the DQN runs.
     pub workers: usize,
+    /// Seed of the value networks, and the first seed of the RL runs (run `i`: `seed + i`).
     pub seed: u64,
 }
 
@@ -211,7 +213,7 @@ pub fn maze_values(
         write_png(&out.join(&file), &heat_map(map))?;
         report.figure(
             &format!(
-                "{name} maze, unseen 25x25 level {level}: value_spearman {:.3}",
+                "{name} maze, unseen 25x25 level {level}: value_spearman {:.3} (Fig. 20)",
                 map.spearman.unwrap_or(0.0)
             ),
             &file,
@@ -363,6 +365,7 @@ pub fn run(
     let rl = pvo_rl::run(
         &experiment.rl,
         &values,
+        experiment.seed,
         experiment.workers,
         out,
         device,

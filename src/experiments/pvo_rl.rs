@@ -2,7 +2,8 @@
 //! and PVO shaping, one unseen maze per seed, with values learned from the A* expert; then
 //! shaping again with values learned from the sub-optimal expert (robustness).
 
-use super::{Report, mean_curve, parallel_map, success_curve};
+use super::statistics::seed_entries;
+use super::{Report, final_returns, mean_curve, parallel_map, success_curve};
 use crate::Result;
 use crate::evaluation::{CurvePoint, mean};
 use crate::plot::{Curve, learning_curves};
@@ -34,10 +35,12 @@ pub struct RlValues<'a> {
 
 /// Runs every method (and shaping with the sub-optimal values), draws success and return
 /// curves into `out/pvo/`, and returns the summary's `rl` and `rl_suboptimal` objects.
-/// `workers` runs train at once.
+/// Run `i` of a method plays unseen level `i` with seed `first_seed + i`; `workers` runs train
+/// at once.
 pub fn run(
     experiment: &PvoRlExperiment,
     values: &RlValues,
+    first_seed: u64,
     workers: usize,
     out: &Path,
     device: &Device,
@@ -52,11 +55,20 @@ pub fn run(
         jobs.push(("shaping_suboptimal", PvoRlMethod::Shaping, Some(suboptimal)));
     }
     let runs_to_make: Vec<(usize, u64)> = (0..jobs.len())
-        .flat_map(|job| (0..experiment.seeds as u64).map(move |seed| (job, seed)))
+        .flat_map(|job| (0..experiment.seeds as u64).map(move |level| (job, level)))
         .collect();
-    let finished = parallel_map(&runs_to_make, workers, |&(job, seed)| {
+    let finished = parallel_map(&runs_to_make, workers, |&(job, level)| {
         let (_, method, value) = jobs[job];
-        let outcome = maze_rl_run(&experiment.maze, method, value, seed, seed, device)?;
+        let seed = first_seed + level;
+        let outcome = maze_rl_run(
+            &experiment.maze,
+            method,
+            value,
+            level,
+            seed,
+            device,
+            &mut (),
+        )?;
         Ok(outcome
             .evaluations
             .iter()
@@ -100,14 +112,13 @@ pub fn run(
             shown(final_success, 2),
             shown(final_return, 1),
         ]);
-        rl.insert(
-            name.into(),
-            json!({
-                "steps_to_90": steps_to_90,
-                "final_success": final_success,
-                "final_return": final_return,
-            }),
-        );
+        let mut entry = serde_json::Map::from_iter([
+            ("steps_to_90".to_string(), json!(steps_to_90)),
+            ("final_success".to_string(), json!(final_success)),
+            ("final_return".to_string(), json!(final_return)),
+        ]);
+        entry.extend(seed_entries("final_return", &final_returns(&runs)));
+        rl.insert(name.into(), Value::Object(entry));
         success_curves.push(Curve {
             label: name.into(),
             points: success,
@@ -153,14 +164,21 @@ pub fn run(
         ],
         &rows,
     );
-    report.figure("Greedy success rate", "pvo/rl_success.png");
-    report.figure("Greedy return", "pvo/rl_return.png");
-    let suboptimal = values
-        .suboptimal
-        .map(|_| (sparse_returns, mean_curve(&runs_of("shaping_suboptimal"))));
+    report.figure(
+        "Greedy success rate on unseen mazes (as Fig. 23 on CoinRun)",
+        "pvo/rl_success.png",
+    );
+    report.figure(
+        "Greedy return on unseen mazes (as Fig. 23 on CoinRun)",
+        "pvo/rl_return.png",
+    );
+    let suboptimal = values.suboptimal.map(|_| {
+        let shaping_runs = runs_of("shaping_suboptimal");
+        (sparse_returns, mean_curve(&shaping_runs), shaping_runs)
+    });
     let rl_suboptimal = match suboptimal {
         None => Value::Null,
-        Some((sparse, shaping)) => {
+        Some((sparse, shaping, shaping_runs)) => {
             learning_curves(
                 &out.join("pvo/rl_suboptimal_return.png"),
                 &format!("{title}, values from the sub-optimal expert"),
@@ -179,14 +197,20 @@ pub fn run(
                 &[],
             )?;
             report.figure(
-                "PVO shaping with values learned from the sub-optimal expert",
+                "PVO shaping with values learned from the sub-optimal expert (as Fig. 23)",
                 "pvo/rl_suboptimal_return.png",
             );
+            let entry = |curve: &[(f64, f64, f64)], runs: &[Run]| {
+                let mut entry = serde_json::Map::from_iter([
+                    ("final_return".to_string(), json!(curve.last().map(|p| p.1))),
+                    ("mean_return".to_string(), json!(mean_of(curve))),
+                ]);
+                entry.extend(seed_entries("final_return", &final_returns(runs)));
+                Value::Object(entry)
+            };
             json!({
-                "sparse": { "final_return": sparse.last().map(|p| p.1),
-                            "mean_return": mean_of(&sparse) },
-                "shaping": { "final_return": shaping.last().map(|p| p.1),
-                             "mean_return": mean_of(&shaping) },
+                "sparse": entry(&sparse, &runs_of("sparse")),
+                "shaping": entry(&shaping, &shaping_runs),
             })
         }
     };

@@ -43,6 +43,11 @@ impl Report {
             .push_str(&format!("![{caption}]({relative_path})\n\n"));
     }
 
+    /// The Markdown so far.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
     pub fn write(&self, path: &Path) -> Result<()> {
         write_atomic(path, self.text.as_bytes())
     }
