@@ -6,6 +6,7 @@ use crate::adam::tensorflow_adam;
 use crate::data::Demonstrations;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
+use crate::learner::StepProgress;
 use crate::observations::stack;
 use crate::policy::{Policy, argmax_rows, check_random_action_shares};
 use crate::replay::ReplayBuffer;
@@ -141,6 +142,7 @@ pub fn train_bco(
     config: &BcoConfig,
     seed: u64,
     device: &Device,
+    progress: &mut StepProgress,
 ) -> Result<BcoOutcome> {
     let spec = env.spec();
     demos.check_space(spec.observation, &spec.name)?;
@@ -198,6 +200,7 @@ pub fn train_bco(
             play.step(action, &mut buffer)?;
             env_steps += 1;
         }
+        progress.set(env_steps as u64);
         // Inverse dynamics on all the agent's experience so far.
         for _ in 0..config.gradient_steps {
             let batch = buffer.sample(config.batch_size, &mut rng, &inner);
@@ -206,9 +209,11 @@ pub fn train_bco(
             let loss = inverse.loss(s, n, batch.actions.autodiff());
             let grads = GradientsParams::from_grads(loss.backward(), &inverse);
             inverse = inverse_optim.step(config.learning_rate, inverse, grads);
+            progress.set(env_steps as u64);
         }
         // Label the expert's transitions, then clone the labels.
         let labels = label_expert(&inverse.valid(), &expert, spec.observation, &inner);
+        let mut policy_loss = None;
         for _ in 0..config.gradient_steps {
             let picks: Vec<usize> = (0..config.batch_size)
                 .map(|_| rng.random_range(0..expert.len()))
@@ -220,8 +225,13 @@ pub fn train_bco(
                 Tensor::<1, Int>::from_data(TensorData::new(actions, [config.batch_size]), &inner)
                     .autodiff();
             let loss = policy.loss(s, a);
+            policy_loss = Some(loss.clone());
             let grads = GradientsParams::from_grads(loss.backward(), &policy);
             policy = policy_optim.step(config.learning_rate, policy, grads);
+            progress.set(env_steps as u64);
+        }
+        if let Some(loss) = policy_loss.take() {
+            progress.set_loss(loss.into_scalar::<f32>() as f64);
         }
         agent = BcoAgent {
             policy: policy.valid(),
@@ -236,7 +246,7 @@ pub fn train_bco(
         {
             continue;
         }
-        curve.push(CurvePoint::new(
+        let point = CurvePoint::new(
             env_steps,
             &evaluate_exploring(
                 make_eval_env,
@@ -245,7 +255,12 @@ pub fn train_bco(
                 seed,
                 config.eval_exploration,
             ),
+        );
+        progress.report(format!(
+            "env_steps {:>7}  eval {:8.2} ± {:6.2}",
+            point.env_steps, point.eval_return_mean, point.eval_return_std
         ));
+        curve.push(point);
     }
     Ok(BcoOutcome {
         agent: BcoAgent {

@@ -21,7 +21,7 @@ impl DeviceChoice {
     pub fn device(self) -> Result<Device, Error> {
         match self {
             #[allow(deprecated)]
-            // NdArray is deprecated upstream; the design card keeps it for tests
+            // NdArray is deprecated upstream; the unit tests run on it, as the crate promises
             DeviceChoice::Ndarray => Ok(Device::ndarray()),
             DeviceChoice::Flex => Ok(Device::flex()),
             DeviceChoice::Wgpu => wgpu_device(),

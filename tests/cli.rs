@@ -4,10 +4,48 @@ use std::path::Path;
 use std::process::Command;
 
 fn pgs(args: &[&str]) -> std::process::Output {
+    pgs_with_env(args, &[])
+}
+
+fn pgs_with_env(args: &[&str], env: &[(&str, &str)]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_pgs"))
         .args(args)
+        .envs(env.iter().copied())
         .output()
         .expect("pgs runs")
+}
+
+#[test]
+fn every_training_subcommand_takes_the_common_flags() {
+    let subcommands: [&[&str]; 10] = [
+        &["dqn"],
+        &["bc"],
+        &["bco"],
+        &["ilpo"],
+        &["pvo", "train"],
+        &["pvo", "rl"],
+        &["cdpr", "train"],
+        &["cdpr", "rl"],
+        &["prf"],
+        &["reproduce"],
+    ];
+    for subcommand in subcommands {
+        let run = pgs(&[subcommand, &["--help"]].concat());
+        assert!(run.status.success(), "pgs {subcommand:?} --help");
+        let help = String::from_utf8_lossy(&run.stdout);
+        for flag in ["--seed", "--device", "--out", "--config", "--no-tui"] {
+            let listed = help.lines().any(|line| {
+                line.trim_start()
+                    .strip_prefix(flag)
+                    .is_some_and(|rest| rest.is_empty() || rest.starts_with([' ', '<']))
+            });
+            assert!(
+                listed,
+                "pgs {} --help lacks {flag}:\n{help}",
+                subcommand.join(" ")
+            );
+        }
+    }
 }
 
 fn json(path: &Path) -> serde_json::Value {
@@ -55,7 +93,8 @@ fn dqn_writes_the_output_contract_and_resumes() {
         "eval_return_std",
         "eval_episodes",
     ] {
-        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+        let value = summary.get(key).filter(|v| !v.is_null());
+        assert!(value.is_some(), "summary.json lacks {key}: {summary}");
     }
     assert_eq!(summary["env_steps_total"], 1000);
     assert_eq!(
@@ -82,12 +121,30 @@ fn dqn_writes_the_output_contract_and_resumes() {
         "{stdout}"
     );
     assert_eq!(json(&out.join("summary.json"))["env_steps_total"], 1500);
+    // The resumed run keeps the two saved evaluations as they were and adds a third at 1500 env
+    // steps, counting gradient steps and episodes on from the checkpoint's.
+    let resumed_metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = resumed_metrics
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let before: Vec<&str> = metrics.lines().collect();
     assert_eq!(
-        std::fs::read_to_string(out.join("metrics.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        4
+        resumed_metrics.lines().take(3).collect::<Vec<_>>(),
+        before,
+        "the saved evaluations are kept"
+    );
+    assert_eq!(rows.len(), 3, "{resumed_metrics}");
+    let (saved, third) = (&rows[1], &rows[2]);
+    assert_eq!(third[0], 1500.0, "{resumed_metrics}");
+    assert!(
+        third[3] > saved[3] && third[4] >= saved[4],
+        "gradient steps and episodes continue from the checkpoint's:\n{resumed_metrics}"
     );
 
     let eval = pgs(&[
@@ -252,6 +309,29 @@ fn bad_input_gets_a_clear_error() {
         !run.status.success() && stderr.contains("gamma"),
         "{stderr}"
     );
+
+    // A reproduction's configuration is checked before any work: a misspelt experiment table,
+    // then a misspelt key inside a known one.
+    for (text, named) in [
+        ("[ilpoo]\nseeds = 2\n", "[ilpoo]"),
+        ("[ilpo]\nseedz = 2\n", "seedz"),
+    ] {
+        std::fs::write(&config, text).unwrap();
+        let run = pgs(&[
+            "reproduce",
+            "ilpo",
+            "--quick",
+            "--out",
+            out,
+            "--config",
+            config.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            !run.status.success() && stderr.contains("bad.toml") && stderr.contains(named),
+            "{stderr}"
+        );
+    }
 }
 
 #[test]
@@ -274,24 +354,39 @@ fn pvo_train_learns_from_png_frame_folders_and_names_bad_sources() {
     let config = dir.path().join("tiny.toml");
     std::fs::write(&config, "filters = [4, 4, 4, 4, 4]\n").unwrap();
     let out = dir.path().join("run");
-    let run = pgs(&[
-        "pvo",
-        "train",
-        "--demos",
-        dir.path().join("videos").to_str().unwrap(),
-        "--steps",
-        "20",
-        "--device",
-        "ndarray",
-        "--config",
-        config.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    // A progress line at every batch instead of every 30 s.
+    let run = pgs_with_env(
+        &[
+            "pvo",
+            "train",
+            "--demos",
+            dir.path().join("videos").to_str().unwrap(),
+            "--steps",
+            "20",
+            "--device",
+            "ndarray",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-tui",
+        ],
+        &[("PGS_PROGRESS_SECONDS", "0")],
+    );
     assert!(
         run.status.success(),
         "{}",
         String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    let progress = lines
+        .iter()
+        .position(|l| l.contains("items ") && l.contains("eta"));
+    let end = lines.iter().position(|l| l.starts_with("value_spearman"));
+    assert!(
+        matches!((progress, end), (Some(p), Some(e)) if p < e),
+        "a progress line before the training ends:\n{stdout}"
     );
     let summary = json(&out.join("summary.json"));
     assert_eq!(summary["method"], "pvo");

@@ -33,24 +33,25 @@ pub struct BcArgs {
 pub fn run(args: BcArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = super::common::device(common.device)?;
+    let device = super::common::device(common.run.device)?;
     let env = make(&common.env)?;
     let spec = env.spec();
-    let mut config = config_file::with_overrides(&BcConfig::default(), common.config.as_deref())?;
+    let mut config =
+        config_file::with_overrides(&BcConfig::default(), common.run.config.as_deref())?;
     if let Some(epochs) = args.epochs {
         config.epochs = epochs;
     }
     let demos = dataset_dir::load_with_actions(&args.demos)?;
     demos.check_space(spec.observation, &spec.name)?;
-    let out = RunDir::create(&common.out)?;
+    let out = RunDir::create(&common.run.out)?;
     out.write_config(&json!({
-        "method": "bc", "env": spec.name, "seed": common.seed, "device": common.device,
+        "method": "bc", "env": spec.name, "seed": common.run.seed, "device": common.run.device,
         "demos": args.demos, "bc": config,
     }))?;
     let plan = TrainingPlan {
         dir: out.path("learner"),
         epochs: config.epochs,
-        dashboard: Dashboard::detect(common.no_tui),
+        dashboard: Dashboard::detect(common.run.no_tui),
         checkpoints: true,
         resume: args.resume,
     };
@@ -59,7 +60,7 @@ pub fn run(args: BcArgs) -> anyhow::Result<()> {
         spec.num_actions(),
         &config,
         &plan,
-        common.seed,
+        common.run.seed,
         &device,
     )?;
     save_policy(
@@ -71,7 +72,12 @@ pub fn run(args: BcArgs) -> anyhow::Result<()> {
     let env_name = spec.name.clone();
     let make_env = move || make(&env_name).expect("the environment was made once already");
     let mut greedy = Greedy::new(&policy, spec.observation, &device);
-    let stats = evaluate(&make_env, &mut greedy, config.eval_episodes, common.seed);
+    let stats = evaluate(
+        &make_env,
+        &mut greedy,
+        config.eval_episodes,
+        common.run.seed,
+    );
     let demo_return = demos.mean_return();
     out.write_metrics(
         &[
@@ -91,7 +97,7 @@ pub fn run(args: BcArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "bc".into(),
         env: spec.name.clone(),
-        seed: common.seed,
+        seed: common.run.seed,
         env_steps: 0,
         demo_transitions: demos.transitions(),
         wall_seconds: started.elapsed().as_secs_f64(),

@@ -26,35 +26,39 @@ pub struct BcoArgs {
 pub fn run(args: BcoArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = super::common::device(common.device)?;
+    let device = super::common::device(common.run.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
-    let mut config = config_file::with_overrides(&BcoConfig::default(), common.config.as_deref())?;
+    let mut config =
+        config_file::with_overrides(&BcoConfig::default(), common.run.config.as_deref())?;
     if let Some(steps) = args.steps {
         config.env_steps = steps;
     }
     let demos = data::load(&args.demos)?;
-    let out = RunDir::create(&common.out)?;
+    let out = RunDir::create(&common.run.out)?;
     out.write_config(&json!({
-        "method": "bco", "env": spec.name, "seed": common.seed, "device": common.device,
+        "method": "bco", "env": spec.name, "seed": common.run.seed, "device": common.run.device,
         "demos": args.demos, "bco": config,
     }))?;
     let env_name = spec.name.clone();
     let make_env = move || make(&env_name).expect("the environment was made once already");
+    let mut progress = common.run.progress("bco", config.env_steps);
     let outcome = train_bco(
         &demos,
         env.as_mut(),
         &make_env,
         &config,
-        common.seed,
+        common.run.seed,
         &device,
+        &mut progress,
     )?;
+    progress.finish();
     perceptual_goals::module_file::save_module(&outcome.agent.policy, &out.path("bco_policy.bpk"))?;
     ImitationRun {
         method: "bco",
         label: "BCO",
         env: &spec.name,
-        seed: common.seed,
+        seed: common.run.seed,
         curve: &outcome.curve,
         demos: &demos,
         eval_episodes: config.eval_episodes,

@@ -1,12 +1,12 @@
 //! `pgs cdpr train`: learn a cross-domain perceptual reward for handshape or speech goals and score
 //! it on unseen mazes; `pgs cdpr rl`: DQN on an unseen maze with that reward or the standard one.
 
+use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
 use perceptual_goals::config_file;
-use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::experiments::Report;
 use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
 use perceptual_goals::module_file::load_module;
@@ -25,8 +25,15 @@ pub struct CdprArgs {
 enum CdprCommand {
     /// Train the twin towers (and IFO's translator) on training mazes and goal samples; score
     /// them on unseen ones.
+    ///
+    /// Writes the towers, config.json, summary.json, report.md and heat maps into --out. The
+    /// --config file overrides the quick reproduction's settings: `[cdpr]` for the training
+    /// (`[cdpr.rooms]` for the mazes), `accuracy_mazes` and `accuracy_samples` for the scoring.
     Train(TrainArgs),
     /// DQN on one of the two unseen evaluation mazes, with a learned or the standard reward.
+    ///
+    /// Writes config.json, metrics.csv and summary.json into --out; the --config file
+    /// overrides the DQN configuration.
     Rl(RlArgs),
 }
 
@@ -54,17 +61,8 @@ struct TrainArgs {
     /// Gradient steps (overrides the config).
     #[arg(long)]
     steps: Option<usize>,
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
-    device: DeviceChoice,
-    /// Output directory: towers, config.json, summary.json, report.md and heat maps.
-    #[arg(long)]
-    out: PathBuf,
-    /// TOML file overriding the quick reproduction's settings: `[cdpr]` for the training
-    /// (`[cdpr.rooms]` for the mazes), `accuracy_mazes` and `accuracy_samples` for the scoring.
-    #[arg(long)]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 #[derive(Args)]
@@ -79,16 +77,8 @@ struct RlArgs {
     /// Training interaction.
     #[arg(long)]
     env_steps: Option<usize>,
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
-    device: DeviceChoice,
-    /// Output directory: config.json, metrics.csv, summary.json.
-    #[arg(long)]
-    out: PathBuf,
-    /// TOML file overriding the DQN configuration.
-    #[arg(long)]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 pub fn run(args: CdprArgs) -> anyhow::Result<()> {
@@ -100,18 +90,18 @@ pub fn run(args: CdprArgs) -> anyhow::Result<()> {
 
 fn train(args: TrainArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = super::common::device(args.device)?;
+    let device = super::common::device(args.run.device)?;
     let domain = args.domain.domain();
     let mut experiment = CdprExperiment::quick();
-    experiment.seed = args.seed;
-    experiment = config_file::with_overrides(&experiment, args.config.as_deref())?;
+    experiment.seed = args.run.seed;
+    experiment = config_file::with_overrides(&experiment, args.run.config.as_deref())?;
     if let Some(steps) = args.steps {
         experiment.cdpr.steps = steps;
     }
     experiment.cdpr.validate()?;
-    let out = RunDir::create(&args.out)?;
+    let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
-        "method": "cdpr", "domain": domain, "seed": args.seed, "device": args.device,
+        "method": "cdpr", "domain": domain, "seed": args.run.seed, "device": args.run.device,
         "cdpr": experiment.cdpr, "experiment": experiment,
     }))?;
     let mut report = Report::default();
@@ -121,7 +111,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "cdpr".into(),
         env: "rooms".into(),
-        seed: args.seed,
+        seed: args.run.seed,
         env_steps: 0,
         demo_transitions: 0,
         wall_seconds: started.elapsed().as_secs_f64(),
@@ -165,7 +155,7 @@ fn load_cdpr(
 
 fn rl(args: RlArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = super::common::device(args.device)?;
+    let device = super::common::device(args.run.device)?;
     let mut experiment = CdprExperiment::quick();
     let learned = match &args.cdpr {
         Some(dir) => {
@@ -175,25 +165,28 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    experiment.dqn = config_file::with_overrides(&experiment.dqn, args.config.as_deref())?;
+    experiment.dqn = config_file::with_overrides(&experiment.dqn, args.run.config.as_deref())?;
     if let Some(steps) = args.env_steps {
         experiment.dqn.total_env_steps = steps;
     }
     experiment.dqn.validate().map_err(anyhow::Error::msg)?;
     let goal = experiment.goals[usize::from(args.goal) - 1];
     let reward_name = learned.as_ref().map_or("standard", |(_, d)| d.name());
-    let out = RunDir::create(&args.out)?;
+    let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
-        "method": "cdpr-rl", "reward": reward_name, "goal": goal, "seed": args.seed,
-        "device": args.device, "dqn": experiment.dqn, "rooms": experiment.cdpr.rooms,
+        "method": "cdpr-rl", "reward": reward_name, "goal": goal, "seed": args.run.seed,
+        "device": args.run.device, "dqn": experiment.dqn, "rooms": experiment.cdpr.rooms,
     }))?;
+    let mut progress = args.run.progress("cdpr rl", experiment.dqn.total_env_steps);
     let outcome = rl_run(
         &experiment,
         &goal,
         learned.as_ref().map(|(c, d)| (c as &dyn GoalReward, *d)),
-        args.seed,
+        args.run.seed,
         &device,
+        &mut progress,
     )?;
+    progress.finish();
     let rows: Vec<_> = outcome.evaluations.iter().map(metrics_row).collect();
     out.write_metrics(&METRICS_HEADER, &rows)?;
     let last = outcome.evaluations.last();
@@ -201,7 +194,7 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "cdpr-rl".into(),
         env: format!("rooms-{}", goal.colour),
-        seed: args.seed,
+        seed: args.run.seed,
         env_steps: outcome.env_steps,
         demo_transitions: 0,
         wall_seconds: started.elapsed().as_secs_f64(),

@@ -34,7 +34,7 @@ pub struct DemosArgs {
 pub fn run(args: DemosArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = super::common::device(common.device)?;
+    let device = super::common::device(common.run.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
     if args.episodes == 0 && args.transitions == 0 {
@@ -43,7 +43,7 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
     let mut policy: Box<dyn Policy> = if args.policy == "random" {
         Box::new(RandomPolicy {
             num_actions: spec.num_actions(),
-            rng: rand::rngs::StdRng::seed_from_u64(common.seed ^ 0x5eed),
+            rng: rand::rngs::StdRng::seed_from_u64(common.run.seed ^ 0x5eed),
         })
     } else {
         let (description, policy) = load_policy(&PathBuf::from(&args.policy), &device)?;
@@ -65,12 +65,12 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
         args.episodes,
         args.transitions,
         args.random_share,
-        common.seed,
+        common.run.seed,
     )?;
-    let out = RunDir::create(&common.out)?;
-    let source = json!({ "policy": args.policy, "random_action_share": args.random_share, "seed": common.seed });
+    let out = RunDir::create(&common.run.out)?;
+    let source = json!({ "policy": args.policy, "random_action_share": args.random_share, "seed": common.run.seed });
     out.write_config(&json!({
-        "method": "demos", "env": spec.name, "seed": common.seed, "policy": args.policy,
+        "method": "demos", "env": spec.name, "seed": common.run.seed, "policy": args.policy,
         "episodes": args.episodes, "transitions": args.transitions, "random_share": args.random_share,
     }))?;
     dataset_dir::save(&demos, out.dir(), source)?;
@@ -84,7 +84,7 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "demos".into(),
         env: spec.name.clone(),
-        seed: common.seed,
+        seed: common.run.seed,
         env_steps: 0,
         demo_transitions: demos.transitions(),
         wall_seconds: started.elapsed().as_secs_f64(),

@@ -1,13 +1,13 @@
 //! `pgs dqn`: train a DQN agent on the environment's reward.
 
 use super::common::CommonArgs;
-use super::progress::Progress;
 use anyhow::{Context, bail};
 use clap::Args;
 use perceptual_goals::dqn::{
     DqnCheckpoint, DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint,
 };
 use perceptual_goals::envs::make;
+use perceptual_goals::learner::{Dashboard, StepProgress};
 use perceptual_goals::plot::{Curve, learning_curves};
 use perceptual_goals::run_output::{RunDir, Summary};
 use perceptual_goals::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
@@ -24,9 +24,13 @@ pub struct DqnArgs {
     /// Train the whole budget instead of stopping at the environment's solved return.
     #[arg(long)]
     no_early_stop: bool,
-    /// Continue from the checkpoint in --out.
+    /// Continue from the checkpoint in --out: the same run as one never stopped.
     #[arg(long)]
     resume: bool,
+    /// Checkpoints without the replay buffer (for buffers of many gigabytes): a resumed run
+    /// then refills its buffer before it learns again, and differs from an uninterrupted one.
+    #[arg(long)]
+    no_replay_checkpoint: bool,
 }
 
 /// The columns of a DQN run's `metrics.csv`, one row per [`EvalPoint`] (also `pgs prf`'s).
@@ -58,39 +62,32 @@ pub(super) fn metrics_row(p: &EvalPoint) -> Vec<Option<f64>> {
 struct Monitor<'a> {
     out: &'a RunDir,
     checkpoint: DqnCheckpoint,
-    progress: Progress,
+    progress: StepProgress,
 }
 
 impl DqnMonitor for Monitor<'_> {
     fn on_env_step(&mut self, env_steps: usize) {
-        if env_steps.is_multiple_of(100) {
-            self.progress.set(env_steps as u64);
-        }
+        self.progress.on_env_step(env_steps);
     }
 
     fn on_eval(&mut self, point: &EvalPoint, trainer: &DqnTrainer) -> Result<()> {
         self.checkpoint.save(trainer)?;
         let rows: Vec<_> = trainer.evaluations().iter().map(metrics_row).collect();
         self.out.write_metrics(&METRICS_HEADER, &rows)?;
-        self.progress.report(format!(
-            "env_steps {:>7}  eval {:8.2} ± {:6.2}  epsilon {:.3}  loss {}",
-            point.env_steps,
-            point.eval_return_mean,
-            point.eval_return_std,
-            point.epsilon,
-            point.loss.map_or("-".into(), |l| format!("{l:.4}")),
-        ));
-        Ok(())
+        self.progress.on_eval(point, trainer)
     }
 }
 
 pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     let common = &args.common;
-    let device = super::common::device(common.device)?;
+    let device = super::common::device(common.run.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
-    let out = RunDir::create(&common.out)?;
-    let checkpoint = DqnCheckpoint::new(out.path("checkpoint"));
+    let out = RunDir::create(&common.run.out)?;
+    let mut checkpoint = DqnCheckpoint::new(out.path("checkpoint"));
+    if args.no_replay_checkpoint {
+        checkpoint = checkpoint.without_replay_buffer();
+    }
 
     let mut trainer = if args.resume && checkpoint.exists() {
         let trainer = checkpoint
@@ -109,15 +106,17 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
                 checkpoint.dir().display()
             );
         }
-        let mut config =
-            config_file::with_overrides(&DqnConfig::for_env(&spec.name), common.config.as_deref())?;
+        let mut config = config_file::with_overrides(
+            &DqnConfig::for_env(&spec.name),
+            common.run.config.as_deref(),
+        )?;
         if let Some(steps) = args.steps {
             config.total_env_steps = steps;
         }
         if args.no_early_stop {
             config.stop_at_return = None;
         }
-        DqnTrainer::new(config, spec.clone(), common.seed, &device)?
+        DqnTrainer::new(config, spec.clone(), common.run.seed, &device)?
     };
     let config = trainer.config().clone();
     if trainer.env_steps() >= config.total_env_steps {
@@ -127,7 +126,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
         );
     }
     out.write_config(&json!({
-        "method": "dqn", "env": spec.name, "seed": common.seed, "device": common.device, "dqn": config,
+        "method": "dqn", "env": spec.name, "seed": common.run.seed, "device": common.run.device, "dqn": config,
     }))?;
 
     let env_name = spec.name.clone();
@@ -135,10 +134,11 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     let mut monitor = Monitor {
         out: &out,
         checkpoint,
-        progress: Progress::new(
+        progress: StepProgress::new(
+            "dqn",
             config.total_env_steps as u64,
-            common.no_tui,
             trainer.env_steps() as u64,
+            Dashboard::detect(common.run.no_tui),
         ),
     };
     let outcome = trainer.run(
@@ -174,7 +174,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "dqn".into(),
         env: spec.name.clone(),
-        seed: common.seed,
+        seed: common.run.seed,
         env_steps: best_point.env_steps,
         demo_transitions: 0,
         wall_seconds: last.map_or(0.0, |p| p.wall_seconds),
@@ -184,7 +184,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
         extra,
     })?;
     let curve = Curve {
-        label: format!("DQN (seed {})", common.seed),
+        label: format!("DQN (seed {})", common.run.seed),
         points: outcome
             .evaluations
             .iter()

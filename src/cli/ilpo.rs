@@ -31,10 +31,11 @@ pub struct IlpoArgs {
 pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
     let common = &args.common;
     let started = Instant::now();
-    let device = super::common::device(common.device)?;
+    let device = super::common::device(common.run.device)?;
     let mut env = make(&common.env)?;
     let spec = env.spec();
-    let mut config = config_file::with_overrides(&IlpoConfig::default(), common.config.as_deref())?;
+    let mut config =
+        config_file::with_overrides(&IlpoConfig::default(), common.run.config.as_deref())?;
     if args.latents.is_some() {
         config.num_latents = args.latents;
     }
@@ -43,15 +44,15 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
     }
     let demos = data::load(&args.demos)?;
     demos.check_space(spec.observation, &spec.name)?;
-    let out = RunDir::create(&common.out)?;
+    let out = RunDir::create(&common.run.out)?;
     out.write_config(&json!({
-        "method": "ilpo", "env": spec.name, "seed": common.seed, "device": common.device,
+        "method": "ilpo", "env": spec.name, "seed": common.run.seed, "device": common.run.device,
         "demos": args.demos, "ilpo": config,
     }))?;
     let plan = TrainingPlan {
         dir: out.path("latent_policy"),
         epochs: config.epochs,
-        dashboard: Dashboard::detect(common.no_tui),
+        dashboard: Dashboard::detect(common.run.no_tui),
         checkpoints: true,
         resume: false,
     };
@@ -60,20 +61,25 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
         spec.num_actions(),
         &config,
         &plan,
-        common.seed,
+        common.run.seed,
         &device,
     )?;
     let usage = latent_usage(&latent, &demos, &device);
     let env_name = spec.name.clone();
     let make_env = move || make(&env_name).expect("the environment was made once already");
+    let mut progress = common
+        .run
+        .progress("ilpo remapping", config.remap_env_steps);
     let outcome = remap_actions(
         &latent,
         env.as_mut(),
         &make_env,
         &config,
-        common.seed,
+        common.run.seed,
         &device,
+        &mut progress,
     )?;
+    progress.finish();
     perceptual_goals::module_file::save_module(
         &outcome.policy.latent,
         &out.path("latent_policy.bpk"),
@@ -86,7 +92,7 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
         method: "ilpo",
         label: "ILPO",
         env: &spec.name,
-        seed: common.seed,
+        seed: common.run.seed,
         curve: &outcome.curve,
         demos: &demos,
         eval_episodes: config.eval_episodes,

@@ -10,7 +10,6 @@ mod eval;
 mod ilpo;
 mod imitation_outputs;
 mod prf;
-mod progress;
 mod pvo;
 mod reproduce;
 
@@ -44,6 +43,10 @@ enum Command {
     /// CDPR: learn a reward from handshape or speech goals; DQN on unseen mazes with it.
     Cdpr(cdpr::CdprArgs),
     /// PRF: teach the robot face an expression from a human video, with DQN.
+    ///
+    /// Writes config.json, metrics.csv, episodes.csv, summary.json, figures and the model into
+    /// --out. The --config file overrides the task configuration (its `dqn.total_env_steps`
+    /// wins over --episodes).
     Prf(prf::PrfArgs),
     /// PVO: learn values from observation-only demonstrations (mazes, pouring videos, PNG frames).
     Pvo(pvo::PvoArgs),

@@ -1,13 +1,13 @@
 //! `pgs prf`: teach the robot face an expression with DQN on one reward (standard, motion PRF or
 //! face PRF), from the rendered human video or from a folder of real video frames.
 
+use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use perceptual_goals::atomic::write_png;
 use perceptual_goals::config_file;
 use perceptual_goals::data::frames::read_episode;
-use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::face::Expression;
 use perceptual_goals::image_grid::{grey_to_rgb, image_grid};
 use perceptual_goals::plot::{Curve, learning_curves};
@@ -48,22 +48,13 @@ pub struct PrfArgs {
     /// rendered human video is the goal.
     #[arg(long)]
     goal_video: Option<PathBuf>,
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
-    device: DeviceChoice,
-    /// Output directory (config.json, metrics.csv, episodes.csv, summary.json, figures, model).
-    #[arg(long)]
-    out: PathBuf,
-    /// TOML file overriding the task configuration (its `dqn.total_env_steps` wins over
-    /// --episodes).
-    #[arg(long)]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = super::common::device(args.device)?;
+    let device = super::common::device(args.run.device)?;
     let expression = match args.expression {
         ExpressionArg::Happiness => Expression::Happiness,
         ExpressionArg::Surprise => Expression::Surprise,
@@ -75,7 +66,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     };
     let config = config_file::with_overrides(
         &FaceTaskConfig::appendix(args.episodes),
-        args.config.as_deref(),
+        args.run.config.as_deref(),
     )?;
     let goals = match &args.goal_video {
         None => FaceGoals::rendered(expression, &config)?,
@@ -97,13 +88,15 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
                 .with_context(|| format!("goal video {}", dir.display()))?
         }
     };
-    let out = RunDir::create(&args.out)?;
+    let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
-        "method": "prf", "expression": expression, "reward": kind, "seed": args.seed,
-        "device": args.device, "goal_video": args.goal_video, "task": config,
+        "method": "prf", "expression": expression, "reward": kind, "seed": args.run.seed,
+        "device": args.run.device, "goal_video": args.goal_video, "task": config,
     }))?;
 
-    let run = train_face(kind, &goals, &config, args.seed, &device)?;
+    let mut progress = args.run.progress("prf", config.dqn.total_env_steps);
+    let run = train_face(kind, &goals, &config, args.run.seed, &device, &mut progress)?;
+    progress.finish();
     let distances = template_distances(&run.episodes, &goals, &config, &device)?;
     let rows: Vec<_> = run.evaluations.iter().map(metrics_row).collect();
     out.write_metrics(&METRICS_HEADER, &rows)?;
@@ -157,7 +150,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "prf".into(),
         env: format!("face-{}", expression.name()),
-        seed: args.seed,
+        seed: args.run.seed,
         env_steps: run.env_steps,
         demo_transitions: 0,
         wall_seconds: started.elapsed().as_secs_f64(),

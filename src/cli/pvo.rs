@@ -2,11 +2,11 @@
 //! them on unseen mazes or videos. `pgs pvo rl`: DQN on an unseen maze with the sparse reward,
 //! with those values as its bootstrap target, or with them as a shaping reward (PVO step 2).
 
+use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::config_file;
 use perceptual_goals::data::{self, Demonstrations, Episode};
-use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::MazeFamily;
 use perceptual_goals::experiments::Report;
 use perceptual_goals::experiments::pvo::{
@@ -27,8 +27,15 @@ pub struct PvoArgs {
 #[derive(Subcommand)]
 enum PvoCommand {
     /// Learn a value network from demonstrations and score it on unseen ones.
+    ///
+    /// Writes the value network, config.json, summary.json, report.md and figures into --out.
+    /// The --config file overrides the PVO configuration (the quick reproduction's by default:
+    /// filters 16-32-32-32-32; set `filters` and `steps` for appendix A.3's network).
     Train(TrainArgs),
     /// DQN on an unseen maze: sparse reward, PVO value or PVO shaping.
+    ///
+    /// Writes config.json, metrics.csv and summary.json into --out; the --config file
+    /// overrides the maze RL settings (`size`, `max_steps`, `[dqn]`).
     Rl(RlArgs),
 }
 
@@ -64,16 +71,8 @@ struct RlArgs {
     /// Training interaction.
     #[arg(long)]
     env_steps: Option<usize>,
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
-    device: DeviceChoice,
-    /// Output directory: config.json, metrics.csv, summary.json.
-    #[arg(long)]
-    out: PathBuf,
-    /// TOML file overriding the maze RL settings (`size`, `max_steps`, `[dqn]`).
-    #[arg(long)]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 #[derive(Args)]
@@ -97,17 +96,8 @@ struct TrainArgs {
     /// Adam learning rate (overrides the config).
     #[arg(long)]
     learning_rate: Option<f64>,
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
-    device: DeviceChoice,
-    /// Output directory: value network, config.json, summary.json, report.md and figures.
-    #[arg(long)]
-    out: PathBuf,
-    /// TOML file overriding the PVO configuration (the quick reproduction's by default:
-    /// filters 16-32-32-32-32; set `filters` and `steps` for appendix A.3's network).
-    #[arg(long)]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    run: RunArgs,
 }
 
 pub fn run(args: PvoArgs) -> anyhow::Result<()> {
@@ -119,14 +109,14 @@ pub fn run(args: PvoArgs) -> anyhow::Result<()> {
 
 fn rl(args: RlArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = super::common::device(args.device)?;
+    let device = super::common::device(args.run.device)?;
     let method = match args.method {
         MethodChoice::Sparse => PvoRlMethod::Sparse,
         MethodChoice::Value => PvoRlMethod::Value,
         MethodChoice::Shaping => PvoRlMethod::Shaping,
     };
     let mut maze =
-        config_file::with_overrides(&PvoExperiment::quick().rl.maze, args.config.as_deref())?;
+        config_file::with_overrides(&PvoExperiment::quick().rl.maze, args.run.config.as_deref())?;
     if let Some(family) = args.family {
         maze.family = match family {
             FamilyChoice::Empty => MazeFamily::Empty,
@@ -142,19 +132,22 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
         (None, PvoRlMethod::Sparse) => None,
         (None, _) => anyhow::bail!("--method {} needs --values DIR", method.name()),
     };
-    let out = RunDir::create(&args.out)?;
+    let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
         "method": format!("pvo-{}", method.name()), "values": args.values, "level": args.level,
-        "seed": args.seed, "device": args.device, "maze": maze,
+        "seed": args.run.seed, "device": args.run.device, "maze": maze,
     }))?;
+    let mut progress = args.run.progress("pvo rl", maze.dqn.total_env_steps);
     let outcome = maze_rl_run(
         &maze,
         method,
         value.as_ref(),
         args.level,
-        args.seed,
+        args.run.seed,
         &device,
+        &mut progress,
     )?;
+    progress.finish();
     let rows: Vec<_> = outcome.evaluations.iter().map(metrics_row).collect();
     out.write_metrics(&METRICS_HEADER, &rows)?;
     let last = outcome.evaluations.last();
@@ -162,7 +155,7 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: format!("pvo-{}", method.name()),
         env: format!("maze-{:?}-{}", maze.family, maze.size).to_lowercase(),
-        seed: args.seed,
+        seed: args.run.seed,
         env_steps: outcome.env_steps,
         demo_transitions: 0,
         wall_seconds: started.elapsed().as_secs_f64(),
@@ -182,9 +175,9 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
 
 fn train(args: TrainArgs) -> anyhow::Result<()> {
     let started = Instant::now();
-    let device = super::common::device(args.device)?;
+    let device = super::common::device(args.run.device)?;
     let mut experiment = PvoExperiment::quick();
-    experiment.seed = args.seed;
+    experiment.seed = args.run.seed;
     let source = args.demos.as_str();
     let maze_family = match source {
         "maze" => Some(MazeFamily::Empty),
@@ -203,7 +196,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         Some(MazeFamily::Empty) => (&experiment.maze, MazeNetwork::Convolutional),
         None => (&experiment.pouring, MazeNetwork::Convolutional),
     };
-    let mut config = config_file::with_overrides(base, args.config.as_deref())?;
+    let mut config = config_file::with_overrides(base, args.run.config.as_deref())?;
     if let Some(steps) = args.steps {
         config.steps = steps;
     }
@@ -220,10 +213,10 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         experiment.obstacle_planner,
         experiment.pouring,
     ) = (config.clone(), config.clone(), config.clone());
-    let out = RunDir::create(&args.out)?;
+    let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
-        "method": "pvo", "demos": source, "unseen": args.unseen, "seed": args.seed,
-        "device": args.device, "pvo": config, "experiment": experiment,
+        "method": "pvo", "demos": source, "unseen": args.unseen, "seed": args.run.seed,
+        "device": args.run.device, "pvo": config, "experiment": experiment,
     }))?;
     let mut report = Report::default();
     report.heading(1, &format!("PVO values learned from {source}"));
@@ -258,7 +251,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
                 &train,
                 &unseen,
                 &config,
-                args.seed,
+                args.run.seed,
                 out.dir(),
                 &device,
                 &mut report,
@@ -271,7 +264,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "pvo".into(),
         env: source.into(),
-        seed: args.seed,
+        seed: args.run.seed,
         env_steps: 0,
         demo_transitions: transitions,
         wall_seconds: started.elapsed().as_secs_f64(),

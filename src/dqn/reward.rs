@@ -43,7 +43,8 @@ impl RewardSource for ScaledReward {
 /// uniformly random policy meets. In tasks whose episodes all last equally long (the robot
 /// face's 10 steps) the shift adds the same to every return and the scale is positive, so the
 /// greedy policy is unchanged; what changes is that rewards which differ by a few percent (the
-/// motion PRF's two smiles, 0.773 and 0.817) become differences the Q-network resolves.
+/// motion PRF's two smiles, 0.773 and 0.817 a step with the earlier templates, 0.759 and 0.830
+/// with the current ones) become differences the Q-network resolves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StandardisedReward {
     pub shift: f64,

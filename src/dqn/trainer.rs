@@ -3,9 +3,10 @@
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
 use crate::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
 use crate::interaction::Interaction;
+use crate::learner::StepProgress;
 use crate::policy::{Greedy, Policy};
 use crate::replay::{NStepBatch, ReplayBuffer, Transition};
-use crate::seeding::initialise_seeded;
+use crate::seeding::{RunRng, initialise_seeded, run_rng};
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::nn::loss::{HuberLossConfig, Reduction};
@@ -15,8 +16,7 @@ use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
 use perceptual_goals_models::{
     CentredMlpQNetworkConfig, MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update,
 };
-use rand::rngs::StdRng;
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -59,6 +59,30 @@ pub trait DqnMonitor {
 
 impl DqnMonitor for () {}
 
+/// Steps on a bar or in text lines, and a line per evaluation.
+impl DqnMonitor for StepProgress {
+    fn on_env_step(&mut self, env_steps: usize) {
+        if env_steps.is_multiple_of(100) {
+            self.set(env_steps as u64);
+        }
+    }
+
+    fn on_eval(&mut self, point: &EvalPoint, _trainer: &DqnTrainer) -> Result<()> {
+        if let Some(loss) = point.loss {
+            self.set_loss(loss);
+        }
+        self.report(format!(
+            "env_steps {:>7}  eval {:8.2} ± {:6.2}  epsilon {:.3}  loss {}",
+            point.env_steps,
+            point.eval_return_mean,
+            point.eval_return_std,
+            point.epsilon,
+            point.loss.map_or("-".into(), |l| format!("{l:.4}")),
+        ));
+        Ok(())
+    }
+}
+
 /// What a finished (or stopped) run produced.
 #[derive(Debug, Clone)]
 pub struct DqnOutcome {
@@ -96,10 +120,13 @@ pub struct DqnTrainer {
     pub(super) target: QNetwork,
     pub(super) optimizer: ModuleOptimizer,
     pub(super) buffer: ReplayBuffer,
-    pub(super) rng: StdRng,
+    pub(super) rng: RunRng,
     pub(super) env_steps: usize,
     pub(super) gradient_steps: usize,
     pub(super) episodes: usize,
+    /// The actions of the unfinished training episode, kept so that a checkpoint can bring the
+    /// environment back to where the run left it.
+    pub(super) episode_actions: Vec<usize>,
     pub(super) evaluations: Vec<EvalPoint>,
     pub(super) best: Option<(EvalPoint, QNetwork)>,
     pub(super) wall_seconds_before: f64,
@@ -164,7 +191,7 @@ impl DqnTrainer {
         let optimizer = adam(&config);
         let buffer = ReplayBuffer::new(spec.observation, config.buffer_capacity)?;
         Ok(Self {
-            rng: StdRng::seed_from_u64(seed),
+            rng: run_rng(seed),
             config,
             spec,
             seed,
@@ -176,6 +203,7 @@ impl DqnTrainer {
             env_steps: 0,
             gradient_steps: 0,
             episodes: 0,
+            episode_actions: Vec::new(),
             evaluations: Vec::new(),
             best: None,
             wall_seconds_before: 0.0,
@@ -213,7 +241,7 @@ impl DqnTrainer {
         let started = Instant::now();
         let total = self.config.total_env_steps;
         let mut acting = Greedy::new(&self.online, self.spec.observation, &self.device);
-        let mut play = Interaction::start(env, self.seed, self.episodes);
+        let mut play = Interaction::resume(env, self.seed, self.episodes, &self.episode_actions)?;
         let mut last_loss = None;
         let mut reached_target = false;
         while self.env_steps < total {
@@ -258,6 +286,7 @@ impl DqnTrainer {
                     self.best = Some((point.clone(), self.online.valid()));
                 }
                 self.evaluations.push(point.clone());
+                self.episode_actions = play.episode_actions().to_vec();
                 monitor.on_eval(&point, self)?;
                 if self
                     .config
@@ -270,6 +299,7 @@ impl DqnTrainer {
             }
         }
         self.wall_seconds_before += started.elapsed().as_secs_f64();
+        self.episode_actions = play.episode_actions().to_vec();
         Ok(DqnOutcome {
             best: self.best.clone(),
             last: self.online.valid(),

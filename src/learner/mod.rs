@@ -2,10 +2,12 @@
 //! compact text lines otherwise, checkpoints every epoch, and resumption.
 
 mod loss_output;
+mod step_progress;
 mod text_renderer;
 
 pub use loss_output::LossOutput;
-pub use text_renderer::TextRenderer;
+pub use step_progress::StepProgress;
+pub use text_renderer::{TextRenderer, progress_every};
 
 use burn::data::dataloader::batcher::Batcher;
 use burn::data::dataloader::{DataLoader, DataLoaderBuilder};

@@ -1,5 +1,6 @@
-//! A compact text renderer for burn-train: one line per epoch and split instead of burn's
-//! `CliMetricsRenderer`, which prints a line per batch and floods logs.
+//! A compact text renderer for burn-train: a line per epoch and split, and a progress line at
+//! most every [`progress_every`] within a long split, instead of burn's `CliMetricsRenderer`,
+//! which prints a line per batch and floods logs.
 
 use burn::train::logger::{EvaluationProgressLogger, TrainingProgressLogger};
 use burn::train::metric::MetricDefinition;
@@ -8,6 +9,19 @@ use burn::train::renderer::{
     MetricsRendererTraining,
 };
 use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+/// How often a split still running prints its progress, 30 s unless the environment variable
+/// `PGS_PROGRESS_SECONDS` says otherwise: a one-epoch training of many minutes would otherwise be
+/// silent until its end.
+pub fn progress_every() -> Duration {
+    let seconds = std::env::var("PGS_PROGRESS_SECONDS")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s >= 0.0)
+        .unwrap_or(30.0);
+    Duration::from_secs_f64(seconds)
+}
 
 /// Prints `epoch 3/20 train: Loss 0.412  Accuracy 81.2` at the end of each split.
 pub struct TextRenderer {
@@ -19,6 +33,11 @@ pub struct TextRenderer {
     split: String,
     names: BTreeMap<String, String>,
     latest: BTreeMap<String, String>,
+    /// Items of the current split, when it started, and when its last line was printed.
+    split_items: usize,
+    split_started: Instant,
+    last_line: Instant,
+    every: Duration,
 }
 
 impl TextRenderer {
@@ -31,6 +50,10 @@ impl TextRenderer {
             split: String::new(),
             names: BTreeMap::new(),
             latest: BTreeMap::new(),
+            split_items: 0,
+            split_started: Instant::now(),
+            last_line: Instant::now(),
+            every: progress_every(),
         }
     }
 
@@ -43,6 +66,18 @@ impl TextRenderer {
         }
         let id = format!("{:?}", entry.metric_id);
         self.latest.insert(id, entry.serialized_entry.formatted);
+    }
+
+    /// `items 3200/16000 (412/s, eta 31 s)` of the split so far.
+    fn progress(&self, items_processed: usize) -> String {
+        let seconds = self.split_started.elapsed().as_secs_f64();
+        let rate = items_processed as f64 / seconds.max(1e-9);
+        let left = self.split_items.saturating_sub(items_processed) as f64;
+        format!(
+            "items {items_processed}/{} ({rate:.0}/s, eta {:.0} s)",
+            self.split_items,
+            left / rate.max(1e-9)
+        )
     }
 
     fn line(&self) -> String {
@@ -100,12 +135,20 @@ impl TrainingProgressLogger for TextRenderer {
         self.epoch = epoch + 1;
     }
 
-    fn start_split(&mut self, split: &str, _total_items: usize) {
+    fn start_split(&mut self, split: &str, total_items: usize) {
         self.split = split.to_string();
         self.latest.clear();
+        self.split_items = total_items;
+        self.split_started = Instant::now();
+        self.last_line = self.split_started;
     }
 
-    fn update_split(&mut self, _items_processed: usize) {}
+    fn update_split(&mut self, items_processed: usize) {
+        if self.verbose && self.last_line.elapsed() >= self.every {
+            self.last_line = Instant::now();
+            println!("{}  {}", self.line(), self.progress(items_processed));
+        }
+    }
 
     fn end_split(&mut self) {
         if self.verbose {

@@ -5,7 +5,7 @@
 use super::maze_setting::maze_config;
 use super::{PvoRlMethod, pvo_dqn_run};
 use crate::Result;
-use crate::dqn::{DqnConfig, DqnOutcome, NetworkConfig, TargetUpdate};
+use crate::dqn::{DqnConfig, DqnMonitor, DqnOutcome, NetworkConfig, TargetUpdate};
 use crate::schedule::LinearSchedule;
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{Maze, MazeConfig, MazeFamily, MazeSplit};
@@ -90,6 +90,7 @@ pub fn maze_rl_run(
     level: u64,
     seed: u64,
     device: &Device,
+    monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
     let mut env = FixedReset::new(Maze::new(config.training_maze())?, level);
     // Built once here so that a bad configuration is an error, not a panic in the closure.
@@ -107,5 +108,6 @@ pub fn maze_rl_run(
         perceptual_goals_envs::maze::GOAL_REWARD,
         seed,
         device,
+        monitor,
     )
 }

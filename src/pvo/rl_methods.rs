@@ -4,7 +4,7 @@
 
 use super::{PvoShaping, PvoValueTarget, value_spread};
 use crate::Result;
-use crate::dqn::{DqnConfig, DqnOutcome, DqnTrainer, EnvReward, ScaledReward};
+use crate::dqn::{DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, ScaledReward};
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
 use perceptual_goals_models::ValueNetwork;
@@ -48,6 +48,7 @@ pub fn pvo_dqn_run(
     goal_reward: f64,
     seed: u64,
     device: &Device,
+    monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
     if !(goal_reward.is_finite() && goal_reward > 0.0) {
         return Err(crate::Error::Config(format!(
@@ -67,7 +68,7 @@ pub fn pvo_dqn_run(
             make_eval_env,
             &mut EnvReward,
             dqn.bootstrap_target(),
-            &mut (),
+            monitor,
         ),
         PvoRlMethod::Value => {
             // In units of the values' spread, as the shaping is: at the raw scale neighbouring
@@ -77,7 +78,7 @@ pub fn pvo_dqn_run(
             let units = 1.0 / value_spread(value)?;
             let target = PvoValueTarget::new(value, space)?.scaled(units * goal_reward);
             let mut rewards = ScaledReward(units);
-            trainer.run(env, make_eval_env, &mut rewards, &target, &mut ())
+            trainer.run(env, make_eval_env, &mut rewards, &target, monitor)
         }
         PvoRlMethod::Shaping => {
             let mut shaping =
@@ -87,7 +88,7 @@ pub fn pvo_dqn_run(
                 make_eval_env,
                 &mut shaping,
                 dqn.bootstrap_target(),
-                &mut (),
+                monitor,
             )
         }
     }
@@ -113,6 +114,7 @@ mod tests {
                 goal_reward,
                 0,
                 &device,
+                &mut (),
             )
             .unwrap_err()
             .to_string();
