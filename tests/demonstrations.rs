@@ -82,8 +82,9 @@ fn behavioural_cloning_imitates_a_controller() {
 fn behavioural_cloning_refuses_bad_demonstrations() {
     let mut env = make("cartpole").unwrap();
     let mut demos = record_demonstrations(env.as_mut(), &mut Balancer, 1, 0, 0.0, 0).unwrap();
+    let dir = tempfile::tempdir().unwrap();
     let plan = TrainingPlan {
-        dir: tempfile::tempdir().unwrap().keep(),
+        dir: dir.path().to_path_buf(),
         epochs: 1,
         dashboard: Dashboard::Silent,
         checkpoints: true,

@@ -9,7 +9,7 @@ use perceptual_goals::envs::{Env, Platformer, PlatformerConfig};
 use perceptual_goals::ilpo::{
     IlpoConfig, LatentDistance, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
 
 /// One easy training level in 16x16 pictures, with short episodes.
 fn level(image_side: usize) -> PlatformerConfig {
@@ -29,14 +29,22 @@ fn demos(config: &PlatformerConfig, episodes: usize) -> Demonstrations {
     record_platformer_demonstrations(&mut env, episodes, options, 0).unwrap()
 }
 
-fn plan(epochs: usize) -> TrainingPlan {
-    TrainingPlan {
-        dir: tempfile::tempdir().unwrap().keep(),
+/// A training plan in a temporary directory, removed with it.
+struct TempPlan {
+    _dir: tempfile::TempDir,
+    plan: TrainingPlan,
+}
+
+fn plan(epochs: usize) -> TempPlan {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = TrainingPlan {
+        dir: dir.path().to_path_buf(),
         epochs,
         dashboard: Dashboard::Silent,
         checkpoints: false,
         resume: false,
-    }
+    };
+    TempPlan { _dir: dir, plan }
 }
 
 fn ilpo_config() -> IlpoConfig {
@@ -62,7 +70,7 @@ fn image_ilpo_trains_on_pictures_and_remaps_in_the_game() {
     let config = level(16);
     let demos = demos(&config, 2);
     let ilpo = ilpo_config();
-    let latent = train_latent_policy(&demos, 7, &ilpo, &plan(1), 0, &device).unwrap();
+    let latent = train_latent_policy(&demos, 7, &ilpo, &plan(1).plan, 0, &device).unwrap();
     assert_eq!(latent.num_latents(), 3);
     assert_eq!(latent.state_dim(), 3 * 16 * 16);
     let usage = latent_usage(&latent, &demos, &device);
@@ -70,7 +78,16 @@ fn image_ilpo_trains_on_pictures_and_remaps_in_the_game() {
 
     let make_env = || -> Box<dyn Env> { Box::new(Platformer::new(level(16)).unwrap()) };
     let mut env = make_env();
-    let outcome = remap_actions(&latent, env.as_mut(), &make_env, &ilpo, 0, &device).unwrap();
+    let outcome = remap_actions(
+        &latent,
+        env.as_mut(),
+        &make_env,
+        &ilpo,
+        0,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .unwrap();
     let steps: Vec<usize> = outcome.curve.iter().map(|p| p.env_steps).collect();
     assert_eq!(steps, vec![0, 12, 24]);
     // The only reward is the coin's 10, so every mean return is 10 times a success rate.
@@ -107,6 +124,7 @@ fn image_bco_labels_the_demonstrations_and_clones_them() {
         &bco,
         0,
         &device,
+        &mut StepProgress::silent(),
     )
     .unwrap();
     assert_eq!(
@@ -124,15 +142,23 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
     let device = ndarray();
     let small = demos(&level(16), 1);
     let ilpo = ilpo_config();
-    let latent = train_latent_policy(&small, 7, &ilpo, &plan(1), 0, &device).unwrap();
+    let latent = train_latent_policy(&small, 7, &ilpo, &plan(1).plan, 0, &device).unwrap();
 
     // A network for 16x16 pictures in a game showing 32x32 ones.
     let make_env = || -> Box<dyn Env> { Box::new(Platformer::new(level(32)).unwrap()) };
     let mut env = make_env();
-    let err = remap_actions(&latent, env.as_mut(), &make_env, &ilpo, 0, &device)
-        .err()
-        .unwrap()
-        .to_string();
+    let err = remap_actions(
+        &latent,
+        env.as_mut(),
+        &make_env,
+        &ilpo,
+        0,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .err()
+    .unwrap()
+    .to_string();
     assert!(err.contains("768 values"), "{err}");
 
     // BCO refuses demonstrations of another picture size.
@@ -143,6 +169,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
         &BcoConfig::default(),
         0,
         &device,
+        &mut StepProgress::silent(),
     )
     .err()
     .unwrap()
@@ -151,7 +178,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
 
     // 24 pixels do not halve evenly through ILPO's four stride-2 layers.
     let odd = demos(&level(24), 1);
-    let err = train_latent_policy(&odd, 7, &ilpo, &plan(1), 0, &device)
+    let err = train_latent_policy(&odd, 7, &ilpo, &plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("halve evenly"), "{err}");
@@ -161,7 +188,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
         num_latents: Some(0),
         ..ilpo
     };
-    let err = train_latent_policy(&small, 7, &none, &plan(1), 0, &device)
+    let err = train_latent_policy(&small, 7, &none, &plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("num_latents = 0"), "{err}");

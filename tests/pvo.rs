@@ -129,7 +129,8 @@ fn the_planner_values_unseen_larger_obstacle_mazes_by_their_paths() {
         })
         .collect();
     let mean = rhos.iter().sum::<f64>() / rhos.len() as f64;
-    // Minus the Manhattan distance scores about 0.79 on such mazes (examples/pvo_maze_values).
+    // Minus the Manhattan distance scores about 0.79 on such mazes
+    // (examples/diagnostics/pvo_maze_values).
     assert!(
         mean > 0.9,
         "value_spearman {mean:.3} on unseen 12x12 mazes, {rhos:.2?}"

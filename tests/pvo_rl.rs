@@ -21,15 +21,29 @@ fn small_maze(env_steps: usize) -> MazeRlConfig {
 #[test]
 fn sparse_dqn_learns_a_small_unseen_maze_and_evaluates_with_a_step_cost() {
     let config = small_maze(3_000);
-    let outcome = maze_rl_run(&config, PvoRlMethod::Sparse, None, 0, 0, &ndarray()).unwrap();
+    let outcome = maze_rl_run(
+        &config,
+        PvoRlMethod::Sparse,
+        None,
+        0,
+        0,
+        &ndarray(),
+        &mut (),
+    )
+    .unwrap();
     assert_eq!(outcome.evaluations.len(), 3_000 / 250);
     for point in &outcome.evaluations {
         let r = point.eval_return_mean;
         // Reached at step k: 1 - k (k <= 4 on a 3x3 grid would be a shortest path); missed: -12.
         assert!(r == -12.0 || (-11.0..=0.0).contains(&r), "return {r}");
-        assert_eq!(config.reached_goal(r), r > -12.0);
         assert_eq!(r.fract(), 0.0, "one unit of cost a step");
     }
+    // An episode that reaches the goal at step k returns 1 - k, even at the last step it may
+    // take; one that misses it returns -max_steps.
+    for k in 1..=config.max_steps {
+        assert!(config.reached_goal(1.0 - k as f64), "reached at step {k}");
+    }
+    assert!(!config.reached_goal(-(config.max_steps as f64)));
     let last = outcome.evaluations.last().unwrap().eval_return_mean;
     assert!(
         config.reached_goal(last),
@@ -41,7 +55,7 @@ fn sparse_dqn_learns_a_small_unseen_maze_and_evaluates_with_a_step_cost() {
 fn pvo_value_and_shaping_need_a_value_network_for_the_maze_pictures() {
     let config = small_maze(300);
     for method in [PvoRlMethod::Value, PvoRlMethod::Shaping] {
-        let error = maze_rl_run(&config, method, None, 0, 0, &ndarray())
+        let error = maze_rl_run(&config, method, None, 0, 0, &ndarray(), &mut ())
             .unwrap_err()
             .to_string();
         assert!(error.contains("needs a value network"), "{error}");
@@ -49,8 +63,16 @@ fn pvo_value_and_shaping_need_a_value_network_for_the_maze_pictures() {
     let wrong = ValueNetworkConfig::new(3, 10, 10)
         .try_init(&ndarray())
         .unwrap();
-    let error = maze_rl_run(&config, PvoRlMethod::Value, Some(&wrong), 0, 0, &ndarray())
-        .unwrap_err()
-        .to_string();
+    let error = maze_rl_run(
+        &config,
+        PvoRlMethod::Value,
+        Some(&wrong),
+        0,
+        0,
+        &ndarray(),
+        &mut (),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(error.contains("10x10x3"), "{error}");
 }

@@ -2,7 +2,7 @@
 //! software Vulkan without one) agree within tolerance.
 //!
 //! Needs the `wgpu` feature and a Vulkan driver, so it only runs when asked:
-//! `PGS_WGPU_TESTS=1 cargo test --release --features wgpu --test wgpu_parity`.
+//! `cargo test --release --features wgpu --test wgpu_parity -- --ignored`.
 #![cfg(feature = "wgpu")]
 
 use burn::optim::{GradientsParams, SgdConfig};
@@ -31,13 +31,8 @@ fn forward_backward(
 }
 
 #[test]
+#[ignore = "needs a Vulkan driver (a GPU's, or Mesa's lavapipe): run with --ignored"]
 fn q_network_agrees_on_ndarray_and_wgpu() {
-    if std::env::var_os("PGS_WGPU_TESTS").is_none() {
-        eprintln!(
-            "skipped: set PGS_WGPU_TESTS=1 to run on wgpu (needs a Vulkan driver, e.g. Mesa lavapipe)"
-        );
-        return;
-    }
     let cpu = ndarray();
     cpu.seed(3);
     let config = MlpQNetworkConfig::new(4, 3).with_hidden(vec![32, 32]);
