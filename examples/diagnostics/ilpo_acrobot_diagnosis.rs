@@ -1,11 +1,13 @@
 //! Where does ILPO lose the expert on Acrobot: in step 1 (the latent policy) or in step 2 (the
 //! remapping)? Acrobot's simulator can be set to any observed state, so the true next state of
-//! every action is known and each latent can be matched with the action it predicts.
+//! every action is known and each latent can be matched with the action it predicts. Part of the
+//! ILPO experiment (`pgs reproduce ilpo`, chapter 7); see `docs/notes/diagnostics.md`.
 //!
 //! ```text
-//! cargo run --release --example ilpo_acrobot_diagnosis -- DEMOS_DIR SEED EPOCHS
+//! cargo run --release --example ilpo_acrobot_diagnosis -- --demos DIR/ilpo/acrobot/optimal/demos --seed 3 --epochs 10
+//! cargo run --release --example ilpo_acrobot_diagnosis -- --demos DIR/ilpo/acrobot/optimal/demos --seed 0 --epochs 100
 //! ```
-//! `DEMOS_DIR` is a dataset directory with actions (as `pgs demos` or `pgs reproduce` write);
+//! `--demos` is a dataset directory with actions (as `pgs demos` or `pgs reproduce` write);
 //! the actions are only read to score the latent policy, never to train it. It prints:
 //! - `closest_accuracy`: the share of demonstration transitions whose closest latent (eq. 43)
 //!   predicts the next state of the demonstrated action (does the generator tell actions apart?);
@@ -15,12 +17,13 @@
 //!   ceiling of step 2; and the return the learned remapping reached.
 
 use burn::prelude::*;
+use clap::Parser;
 use perceptual_goals::data::dataset_dir;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::{Acrobot, AcrobotState, Env, Observation, make};
 use perceptual_goals::evaluation::evaluate;
 use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
 use perceptual_goals::models::LatentPolicyNetwork;
 use perceptual_goals::policy::Policy;
 
@@ -102,13 +105,27 @@ impl Policy for PerfectRemap {
     }
 }
 
+/// Scores ILPO's step 1 on Acrobot against the demonstrated actions, and the remapping's ceiling.
+#[derive(Parser)]
+struct Args {
+    /// Dataset directory of Acrobot demonstrations with actions (`pgs demos` writes one).
+    #[arg(long, value_name = "DIR")]
+    demos: std::path::PathBuf,
+    /// Seed of the latent policy network, its evaluations and the remapping.
+    #[arg(long)]
+    seed: u64,
+    /// Epochs of ILPO step 1.
+    #[arg(long)]
+    epochs: usize,
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let [_, demos_dir, seed, epochs] = args.as_slice() else {
-        anyhow::bail!("usage: ilpo_acrobot_diagnosis DEMOS_DIR SEED EPOCHS");
-    };
-    let (seed, epochs): (u64, usize) = (seed.parse()?, epochs.parse()?);
-    let demos = dataset_dir::load_with_actions(std::path::Path::new(demos_dir))?;
+    let Args {
+        demos: demos_dir,
+        seed,
+        epochs,
+    } = Args::parse();
+    let demos = dataset_dir::load_with_actions(&demos_dir)?;
     demos.check_space(make("acrobot")?.spec().observation, "acrobot")?;
     let observed = demos.without_actions();
     let device = DeviceChoice::Flex.device()?;
@@ -150,7 +167,15 @@ fn main() -> anyhow::Result<()> {
     let make_env = || make("acrobot").expect("a known environment");
     let perfect_return = evaluate(&make_env, &mut perfect, 10, seed).mean();
     let mut env = make_env();
-    let remapped = remap_actions(&latent, env.as_mut(), &make_env, &config, seed, &device)?;
+    let remapped = remap_actions(
+        &latent,
+        env.as_mut(),
+        &make_env,
+        &config,
+        seed,
+        &device,
+        &mut StepProgress::silent(),
+    )?;
     let curve: Vec<i64> = remapped
         .curve
         .iter()

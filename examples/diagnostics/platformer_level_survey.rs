@@ -1,31 +1,53 @@
-//! Which training level suits an imitation experiment: for each of the first `LEVELS` levels of
-//! a difficulty, how often the expert reaches the coin with a share of random actions (the
-//! evaluations' noise) and in how many steps, and the optimal expert's path length.
+//! Which training level suits an imitation experiment: for each of the first `--levels` levels
+//! of a difficulty, how often the expert reaches the coin with a share of random actions (the
+//! evaluations' noise) and in how many steps, and the optimal expert's path length. Part of the
+//! platformer experiment (`pgs reproduce platformer`); see `docs/notes/diagnostics.md`.
 //!
 //! ```text
-//! cargo run --release --example platformer_level_survey -- easy|hard LEVELS EPISODES RANDOM
+//! cargo run --release --example platformer_level_survey -- --difficulty hard --levels 40 --episodes 20 --random 0.1
+//! cargo run --release --example platformer_level_survey -- --difficulty easy --levels 10 --episodes 20 --random 0.1
 //! ```
 //! `platformer::PlatformerExperiment::full()`'s hard level was chosen with
-//! `-- hard 40 20 0.1`.
+//! `--difficulty hard --levels 40 --episodes 20 --random 0.1`.
 
+use clap::{Parser, ValueEnum};
 use perceptual_goals::envs::platformer::{
     LevelSplit, PlatformerExpertOptions, record_demonstration,
 };
 use perceptual_goals::envs::{Difficulty, Platformer, PlatformerConfig};
 
+/// Surveys the expert's success on the first training levels of a difficulty.
+#[derive(Parser)]
+struct Args {
+    /// Difficulty of the levels.
+    #[arg(long, value_enum)]
+    difficulty: DifficultyName,
+    /// How many training levels to survey, from level 0.
+    #[arg(long)]
+    levels: u64,
+    /// Episodes with random actions on each level.
+    #[arg(long)]
+    episodes: u64,
+    /// The expert's share of random actions in those episodes.
+    #[arg(long)]
+    random: f64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DifficultyName {
+    Easy,
+    Hard,
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let [_, difficulty, levels, episodes, random] = args.as_slice() else {
-        anyhow::bail!("usage: platformer_level_survey easy|hard LEVELS EPISODES RANDOM");
+    let args = Args::parse();
+    let difficulty = match args.difficulty {
+        DifficultyName::Easy => Difficulty::Easy,
+        DifficultyName::Hard => Difficulty::Hard,
     };
-    let difficulty = match difficulty.as_str() {
-        "easy" => Difficulty::Easy,
-        "hard" => Difficulty::Hard,
-        other => anyhow::bail!("the difficulty is easy or hard, got {other}"),
-    };
-    let (levels, episodes): (u64, u64) = (levels.parse()?, episodes.parse()?);
+    let (levels, episodes) = (args.levels, args.episodes);
     let noisy = PlatformerExpertOptions {
-        random_action_share: random.parse()?,
+        random_action_share: args.random,
     };
     let mut env = Platformer::new(PlatformerConfig {
         difficulty,

@@ -1,38 +1,78 @@
 //! Prints the motion PRF's reward per step for the goal expression's own action units, for
 //! every single unit applied to its bound, and for doing nothing, so the reward's landscape can
-//! be read before training on it.
+//! be read before training on it. Part of the PRF experiment (`pgs reproduce prf`, chapter 4);
+//! see `docs/notes/diagnostics.md`.
 //!
-//! `cargo run --release --example prf_reward_probe -- [happiness|surprise] [CELL_FRACTION] [BLUR] [GOAL_THRESHOLD] [GOAL_FRAMES]`
-//! (`PRF_PROBE_NO_CROP=1`: whole frames; `PRF_PROBE_OUT=DIR`: save the templates;
-//! `PRF_PROBE_ACTIONS=6,6,10`: also score that sequence; `PRF_PROBE_SEARCH=WIDTH`: also
-//! beam-search the sequence the PRF pays most, and print its distance from the standard goal)
+//! ```text
+//! cargo run --release --example prf_reward_probe -- --expression happiness --actions 6,6,0,0,0,0,0,0,0,0
+//! cargo run --release --example prf_reward_probe -- --expression happiness --search 20
+//! ```
+//! `--actions` also scores that sequence (action indices, padded with no-ops), `--search WIDTH`
+//! also beam-searches the sequence the PRF pays most and prints its distance from the standard
+//! goal, `--out DIR` saves the goal's and each sequence's last template as PNGs.
 
+use clap::{Parser, ValueEnum};
 use perceptual_goals::envs::face::{ActionUnit, Expression, FaceAction};
 use perceptual_goals::envs::{Env, Observation};
 use perceptual_goals::prf::face_task::{FaceGoals, FaceTaskConfig, RewardKind, face_env, replay};
 
+/// Scores action sequences of the robot face with the motion PRF against a rendered human video.
+#[derive(Parser)]
+struct Args {
+    /// The goal expression.
+    #[arg(long, value_enum, default_value_t = ExpressionName::Happiness)]
+    expression: ExpressionName,
+    /// HOG cells as a share of the template's height.
+    #[arg(long, default_value_t = FaceTaskConfig::appendix(10).cell_fraction)]
+    cell_fraction: f64,
+    /// Blur of the agent's and the goal's motion templates, in pixels (unset: the task's).
+    #[arg(long)]
+    blur: Option<f32>,
+    /// Grey-level change above which a pixel of the goal video counts as motion.
+    #[arg(long, default_value_t = FaceTaskConfig::appendix(10).goal_template.threshold)]
+    goal_threshold: f32,
+    /// Frames of the goal video; the goal template's duration becomes a quarter of it (unset:
+    /// the task's).
+    #[arg(long)]
+    goal_frames: Option<usize>,
+    /// Compare whole frames, without cropping the templates to their content.
+    #[arg(long)]
+    no_crop: bool,
+    /// Save the goal's and each sequence's last template there as PNGs.
+    #[arg(long, value_name = "DIR")]
+    out: Option<std::path::PathBuf>,
+    /// Also score this sequence of action indices (padded with no-ops), e.g. `6,6,10`.
+    #[arg(long, value_delimiter = ',')]
+    actions: Option<Vec<usize>>,
+    /// Also beam-search, with a beam of this width, the sequence the PRF pays most.
+    #[arg(long, value_name = "WIDTH")]
+    search: Option<usize>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExpressionName {
+    Happiness,
+    Surprise,
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let expression = match args.first().map(String::as_str) {
-        Some("surprise") => Expression::Surprise,
-        _ => Expression::Happiness,
+    let args = Args::parse();
+    let expression = match args.expression {
+        ExpressionName::Surprise => Expression::Surprise,
+        ExpressionName::Happiness => Expression::Happiness,
     };
     let mut config = FaceTaskConfig::appendix(10);
-    if let Some(fraction) = args.get(1) {
-        config.cell_fraction = fraction.parse()?;
+    config.cell_fraction = args.cell_fraction;
+    if let Some(blur) = args.blur {
+        config.agent_template.blur_sigma = blur;
+        config.goal_template.blur_sigma = blur;
     }
-    if let Some(blur) = args.get(2) {
-        config.agent_template.blur_sigma = blur.parse()?;
-        config.goal_template.blur_sigma = blur.parse()?;
-    }
-    if let Some(threshold) = args.get(3) {
-        config.goal_template.threshold = threshold.parse()?;
-    }
-    if let Some(frames) = args.get(4) {
-        config.goal_frames = frames.parse()?;
+    config.goal_template.threshold = args.goal_threshold;
+    if let Some(frames) = args.goal_frames {
+        config.goal_frames = frames;
         config.goal_template.duration = config.goal_frames as f32 / 4.0;
     }
-    if std::env::var_os("PRF_PROBE_NO_CROP").is_some() {
+    if args.no_crop {
         config.motion_crop = None;
     }
     let device = perceptual_goals::device::ndarray();
@@ -55,18 +95,13 @@ fn main() -> anyhow::Result<()> {
     for unit in ActionUnit::ALL {
         sequences.push((unit.name().to_string(), hold(&[unit])));
     }
-    // PRF_PROBE_ACTIONS="6,6,10": also score this sequence (action indices, padded with no-ops).
-    if let Some(list) = std::env::var_os("PRF_PROBE_ACTIONS") {
-        let mut actions = list
-            .to_string_lossy()
-            .split(',')
-            .map(|a| a.trim().parse::<usize>())
-            .collect::<Result<Vec<_>, _>>()?;
+    // `--actions 6,6,10`: also score this sequence (action indices, padded with no-ops).
+    if let Some(mut actions) = args.actions {
         actions.resize(steps, FaceAction::NoOp.index());
         sequences.push(("given actions".to_string(), actions));
     }
-    // With PRF_PROBE_OUT set, the goal's and each sequence's last template are saved there.
-    let out = std::env::var_os("PRF_PROBE_OUT").map(std::path::PathBuf::from);
+    // With `--out`, the goal's and each sequence's last template are saved there.
+    let out = args.out;
     let save = |name: &str, observation: &Observation| -> anyhow::Result<()> {
         if let (Some(dir), Some(frame)) = (&out, observation.as_image()) {
             std::fs::create_dir_all(dir)?;
@@ -105,12 +140,8 @@ fn main() -> anyhow::Result<()> {
             .collect();
         Ok((rewards, last))
     };
-    if let Some(width) = std::env::var_os("PRF_PROBE_SEARCH") {
-        let width: usize = width.to_string_lossy().parse()?;
-        anyhow::ensure!(
-            width >= 1,
-            "PRF_PROBE_SEARCH must be a beam width of at least 1"
-        );
+    if let Some(width) = args.search {
+        anyhow::ensure!(width >= 1, "--search must be a beam width of at least 1");
         let rewards_of = |actions: &[usize]| Ok(play(actions)?.0);
         let best = beam_search(&rewards_of, FaceAction::ALL.len(), steps, width)?;
         let distance = replay(expression, &config, &best.0)?

@@ -1,23 +1,22 @@
 //! Where does image ILPO lose the platformer expert: in step 1 (do the latents tell the
 //! expert's actions apart, does the prior pick the right one?) or in step 2 (the remapping)?
-//! The demonstrations' actions are read only to score the latent network, never to train it.
+//! Part of the platformer experiment (`pgs reproduce platformer`, image ILPO); see
+//! `docs/notes/diagnostics.md`. The demonstrations' actions are read only to score the latent
+//! network, never to train it.
 //!
 //! ```text
-//! cargo run --release --example ilpo_platformer_diagnosis -- easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding [STEP1_LR [weighted]]
+//! cargo run --release --example ilpo_platformer_diagnosis -- --difficulty easy --level 0 --side 32 --episodes 30 --random 0.1 --epochs 3 --batch 32 --latents 5 --distance state
+//! cargo run --release --example ilpo_platformer_diagnosis -- --difficulty easy --level 0 --side 32 --episodes 30 --random 0.1 --epochs 3 --batch 32 --latents 5 --distance state --step1-learning-rate 0.0002 --weighted
 //! ```
-//! `LEVEL` is the training level's index in its split.
-//! `RANDOM` is the demonstrations' share of random actions; `state|embedding` picks the
-//! distance the remapping labels transitions by (eq. 43 or 44); `STEP1_LR` is step 1's learning
-//! rate (2e-4 by default) and `weighted` turns on `IlpoConfig::remap_importance_weights`. It
-//! prints, on the demonstrated
-//! transitions, how the closest latent (eq. 44, in the
+//! It prints, on the demonstrated transitions, how the closest latent (eq. 44, in the
 //! embedding; and eq. 43, in pixels) and the prior's latent spread over each demonstrated
 //! action; the success of a "majority remapping" (each latent plays the action most often
 //! demonstrated where it was the closest by the chosen distance), the ceiling of a remapping
-//! that ignores the state;
-//! and the learned remapping's success curves for the quick run's two seeds.
+//! that ignores the state; and the learned remapping's success curves for the quick run's two
+//! seeds.
 
 use burn::prelude::*;
+use clap::{Parser, ValueEnum};
 use perceptual_goals::data::record_platformer_demonstrations;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::platformer::{LevelSplit, PlatformerExpertOptions};
@@ -26,7 +25,7 @@ use perceptual_goals::evaluation::evaluate_exploring;
 use perceptual_goals::ilpo::{
     IlpoConfig, LatentDistance, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
 use perceptual_goals::models::{LatentPolicyNetwork, ObservationBatch};
 use perceptual_goals::observations::stack;
 use perceptual_goals::policy::Policy;
@@ -55,64 +54,91 @@ impl Policy for MajorityRemap {
     }
 }
 
+/// Scores image ILPO's step 1 on one platformer training level against the expert's actions.
+#[derive(Parser)]
+struct Args {
+    /// Difficulty of the level.
+    #[arg(long, value_enum)]
+    difficulty: DifficultyName,
+    /// The training level's index in its split.
+    #[arg(long)]
+    level: u64,
+    /// Side of the square pictures, in pixels.
+    #[arg(long)]
+    side: usize,
+    /// Demonstrations the expert records on the level.
+    #[arg(long)]
+    episodes: usize,
+    /// The demonstrations' share of random actions.
+    #[arg(long)]
+    random: f64,
+    /// Epochs of step 1.
+    #[arg(long)]
+    epochs: usize,
+    /// Batch size of step 1 and of the remapping.
+    #[arg(long)]
+    batch: usize,
+    /// Number of latent actions.
+    #[arg(long)]
+    latents: usize,
+    /// The distance the remapping labels transitions by: `state` (eq. 43, in pixels) or
+    /// `embedding` (eq. 44).
+    #[arg(long, value_enum)]
+    distance: Distance,
+    /// Step 1's learning rate.
+    #[arg(long, default_value_t = IlpoConfig::default().learning_rate)]
+    step1_learning_rate: f64,
+    /// Weight the remapping's transitions by `1 / p(a | s)`
+    /// (`IlpoConfig::remap_importance_weights`).
+    #[arg(long)]
+    weighted: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DifficultyName {
+    Easy,
+    Hard,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Distance {
+    State,
+    Embedding,
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let [
-        _,
-        difficulty,
-        level,
-        side,
-        episodes,
-        random,
-        epochs,
-        batch,
-        latents,
-        distance,
-        rest @ ..,
-    ] = args.as_slice()
-    else {
-        anyhow::bail!(
-            "usage: ilpo_platformer_diagnosis easy|hard LEVEL SIDE EPISODES RANDOM EPOCHS BATCH LATENTS state|embedding [STEP1_LR [weighted]]"
-        );
+    let args = Args::parse();
+    let (learning_rate, remap_importance_weights) = (args.step1_learning_rate, args.weighted);
+    let latent_distance = match args.distance {
+        Distance::State => LatentDistance::State,
+        Distance::Embedding => LatentDistance::Embedding,
     };
-    let (learning_rate, remap_importance_weights) = match rest {
-        [] => (IlpoConfig::default().learning_rate, false),
-        [rate] => (rate.parse()?, false),
-        [rate, weighted] if weighted == "weighted" => (rate.parse()?, true),
-        _ => anyhow::bail!("after the distance: [STEP1_LR [weighted]]"),
-    };
-    let latent_distance = if distance == "state" {
-        LatentDistance::State
-    } else {
-        LatentDistance::Embedding
-    };
-    let difficulty = if difficulty == "hard" {
-        Difficulty::Hard
-    } else {
-        Difficulty::Easy
+    let difficulty = match args.difficulty {
+        DifficultyName::Hard => Difficulty::Hard,
+        DifficultyName::Easy => Difficulty::Easy,
     };
     let config = PlatformerConfig {
         difficulty,
         split: LevelSplit::Train,
         levels: 1,
-        first_level: level.parse()?,
-        image_side: side.parse()?,
+        first_level: args.level,
+        image_side: args.side,
         velocity_patch: 4,
         ..PlatformerConfig::default()
     };
     let mut env = Platformer::new(config.clone())?;
     let options = PlatformerExpertOptions {
-        random_action_share: random.parse()?,
+        random_action_share: args.random,
     };
-    let demos = record_platformer_demonstrations(&mut env, episodes.parse()?, options, 0)?;
+    let demos = record_platformer_demonstrations(&mut env, args.episodes, options, 0)?;
     let observed = demos.without_actions();
     let device = DeviceChoice::Flex.device()?;
     let ilpo = IlpoConfig {
-        num_latents: Some(latents.parse()?),
-        epochs: epochs.parse()?,
-        batch_size: batch.parse()?,
+        num_latents: Some(args.latents),
+        epochs: args.epochs,
+        batch_size: args.batch,
         remap_env_steps: 2200,
-        remap_batch_size: batch.parse()?,
+        remap_batch_size: args.batch,
         remap_learning_rate: 1e-3,
         exploration: 0.2,
         eval_exploration: 0.1,
@@ -121,6 +147,7 @@ fn main() -> anyhow::Result<()> {
         eval_episodes: 10,
         learning_rate,
         remap_importance_weights,
+        ..IlpoConfig::default()
     };
     let scratch = std::env::temp_dir().join(format!("ilpo-platformer-{}", std::process::id()));
     let plan = TrainingPlan {
@@ -201,7 +228,15 @@ fn main() -> anyhow::Result<()> {
     // The quick run's two remapping seeds.
     for seed in 0..2 {
         let mut env = make_env();
-        let remapped = remap_actions(&latent, env.as_mut(), &make_env, &ilpo, seed, &device)?;
+        let remapped = remap_actions(
+            &latent,
+            env.as_mut(),
+            &make_env,
+            &ilpo,
+            seed,
+            &device,
+            &mut StepProgress::silent(),
+        )?;
         let curve: Vec<f64> = remapped
             .curve
             .iter()

@@ -1,18 +1,22 @@
 //! What DQN learned on a rooms maze with the standard reward: after training, the greedy action
 //! (`^ v < >`, upper case in the goal room, `*` at the evaluation start) and the max Q-value on
-//! every free cell. It showed that with the paper's first convolution on 45x45 pictures values
-//! stop spreading a few cells out of the goal room, that a plain MLP on the pixels learns one
-//! value everywhere, and how far the centred MLP's values spread at each gamma.
+//! every free cell. Part of the CDPR experiment (`pgs reproduce cdpr`, chapter 5's DQN on the
+//! rooms mazes); see `docs/notes/diagnostics.md`. It showed that with the paper's first
+//! convolution on 45x45 pictures values stop spreading a few cells out of the goal room, that a
+//! plain MLP on the pixels learns one value everywhere, and how far the centred MLP's values
+//! spread at each gamma.
 //!
 //! ```text
-//! SEED=0 CELL_PIXELS=1 cargo run --release --example rooms_dqn_probe -- DQN_KEYS.toml [LEVEL] [COLOUR]
+//! cargo run --release --example rooms_dqn_probe -- --seed 0
+//! cargo run --release --example rooms_dqn_probe -- --config dqn.toml --level 0 --colour green --cell-pixels 3
 //! ```
 //!
-//! The TOML file overrides the CDPR experiment's rooms DQN settings (an empty file keeps them);
-//! the maze is test level LEVEL (default 1) with the goal COLOUR (default yellow): goal 2 of the
-//! experiment, goal 1 being `0 green`. CELL_PIXELS (default 1, as the experiment's DQN sees it)
-//! draws the maze larger, for the convolutional networks.
+//! `--config` overrides the CDPR experiment's rooms DQN settings (without it, or with an empty
+//! file, they are kept); the maze is test level `--level` with the goal `--colour`: goal 2 of the
+//! experiment by default, goal 1 being `--level 0 --colour green`. `--cell-pixels` (1, as the
+//! experiment's DQN sees it) draws the maze larger, for the convolutional networks.
 
+use clap::Parser;
 use perceptual_goals::cdpr::{GoalMaze, Start};
 use perceptual_goals::config_file::with_overrides;
 use perceptual_goals::device::DeviceChoice;
@@ -23,18 +27,30 @@ use perceptual_goals::envs::{Env, Observation};
 use perceptual_goals::experiments::cdpr::CdprExperiment;
 use perceptual_goals::observations::stack;
 
+/// Trains DQN on a rooms test maze with the standard reward and prints its greedy policy.
+#[derive(Parser)]
+struct Args {
+    /// TOML file of DQN keys laid over the CDPR experiment's rooms DQN settings.
+    #[arg(long, value_name = "FILE")]
+    config: Option<std::path::PathBuf>,
+    /// The test maze's level.
+    #[arg(long, default_value_t = 1)]
+    level: u64,
+    /// The goal room's colour: green, blue or yellow.
+    #[arg(long, default_value_t = RoomColour::Yellow)]
+    colour: RoomColour,
+    /// Pixels per maze cell in DQN's pictures.
+    #[arg(long, default_value_t = 1)]
+    cell_pixels: usize,
+    /// DQN's seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let Some(keys) = args.get(1) else {
-        anyhow::bail!("usage: rooms_dqn_probe DQN_KEYS.toml [LEVEL] [COLOUR]");
-    };
-    let config: DqnConfig = with_overrides(
-        &CdprExperiment::quick().dqn,
-        Some(std::path::Path::new(keys)),
-    )?;
-    let level: u64 = args.get(2).map_or(Ok(1), |v| v.parse())?;
-    let colour: RoomColour = args.get(3).map_or(Ok(RoomColour::Yellow), |v| v.parse())?;
-    let cell_pixels: usize = std::env::var("CELL_PIXELS").map_or(Ok(1), |v| v.parse())?;
+    let args = Args::parse();
+    let config: DqnConfig = with_overrides(&CdprExperiment::quick().dqn, args.config.as_deref())?;
+    let (level, colour, cell_pixels) = (args.level, args.colour, args.cell_pixels);
     let rooms = RoomsConfig {
         cell_pixels,
         split: MazeSplit::Test,
@@ -43,7 +59,7 @@ fn main() -> anyhow::Result<()> {
     let maze = |start| GoalMaze::new(rooms.clone(), level, &RoomColour::ALL, colour, start);
     let mut env = maze(Start::Anywhere)?;
     let device = DeviceChoice::Flex.device()?;
-    let seed: u64 = std::env::var("SEED").map_or(Ok(0), |v| v.parse())?;
+    let seed = args.seed;
     let mut trainer = DqnTrainer::new(config.clone(), env.spec(), seed, &device)?;
     let make_eval = || -> Box<dyn Env> { Box::new(maze(Start::Evaluation).unwrap()) };
     let outcome = trainer.run(

@@ -1,24 +1,19 @@
 //! A PVO measurement on mazes: values learned from A* demonstrations on mazes of sizes 4 to
 //! 20, scored by `value_spearman` on unseen 10x10, 20x20 and 25x25 mazes (Fig. 20's setting).
+//! Part of the PVO experiment (`pgs reproduce pvo`, chapter 6's values); see
+//! `docs/notes/diagnostics.md`.
 //!
 //! ```text
-//! cargo run --release --example pvo_maze_values -- [empty|obstacles] STEPS LEARNING_RATE [EPISODES] [GAMMA]
+//! cargo run --release --example pvo_maze_values -- --family obstacles --steps 2000 --learning-rate 1e-2 --planner --shift --symmetry --seed 0
+//! cargo run --release --example pvo_maze_values -- --family obstacles --steps 15000 --learning-rate 1e-3 --shift --symmetry --kernels 5,3,3,2,1
 //! ```
 //! Every maze is drawn on a 25x25-cell canvas at one pixel per cell, at a random place on it,
 //! so one network sees all sizes and every part of the canvas. By default the value network is
 //! narrowed (filters 16-32-32-32-32) to fit a CPU. It also prints how well values follow time along the
 //! training demonstrations themselves, and over the whole of the training mazes, which tells a
 //! network that cannot fit from one that memorises the demonstrated paths.
-//!
-//! Settings come from the environment:
-//! - `PVO_KERNELS=5,3,3,2,1` sets the five kernel sides (default appendix A.3's 16,8,4,2,1);
-//! - `PVO_FILTERS=64,128,256,256,256` sets the five filter counts (default 16,32,32,32,32);
-//! - `PVO_SHIFT=1` and `PVO_SYMMETRY=1` turn on the shift and the symmetry augmentations;
-//! - `PVO_SEED=N` seeds the training (default 0);
-//! - `PVO_PLANNER=1` uses the value-iteration planner, with `PVO_ITERATIONS` backups if set;
-//! - `PVO_TTA=1` also scores the value averaged over each picture's eight symmetries;
-//! - `PVO_HEATMAPS=DIR` saves each unseen maze's heat map there as a PNG.
 
+use clap::{Parser, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
 use perceptual_goals::envs::{Env, Observation, maze::Maze};
@@ -30,50 +25,93 @@ use perceptual_goals::pvo::{
 };
 use perceptual_goals::rank_correlation::spearman;
 
+/// Trains a PVO value network on A* maze demonstrations and scores it on unseen mazes.
+#[derive(Parser)]
+struct Args {
+    /// The maze family.
+    #[arg(long, value_enum)]
+    family: Family,
+    /// Gradient steps of the value network.
+    #[arg(long)]
+    steps: usize,
+    /// Adam's learning rate.
+    #[arg(long)]
+    learning_rate: f64,
+    /// A* demonstration episodes, on mazes of sizes 4 to 20 in turn.
+    #[arg(long, default_value_t = 1000)]
+    episodes: usize,
+    /// The targets' discount: a state `d` steps from the goal is worth `gamma^d`.
+    #[arg(long, default_value_t = 0.99)]
+    gamma: f64,
+    /// The five kernel sides of appendix A.3's network.
+    #[arg(long, value_parser = five, default_value = "16,8,4,2,1")]
+    kernels: [usize; 5],
+    /// The five filter counts of appendix A.3's network (A.3's own: 64,128,256,256,256).
+    #[arg(long, value_parser = five, default_value = "16,32,32,32,32")]
+    filters: [usize; 5],
+    /// Move each sampled picture's maze to a random place on the canvas.
+    #[arg(long)]
+    shift: bool,
+    /// Show each sampled picture under one of the square's eight symmetries.
+    #[arg(long)]
+    symmetry: bool,
+    /// Seed of the training.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Use the value-iteration planner instead of A.3's network.
+    #[arg(long)]
+    planner: bool,
+    /// The planner's most value-iteration backups (unset: the planner's default).
+    #[arg(long, requires = "planner")]
+    iterations: Option<usize>,
+    /// Also score the value averaged over each picture's eight symmetries.
+    #[arg(long)]
+    tta: bool,
+    /// Save each unseen maze's heat map there as a PNG.
+    #[arg(long, value_name = "DIR")]
+    heatmaps: Option<String>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Family {
+    Empty,
+    Obstacles,
+}
+
+/// Five comma-separated numbers, e.g. `5,3,3,2,1`.
+fn five(text: &str) -> Result<[usize; 5], String> {
+    let numbers = text
+        .split(',')
+        .map(|n| n.trim().parse::<usize>().map_err(|e| format!("{n:?}: {e}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    numbers
+        .try_into()
+        .map_err(|numbers: Vec<usize>| format!("five numbers, got {}", numbers.len()))
+}
+
 fn main() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().collect();
-    let (family, steps, learning_rate, rest) = match args.as_slice() {
-        [_, family, steps, learning_rate, rest @ ..] if rest.len() <= 2 => {
-            (family, steps, learning_rate, rest)
-        }
-        _ => anyhow::bail!(
-            "usage: pvo_maze_values empty|obstacles STEPS LEARNING_RATE [EPISODES] [GAMMA]"
-        ),
-    };
-    let episodes: usize = rest.first().map_or(Ok(1000), |v| v.parse())?;
-    let gamma: f64 = rest.get(1).map_or(Ok(0.99), |v| v.parse())?;
-    let family = match family.as_str() {
-        "empty" => MazeFamily::Empty,
-        "obstacles" => MazeFamily::Obstacles,
-        other => anyhow::bail!("unknown maze family {other}: empty or obstacles"),
+    let args = Args::parse();
+    let family = match args.family {
+        Family::Empty => MazeFamily::Empty,
+        Family::Obstacles => MazeFamily::Obstacles,
     };
     let device = DeviceChoice::Flex.device()?;
     let started = std::time::Instant::now();
-    let demos = maze_demonstrations(family, episodes, ExpertOptions::OPTIMAL)?;
+    let demos = maze_demonstrations(family, args.episodes, ExpertOptions::OPTIMAL)?;
     let pvo = PvoConfig {
-        steps: steps.parse()?,
-        learning_rate: learning_rate.parse()?,
-        filters: std::env::var("PVO_FILTERS").map_or([16, 32, 32, 32, 32], |k| {
-            let k: Vec<usize> = k.split(',').map(|x| x.parse().unwrap()).collect();
-            [k[0], k[1], k[2], k[3], k[4]]
-        }),
-        gamma,
-        kernels: std::env::var("PVO_KERNELS").map_or([16, 8, 4, 2, 1], |k| {
-            let k: Vec<usize> = k.split(',').map(|x| x.parse().unwrap()).collect();
-            [k[0], k[1], k[2], k[3], k[4]]
-        }),
-        shift_augmentation: std::env::var("PVO_SHIFT").is_ok(),
-        symmetry_augmentation: std::env::var("PVO_SYMMETRY").is_ok(),
-        planner: std::env::var("PVO_PLANNER").is_ok().then(|| {
-            perceptual_goals::models::ValuePlannerConfig::new().with_max_iterations(
-                std::env::var("PVO_ITERATIONS")
-                    .ok()
-                    .map(|i| i.parse().unwrap()),
-            )
+        steps: args.steps,
+        learning_rate: args.learning_rate,
+        filters: args.filters,
+        gamma: args.gamma,
+        kernels: args.kernels,
+        shift_augmentation: args.shift,
+        symmetry_augmentation: args.symmetry,
+        planner: args.planner.then(|| {
+            perceptual_goals::models::ValuePlannerConfig::new().with_max_iterations(args.iterations)
         }),
         ..PvoConfig::default()
     };
-    let seed: u64 = std::env::var("PVO_SEED").map_or(Ok(0), |s| s.parse())?;
+    let seed = args.seed;
     let scratch = std::env::temp_dir().join(format!("pvo-maze-{}", std::process::id()));
     let plan = TrainingPlan {
         dir: scratch.clone(),
@@ -125,8 +163,8 @@ fn main() -> anyhow::Result<()> {
     );
     for size in [10, 20, CANVAS_CELLS] {
         let maps = unseen_value_maps(&value, family, size, 20, &device)?;
-        if let Ok(dir) = std::env::var("PVO_HEATMAPS") {
-            std::fs::create_dir_all(&dir)?;
+        if let Some(dir) = &args.heatmaps {
+            std::fs::create_dir_all(dir)?;
             for (level, map) in maps.iter().enumerate() {
                 heat_map(map).save(format!("{dir}/{size}x{size}-level{level}.png"))?;
             }
@@ -141,7 +179,7 @@ fn main() -> anyhow::Result<()> {
             "  a value that ignores obstacles (minus the Manhattan distance) would score \
              {manhattan:.3}, per maze {per_maze:.2?}"
         );
-        if std::env::var("PVO_TTA").is_ok() {
+        if args.tta {
             println!(
                 "  averaged over the picture's 8 symmetries: {:.3}",
                 symmetrised_spearman(&value, family, size, &device)?
