@@ -15,7 +15,7 @@ use perceptual_goals::ilpo::{HostAdam, train_latent_policy};
 use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::policy::RandomPolicy;
 use perceptual_goals_models::{
-    ActionRemapNetworkConfig, ConvEncoderConfig, LatentPolicyNetworkConfig,
+    ActionRemapNetworkConfig, ConvEncoderConfig, LatentDistance, LatentPolicyNetworkConfig,
 };
 use rand::SeedableRng;
 
@@ -99,7 +99,7 @@ fn remap_update(c: &mut Criterion) {
     let actions = Tensor::<1, Int>::zeros([32], &inner);
     c.bench_function("ilpo_remap_update_batch32_flex", |b| {
         b.iter(|| {
-            let labels = latent.closest_latent(s.clone(), next.clone(), false);
+            let labels = latent.closest_latent(s.clone(), next.clone(), LatentDistance::State);
             let loss = remap.loss(
                 s.clone().autodiff(),
                 labels.autodiff(),

@@ -1,4 +1,4 @@
-//! The output contract of every run (DESIGN.md): `config.json`, `metrics.csv`, `summary.json`,
+//! The output contract of every run: `config.json`, `metrics.csv`, `summary.json`,
 //! figures and checkpoints in one directory, each written atomically.
 
 use crate::atomic::{write_atomic, write_json};

@@ -2,13 +2,13 @@
 
 mod common;
 
-use common::Balancer;
+use common::{Balancer, temp_plan};
 use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::data::{Demonstrations, record_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::make;
 use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
+use perceptual_goals::learner::StepProgress;
 
 /// Observation-only demonstrations of the controller with 25% random actions.
 fn demos() -> Demonstrations {
@@ -18,16 +18,6 @@ fn demos() -> Demonstrations {
         episode.actions = None;
     }
     demos
-}
-
-fn plan(epochs: usize) -> TrainingPlan {
-    TrainingPlan {
-        dir: tempfile::tempdir().unwrap().keep(),
-        epochs,
-        dashboard: Dashboard::Silent,
-        checkpoints: false,
-        resume: false,
-    }
 }
 
 #[test]
@@ -42,7 +32,15 @@ fn ilpo_imitates_from_observations_and_a_few_interactions() {
         eval_episodes: 5,
         ..IlpoConfig::default()
     };
-    let latent = train_latent_policy(&demos, 2, &config, &plan(config.epochs), 0, &device).unwrap();
+    let latent = train_latent_policy(
+        &demos,
+        2,
+        &config,
+        &temp_plan(config.epochs).plan,
+        0,
+        &device,
+    )
+    .unwrap();
     let usage = latent_usage(&latent, &demos, &device);
     assert!(
         usage.closest.iter().all(|&u| u > 0.1),
@@ -143,7 +141,7 @@ fn bad_input_is_refused_clearly() {
         num_latents: Some(0),
         ..IlpoConfig::default()
     };
-    let err = train_latent_policy(&demos, 2, &no_latents, &plan(1), 0, &device)
+    let err = train_latent_policy(&demos, 2, &no_latents, &temp_plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("num_latents = 0"), "{err}");
@@ -152,7 +150,7 @@ fn bad_input_is_refused_clearly() {
         batch_size: 1_000_000,
         ..IlpoConfig::default()
     };
-    let err = train_latent_policy(&demos, 2, &huge_batch, &plan(1), 0, &device)
+    let err = train_latent_policy(&demos, 2, &huge_batch, &temp_plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("fewer than one batch"), "{err}");

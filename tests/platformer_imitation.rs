@@ -1,6 +1,9 @@
 //! Image ILPO and BCO on small platformer pictures (NdArray): the pipelines run end to end
 //! on pictures, and pictures of the wrong size or shape are refused clearly.
 
+mod common;
+
+use common::temp_plan;
 use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::data::{Demonstrations, record_platformer_demonstrations};
 use perceptual_goals::device::ndarray;
@@ -9,7 +12,7 @@ use perceptual_goals::envs::{Env, Platformer, PlatformerConfig};
 use perceptual_goals::ilpo::{
     IlpoConfig, LatentDistance, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
+use perceptual_goals::learner::StepProgress;
 
 /// One easy training level in 16x16 pictures, with short episodes.
 fn level(image_side: usize) -> PlatformerConfig {
@@ -27,24 +30,6 @@ fn demos(config: &PlatformerConfig, episodes: usize) -> Demonstrations {
         random_action_share: 0.2,
     };
     record_platformer_demonstrations(&mut env, episodes, options, 0).unwrap()
-}
-
-/// A training plan in a temporary directory, removed with it.
-struct TempPlan {
-    _dir: tempfile::TempDir,
-    plan: TrainingPlan,
-}
-
-fn plan(epochs: usize) -> TempPlan {
-    let dir = tempfile::tempdir().unwrap();
-    let plan = TrainingPlan {
-        dir: dir.path().to_path_buf(),
-        epochs,
-        dashboard: Dashboard::Silent,
-        checkpoints: false,
-        resume: false,
-    };
-    TempPlan { _dir: dir, plan }
 }
 
 fn ilpo_config() -> IlpoConfig {
@@ -70,7 +55,7 @@ fn image_ilpo_trains_on_pictures_and_remaps_in_the_game() {
     let config = level(16);
     let demos = demos(&config, 2);
     let ilpo = ilpo_config();
-    let latent = train_latent_policy(&demos, 7, &ilpo, &plan(1).plan, 0, &device).unwrap();
+    let latent = train_latent_policy(&demos, 7, &ilpo, &temp_plan(1).plan, 0, &device).unwrap();
     assert_eq!(latent.num_latents(), 3);
     assert_eq!(latent.state_dim(), 3 * 16 * 16);
     let usage = latent_usage(&latent, &demos, &device);
@@ -142,7 +127,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
     let device = ndarray();
     let small = demos(&level(16), 1);
     let ilpo = ilpo_config();
-    let latent = train_latent_policy(&small, 7, &ilpo, &plan(1).plan, 0, &device).unwrap();
+    let latent = train_latent_policy(&small, 7, &ilpo, &temp_plan(1).plan, 0, &device).unwrap();
 
     // A network for 16x16 pictures in a game showing 32x32 ones.
     let make_env = || -> Box<dyn Env> { Box::new(Platformer::new(level(32)).unwrap()) };
@@ -178,7 +163,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
 
     // 24 pixels do not halve evenly through ILPO's four stride-2 layers.
     let odd = demos(&level(24), 1);
-    let err = train_latent_policy(&odd, 7, &ilpo, &plan(1).plan, 0, &device)
+    let err = train_latent_policy(&odd, 7, &ilpo, &temp_plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("halve evenly"), "{err}");
@@ -188,7 +173,7 @@ fn pictures_of_the_wrong_size_or_shape_are_refused() {
         num_latents: Some(0),
         ..ilpo
     };
-    let err = train_latent_policy(&small, 7, &none, &plan(1).plan, 0, &device)
+    let err = train_latent_policy(&small, 7, &none, &temp_plan(1).plan, 0, &device)
         .unwrap_err()
         .to_string();
     assert!(err.contains("num_latents = 0"), "{err}");

@@ -28,7 +28,7 @@ use perceptual_goals::ilpo::{
     IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy,
 };
 use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
-use perceptual_goals::models::{LatentPolicyNetwork, ObservationBatch};
+use perceptual_goals::models::{LatentDistance, LatentPolicyNetwork, ObservationBatch};
 use perceptual_goals::module_file::{load_module, save_module};
 use perceptual_goals::observations::stack;
 use perceptual_goals::policy::Policy;
@@ -178,7 +178,7 @@ fn majority_actions(
         let closest = network.closest_latent(
             flat(&episode.observations[..n - 1]),
             flat(&episode.observations[1..]),
-            false,
+            LatentDistance::State,
         );
         for (z, &a) in closest.into_data().iter::<i64>().zip(taken) {
             counts[z as usize][a] += 1;

@@ -182,9 +182,13 @@ fn main() -> anyhow::Result<()> {
             };
             let (s, next) = (flat(&pair[0]), flat(&pair[1]));
             let first = |t: Tensor<1, Int>| t.into_data().iter::<i64>().next().unwrap() as usize;
-            by_embedding[action][first(inference.closest_latent(s.clone(), next.clone(), true))] +=
-                1;
-            by_pixels[action][first(inference.closest_latent(s.clone(), next, false))] += 1;
+            by_embedding[action][first(inference.closest_latent(
+                s.clone(),
+                next.clone(),
+                LatentDistance::Embedding,
+            ))] += 1;
+            by_pixels[action]
+                [first(inference.closest_latent(s.clone(), next, LatentDistance::State))] += 1;
             by_prior[action][first(inference.greedy_latent(s))] += 1;
         }
     }

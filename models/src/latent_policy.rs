@@ -8,6 +8,17 @@ use crate::{
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
+use serde::{Deserialize, Serialize};
+
+/// Where step 2 measures which latent a transition looks like.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatentDistance {
+    /// Eq. 43: `||s' - G(s, z)||` in state space.
+    State,
+    /// Eq. 44: `||E_p(s') - E_p(G(s, z))||` in the learned embedding.
+    Embedding,
+}
 
 mod gradients;
 
@@ -286,18 +297,18 @@ impl LatentPolicyNetwork {
         LatentPolicyLosses { min, expectation }
     }
 
-    /// The latent whose predicted next state is closest to the observed one, per transition:
-    /// eq. 43 in state space, or eq. 44 in the embedding `E_p` when `in_embedding`.
+    /// The latent whose predicted next state is closest to the observed one, per transition,
+    /// measured as `distance` says.
     pub fn closest_latent(
         &self,
         states: Tensor<2>,
         next_states: Tensor<2>,
-        in_embedding: bool,
+        distance: LatentDistance,
     ) -> Tensor<1, Int> {
         let [batch, dim] = states.dims();
         let z = self.num_latents;
         let predicted = self.forward(states.clone()).deltas + states.unsqueeze_dim::<3>(1); // [B, Z, D]
-        let distances: Tensor<2> = if in_embedding {
+        let distances: Tensor<2> = if distance == LatentDistance::Embedding {
             let predicted = self.embed(predicted.reshape([batch * z, dim]));
             let width = predicted.dims()[1];
             let observed = self.embed(next_states).unsqueeze_dim::<3>(1);
@@ -348,7 +359,11 @@ mod tests {
                 Tensor::zeros([5, 4], &device),
                 Tensor::ones([5, 4], &device),
             );
-            assert_eq!(net.closest_latent(s, next, true).dims(), [5]);
+            assert_eq!(
+                net.closest_latent(s, next, LatentDistance::Embedding)
+                    .dims(),
+                [5]
+            );
         }
     }
 
@@ -400,7 +415,7 @@ mod tests {
         assert!(losses.expectation.into_scalar::<f32>() < 0.2);
         let picked: Vec<i64> = net.greedy_latent(s.clone()).try_to_vec_as::<i64>().unwrap();
         let closest: Vec<i64> = net
-            .closest_latent(s, next, true)
+            .closest_latent(s, next, LatentDistance::Embedding)
             .try_to_vec_as::<i64>()
             .unwrap();
         assert_eq!(picked, closest);
@@ -455,7 +470,7 @@ mod tests {
         // The latent the prior picks is the one whose prediction matches the observed move.
         let picked: Vec<i64> = net.greedy_latent(s.clone()).try_to_vec_as::<i64>().unwrap();
         let closest: Vec<i64> = net
-            .closest_latent(s, next, false)
+            .closest_latent(s, next, LatentDistance::State)
             .try_to_vec_as::<i64>()
             .unwrap();
         assert_eq!(picked, closest);

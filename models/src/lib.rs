@@ -42,8 +42,8 @@ pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
 pub use latent_policy::{
-    LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork, LatentPolicyNetworkConfig,
-    LatentPrediction,
+    LatentDistance, LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork,
+    LatentPolicyNetworkConfig, LatentPrediction,
 };
 pub use matmul_conv::{
     CONV_SWITCH, ConvImplementation, MatmulConv, conv_implementation, set_conv_implementation,

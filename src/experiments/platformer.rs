@@ -104,7 +104,7 @@ impl PlatformerExperiment {
                 remap_importance_weights: true,
                 eval_exploration: 0.1,
                 // Eq. 43, in pixels: with eq. 44 the closest latent in E_p's embedding did not
-                // tell the expert's actions apart in our runs, while in pixels it did
+                // tell the expert's actions apart on the probe's levels, while in pixels it did
                 // (examples/diagnostics/ilpo_platformer_diagnosis.rs).
                 latent_distance: LatentDistance::State,
                 eval_every: 200,

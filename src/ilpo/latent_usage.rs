@@ -4,7 +4,7 @@ use crate::data::Demonstrations;
 use crate::observations::stack;
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
-use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
+use perceptual_goals_models::{LatentDistance, LatentPolicyNetwork, ObservationBatch};
 use serde::{Deserialize, Serialize};
 
 /// The share each latent has as the closest prediction (eq. 43) and as the prior's choice, how
@@ -56,7 +56,7 @@ pub fn latent_usage(
         let (Some(states), Some(next)) = (states, next) else {
             continue;
         };
-        let labels = latent.closest_latent(states.clone(), next, false);
+        let labels = latent.closest_latent(states.clone(), next, LatentDistance::State);
         for (k, transition) in labels.into_data().iter::<i64>().zip(chunk) {
             closest[k as usize] += 1;
             if let (true, Some(action)) = (with_actions, transition.2) {

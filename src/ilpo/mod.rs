@@ -13,6 +13,7 @@ mod remapping;
 pub use host_adam::HostAdam;
 pub use latent_training::train_latent_policy;
 pub use latent_usage::{LatentUsage, latent_usage};
+pub use perceptual_goals_models::LatentDistance;
 pub use remapping::{RemapOutcome, remap_actions};
 
 use crate::observations::stack;
@@ -83,16 +84,6 @@ fn remap_network_config(
         None => ActionRemapNetworkConfig::new(space.len(), num_latents, num_actions),
     };
     Ok(network.with_activate_second_hidden(config.remap_second_hidden_activation))
-}
-
-/// Where step 2 measures which latent a transition looks like.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LatentDistance {
-    /// Eq. 43: `||s' - G(s, z)||` in state space.
-    State,
-    /// Eq. 44: `||E_p(s') - E_p(G(s, z))||` in the learned embedding.
-    Embedding,
 }
 
 /// ILPO hyperparameters (appendix A.4.1.1 where it gives them).

@@ -1,7 +1,7 @@
 //! ILPO step 2 (§7.2.3): interact, label each transition with the latent it looks like, and
 //! learn `pi_xi(a | z, s)` by cross-entropy, with the latent network frozen.
 
-use super::{IlpoConfig, IlpoPolicy, LatentDistance, remap_network_config};
+use super::{IlpoConfig, IlpoPolicy, remap_network_config};
 use crate::adam::tensorflow_adam;
 use crate::evaluation::{CurvePoint, evaluate_exploring};
 use crate::interaction::Interaction;
@@ -99,7 +99,6 @@ pub fn remap_actions(
     let mut curve = vec![evaluate_now(&mut agent, 0)];
     // The latent network is frozen, so each transition's latent is computed once, when it is
     // stored (`labels[slot]`), rather than again every time it is sampled.
-    let in_embedding = config.latent_distance == LatentDistance::Embedding;
     let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
     // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy;
     // otherwise it stays empty.
@@ -126,7 +125,7 @@ pub fn remap_actions(
                 .map(ObservationBatch::flatten)
                 .expect("the environment's own observations")
         };
-        let label = latent.closest_latent(flat(&state), flat(&next), in_embedding);
+        let label = latent.closest_latent(flat(&state), flat(&next), config.latent_distance);
         labels.push(
             label
                 .into_data()

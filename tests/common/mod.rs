@@ -1,6 +1,10 @@
 //! Helpers shared by the integration tests.
 
+// Each test crate that includes this module uses only some of its helpers.
+#![allow(dead_code)]
+
 use perceptual_goals::envs::Observation;
+use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::policy::Policy;
 
 /// A hand-written CartPole controller: push towards where the pole is falling.
@@ -16,4 +20,22 @@ impl Policy for Balancer {
             })
             .collect()
     }
+}
+
+/// A silent training plan in a temporary directory, removed when this is dropped.
+pub struct TempPlan {
+    _dir: tempfile::TempDir,
+    pub plan: TrainingPlan,
+}
+
+pub fn temp_plan(epochs: usize) -> TempPlan {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = TrainingPlan {
+        dir: dir.path().to_path_buf(),
+        epochs,
+        dashboard: Dashboard::Silent,
+        checkpoints: false,
+        resume: false,
+    };
+    TempPlan { _dir: dir, plan }
 }
