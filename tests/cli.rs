@@ -574,3 +574,108 @@ fn pvo_rl_runs_with_saved_values_and_names_missing_ones() {
     let error = String::from_utf8_lossy(&run.stderr);
     assert!(error.contains("--values"), "{error}");
 }
+
+/// An ILPO reproduction small enough for a test: one env and regime, two seeds, one epoch.
+const TINY_ILPO: &str = r#"
+[ilpo]
+envs = ["cartpole"]
+regimes = [["noisy", 0.25]]
+seeds = 2
+sweep_latents = [2]
+sweep_seeds = 1
+sweep_epochs = 1
+demo_transitions = 600
+reference_episodes = 2
+workers = 2
+expert_env_steps = 1500
+shared_latent_policy = true
+[ilpo.ilpo]
+epochs = 1
+remap_env_steps = 100
+eval_every = 50
+eval_episodes = 2
+[ilpo.bco]
+env_steps = 100
+gradient_steps = 10
+eval_episodes = 2
+[ilpo.bc]
+epochs = 1
+eval_episodes = 2
+"#;
+
+#[test]
+fn reproduce_resume_keeps_finished_experiments_and_refuses_other_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, TINY_ILPO).unwrap();
+    let out = dir.path().join("reproduce");
+    let args = |extra: &[&'static str]| -> Vec<String> {
+        let mut args: Vec<String> = [
+            "reproduce",
+            "ilpo",
+            "--no-tui",
+            "--out",
+            out.to_str().unwrap(),
+            "--config",
+            config.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec();
+        args.extend(extra.iter().map(|s| s.to_string()));
+        args
+    };
+    let run = |extra: &[&'static str]| {
+        let owned = args(extra);
+        pgs(&owned.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+
+    // Resuming a directory that holds no reproduction is refused.
+    let fresh = run(&["--resume"]);
+    let stderr = String::from_utf8_lossy(&fresh.stderr);
+    assert!(
+        !fresh.status.success() && stderr.contains("no config.json"),
+        "{stderr}"
+    );
+
+    let first = run(&[]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let summary = json(&out.join("summary.json"));
+    assert!(out.join("finished/ilpo.json").exists());
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+
+    // The finished experiment is kept, not run again: same figures, same report.
+    let resumed = run(&["--resume"]);
+    let stdout = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert!(stdout.contains("ilpo: finished before, kept"), "{stdout}");
+    assert_eq!(json(&out.join("summary.json"))["ilpo"], summary["ilpo"]);
+    let resumed_report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let without_wall_time = |text: &str| {
+        text.lines()
+            .filter(|line| !line.starts_with("Wall time"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(
+        without_wall_time(&resumed_report),
+        without_wall_time(&report)
+    );
+
+    // Other settings are refused, naming the keys that differ.
+    std::fs::write(&config, TINY_ILPO.replace("seeds = 2", "seeds = 3")).unwrap();
+    let other = run(&["--resume"]);
+    let stderr = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        !other.status.success() && stderr.contains("ilpo.seeds"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("ilpo.sweep_seeds"), "{stderr}");
+}

@@ -8,8 +8,8 @@ use perceptual_goals::experiments::{
     Claim, Report, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
 };
 use perceptual_goals::learner::{Dashboard, StepProgress};
-use serde::Serialize;
 use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -56,6 +56,11 @@ pub struct ReproduceArgs {
     /// A text line per experiment even on a terminal, instead of an overall bar.
     #[arg(long)]
     no_tui: bool,
+    /// Continue an interrupted reproduction in --out: experiments it finished are kept (their
+    /// figures, summary and report section), the others run again. Refused when the settings
+    /// differ from those the directory was started with.
+    #[arg(long)]
+    resume: bool,
 }
 
 /// The tables a `--config` file may hold, one per experiment.
@@ -144,77 +149,70 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             e
         });
 
+    let mut settings = serde_json::Map::new();
+    for (name, experiment) in [
+        ("ilpo", ilpo_settings.as_ref().map(|e| json!(e))),
+        ("pvo", pvo_settings.as_ref().map(|e| json!(e))),
+        ("prf", prf_settings.as_ref().map(|e| json!(e))),
+        ("cdpr", cdpr_settings.as_ref().map(|e| json!(e))),
+        ("platformer", platformer_settings.as_ref().map(|e| json!(e))),
+    ] {
+        if let Some(experiment) = experiment {
+            settings.insert(name.into(), experiment);
+        }
+    }
     std::fs::create_dir_all(&args.out)?;
+    let finished = FinishedExperiments::open(&args.out, args.resume, &settings)?;
+    write_json(&args.out.join("config.json"), &settings)?;
     let mut report = Report::default();
     let mut summary = serde_json::Map::new();
-    let mut config = serde_json::Map::new();
-    let experiments = SECTIONS
-        .iter()
-        .zip([
-            ilpo_settings.is_some(),
-            pvo_settings.is_some(),
-            prf_settings.is_some(),
-            cdpr_settings.is_some(),
-            platformer_settings.is_some(),
-        ])
-        .filter(|(_, runs)| *runs)
-        .count();
     let mut overall = Overall {
         progress: StepProgress::new(
             "reproduce",
-            experiments as u64,
+            settings.len() as u64,
             0,
             Dashboard::detect(args.no_tui),
         ),
         done: 0,
-        total: experiments,
+        total: settings.len(),
         started,
     };
-    if let Some(experiment) = &ilpo_settings {
-        overall.begin("ilpo");
-        config.insert("ilpo".into(), json!(experiment));
-        write_json(&args.out.join("config.json"), &config)?;
-        let summary_path = args.out.join("summary.json");
-        let mut partial = |so_far: &serde_json::Value| {
-            write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false }))
-        };
-        let began = Instant::now();
-        let result = ilpo::run(experiment, &args.out, &device, &mut report, &mut partial)?;
-        summary.insert("ilpo".into(), with_wall_seconds(result, began));
-        overall.end();
-    }
     let mut chapters = Chapters {
         out: &args.out,
-        config: &mut config,
         summary: &mut summary,
+        report: &mut report,
+        finished,
+        overall: &mut overall,
     };
-    if let Some(experiment) = &pvo_settings {
-        overall.begin("pvo");
-        chapters.run("pvo", experiment, |e| {
-            pvo::run(e, &args.out, &device, &mut report)
+    if let Some(experiment) = &ilpo_settings {
+        let summary_path = args.out.join("summary.json");
+        chapters.run("ilpo", experiment, |e, section| {
+            // ILPO is the first experiment, so its partial figures are the whole summary so far.
+            let mut partial = |so_far: &serde_json::Value| {
+                write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false }))
+            };
+            ilpo::run(e, &args.out, &device, section, &mut partial)
         })?;
-        overall.end();
+    }
+    if let Some(experiment) = &pvo_settings {
+        chapters.run("pvo", experiment, |e, section| {
+            pvo::run(e, &args.out, &device, section)
+        })?;
     }
     if let Some(experiment) = &prf_settings {
-        overall.begin("prf");
-        chapters.run("prf", experiment, |e| {
-            prf::run(e, &args.out, &device, &mut report)
+        chapters.run("prf", experiment, |e, section| {
+            prf::run(e, &args.out, &device, section)
         })?;
-        overall.end();
     }
     if let Some(experiment) = &cdpr_settings {
-        overall.begin("cdpr");
-        chapters.run("cdpr", experiment, |e| {
-            cdpr::run(e, &args.out, &device, &mut report)
+        chapters.run("cdpr", experiment, |e, section| {
+            cdpr::run(e, &args.out, &device, section)
         })?;
-        overall.end();
     }
     if let Some(experiment) = &platformer_settings {
-        overall.begin("platformer");
-        chapters.run("platformer", experiment, |e| {
-            platformer::run(e, &args.out, &device, &mut report)
+        chapters.run("platformer", experiment, |e, section| {
+            platformer::run(e, &args.out, &device, section)
         })?;
-        overall.end();
     }
     overall.progress.finish();
     let report_path = args.out.join("report.md");
@@ -296,31 +294,145 @@ impl Overall {
     }
 }
 
-/// The configuration and summary of the chapters run so far, each written as soon as it changes.
+/// The summary and report of the chapters run so far, the summary written as each one ends.
 struct Chapters<'a> {
     out: &'a Path,
-    config: &'a mut serde_json::Map<String, serde_json::Value>,
     summary: &'a mut serde_json::Map<String, serde_json::Value>,
+    report: &'a mut Report,
+    finished: FinishedExperiments,
+    overall: &'a mut Overall,
 }
 
 impl Chapters<'_> {
-    /// Records `experiment`'s configuration, runs it, and records its figures in a summary
-    /// marked incomplete, so a crash or Ctrl-C keeps the chapters already finished.
+    /// Records `experiment`'s configuration, runs it (or, resuming, takes what a run before
+    /// left), and records its figures in a summary marked incomplete, so a crash or Ctrl-C
+    /// keeps the chapters already finished.
     fn run<E: serde::Serialize>(
         &mut self,
         name: &str,
         experiment: &E,
-        run: impl FnOnce(&E) -> perceptual_goals::Result<serde_json::Value>,
+        run: impl FnOnce(&E, &mut Report) -> perceptual_goals::Result<serde_json::Value>,
     ) -> anyhow::Result<()> {
-        self.config.insert(name.into(), json!(experiment));
-        write_json(&self.out.join("config.json"), &*self.config)?;
-        let began = Instant::now();
-        let result = run(experiment)?;
-        self.summary
-            .insert(name.into(), with_wall_seconds(result, began));
+        self.overall.begin(name);
+        let done = match self.finished.take(name) {
+            Some(done) => {
+                self.overall
+                    .progress
+                    .report(format!("{name}: finished before, kept"));
+                done
+            }
+            None => {
+                let began = Instant::now();
+                let mut section = Report::default();
+                let result = run(experiment, &mut section)?;
+                let done = FinishedExperiment {
+                    config: json!(experiment),
+                    summary: with_wall_seconds(result, began),
+                    report: section.text().to_string(),
+                };
+                self.finished.record(name, &done)?;
+                done
+            }
+        };
+        self.summary.insert(name.into(), done.summary);
+        self.report.append(Report::from_text(done.report));
         let mut partial = self.summary.clone();
         partial.insert("complete".into(), json!(false));
         write_json(&self.out.join("summary.json"), &partial)?;
+        self.overall.end();
         Ok(())
+    }
+}
+
+/// What a finished experiment left for `--resume`: its settings, figures and report section.
+#[derive(Serialize, Deserialize)]
+struct FinishedExperiment {
+    config: serde_json::Value,
+    summary: serde_json::Value,
+    report: String,
+}
+
+/// The experiments of an output directory that are finished (`finished/<name>.json`, each
+/// written atomically once the experiment's files are).
+struct FinishedExperiments {
+    dir: PathBuf,
+    kept: std::collections::BTreeMap<String, FinishedExperiment>,
+}
+
+impl FinishedExperiments {
+    /// Without `resume`, forgets what the directory holds; with it, keeps the finished
+    /// experiments, after checking that `settings` (one entry per experiment to run) are those
+    /// the directory was started with.
+    fn open(
+        out: &Path,
+        resume: bool,
+        settings: &serde_json::Map<String, serde_json::Value>,
+    ) -> anyhow::Result<Self> {
+        let dir = out.join("finished");
+        let mut kept = std::collections::BTreeMap::new();
+        if !resume {
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir)?;
+            }
+            return Ok(Self { dir, kept });
+        }
+        let stored: serde_json::Map<String, serde_json::Value> =
+            match std::fs::read_to_string(out.join("config.json")) {
+                Ok(text) => serde_json::from_str(&text)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", out.join("config.json").display()))?,
+                Err(_) => anyhow::bail!(
+                    "--resume: {} holds no reproduction to continue (no config.json)",
+                    out.display()
+                ),
+            };
+        let mut differing = Vec::new();
+        for (name, wanted) in settings {
+            if let Some(started_with) = stored.get(name) {
+                differing_keys(name, started_with, wanted, &mut differing);
+            }
+        }
+        if !differing.is_empty() {
+            anyhow::bail!(
+                "--resume: the settings differ from those {} was started with, at {}; \
+                 run without --resume to start again",
+                out.display(),
+                differing.join(", ")
+            );
+        }
+        for name in settings.keys() {
+            let path = dir.join(format!("{name}.json"));
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                let done: FinishedExperiment = serde_json::from_str(&text)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+                kept.insert(name.clone(), done);
+            }
+        }
+        Ok(Self { dir, kept })
+    }
+
+    fn take(&mut self, name: &str) -> Option<FinishedExperiment> {
+        self.kept.remove(name)
+    }
+
+    fn record(&self, name: &str, done: &FinishedExperiment) -> anyhow::Result<()> {
+        std::fs::create_dir_all(&self.dir)?;
+        write_json(&self.dir.join(format!("{name}.json")), done)?;
+        Ok(())
+    }
+}
+
+/// The dotted paths (`ilpo.seeds`, `pvo.rl.env_steps`) at which `a` and `b` differ.
+fn differing_keys(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+    match (a, b) {
+        (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
+            let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+            for key in keys {
+                let null = serde_json::Value::Null;
+                let (x, y) = (a.get(key).unwrap_or(&null), b.get(key).unwrap_or(&null));
+                differing_keys(&format!("{path}.{key}"), x, y, out);
+            }
+        }
+        _ if a != b => out.push(path.to_string()),
+        _ => {}
     }
 }

@@ -11,6 +11,11 @@ pub struct Report {
 }
 
 impl Report {
+    /// A report holding `text` (a section written before, read back).
+    pub fn from_text(text: String) -> Self {
+        Self { text }
+    }
+
     /// Adds `section`'s text after this report's (a part built on another thread).
     pub fn append(&mut self, section: Report) {
         self.text.push_str(&section.text);
