@@ -103,6 +103,22 @@ impl Policy for EpsilonGreedy<'_> {
     }
 }
 
+/// One epsilon-greedy choice: with probability `epsilon` a uniformly random action, otherwise
+/// `greedy()` (called only then). The draws are those of [`EpsilonGreedy`]: a Bernoulli draw,
+/// then, when exploring, a uniform one.
+pub fn epsilon_greedy_action<R: RngExt + ?Sized>(
+    rng: &mut R,
+    epsilon: f64,
+    num_actions: usize,
+    greedy: impl FnOnce() -> usize,
+) -> usize {
+    if rng.random_bool(epsilon) {
+        rng.random_range(0..num_actions)
+    } else {
+        greedy()
+    }
+}
+
 /// `p(action | s)` under [`EpsilonGreedy`] over a policy that plays `greedy` in `s`: the random
 /// action may be the greedy one too.
 pub fn epsilon_greedy_probability(

@@ -2,10 +2,10 @@
 
 use super::{Demonstrations, Episode};
 use crate::Result;
-use crate::policy::{Policy, check_random_action_shares};
+use crate::policy::{Policy, check_random_action_shares, epsilon_greedy_action};
 use perceptual_goals_envs::Env;
 use rand::rngs::StdRng;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use std::path::PathBuf;
 
 /// Runs `policy` for `episodes` episodes (or until at least `min_transitions` transitions, if
@@ -35,11 +35,9 @@ pub fn record_demonstrations(
         let mut actions = Vec::new();
         let mut episode_return = 0.0;
         loop {
-            let action = if rng.random_bool(random_action_share) {
-                rng.random_range(0..num_actions)
-            } else {
+            let action = epsilon_greedy_action(&mut rng, random_action_share, num_actions, || {
                 policy.act(&[&observation])[0]
-            };
+            });
             let step = env.step(action);
             episode_return += step.reward;
             actions.push(action);

@@ -4,7 +4,7 @@ use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdat
 use crate::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
 use crate::interaction::Interaction;
 use crate::learner::StepProgress;
-use crate::policy::{Greedy, Policy};
+use crate::policy::{Greedy, Policy, epsilon_greedy_action};
 use crate::replay::{NStepBatch, ReplayBuffer, Transition};
 use crate::seeding::{RunRng, initialise_seeded, run_rng};
 use crate::{Error, Result};
@@ -16,7 +16,6 @@ use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
 use perceptual_goals_models::{
     CentredMlpQNetworkConfig, MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update,
 };
-use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -246,11 +245,10 @@ impl DqnTrainer {
         let mut reached_target = false;
         while self.env_steps < total {
             let epsilon = self.config.exploration.value(self.env_steps, total);
-            let action = if self.rng.random_bool(epsilon) {
-                self.rng.random_range(0..self.spec.num_actions())
-            } else {
-                acting.act(&[play.observation()])[0]
-            };
+            let action =
+                epsilon_greedy_action(&mut self.rng, epsilon, self.spec.num_actions(), || {
+                    acting.act(&[play.observation()])[0]
+                });
             self.env_steps += 1;
             play.step(action, &mut self.buffer)?;
             self.episodes = play.episodes();
