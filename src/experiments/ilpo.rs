@@ -594,6 +594,7 @@ fn write_setting(
         "expert": setting.expert, "demo": setting.demo, "random": setting.random,
         "steps_to_demo": steps_to_demo,
         "remap_env_steps": experiment.ilpo.remap_env_steps,
+        "bco_gradient_steps_per_iteration": experiment.bco.gradient_steps,
         "step1_epochs": experiment.ilpo.epochs,
         "step1_seconds_per_epoch": step1_seconds_per_epoch,
         "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
@@ -825,17 +826,29 @@ mod tests {
             "expert",
             "demo",
             "random",
-            "steps_to_demo",
             "remap_env_steps",
+            "bco_gradient_steps_per_iteration",
             "step1_epochs",
             "step1_seconds_per_epoch",
             "latent_usage",
+            "ilpo_ci",
+            "bco_ci",
+            "ilpo_mean_100_1000_ci",
         ] {
             assert!(
-                noisy.get(key).is_some(),
+                !noisy[key].is_null(),
                 "summary lacks cartpole.noisy.{key}: {noisy}"
             );
         }
+        for key in ["ilpo_per_seed", "bco_per_seed", "ilpo_mean_100_1000_per_seed"] {
+            assert_eq!(
+                noisy[key].as_array().map(Vec::len),
+                Some(2),
+                "one {key} value per seed: {noisy}"
+            );
+        }
+        // `null` when ILPO's mean curve never reaches the demonstrations' return.
+        assert!(noisy.get("steps_to_demo").is_some());
         assert_eq!(
             noisy["latent_usage"].as_array().unwrap().len(),
             2,
