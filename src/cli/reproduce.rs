@@ -84,71 +84,66 @@ impl ReproduceArgs {
     fn runs(&self, experiment: Experiment) -> bool {
         self.experiment == experiment || self.experiment == Experiment::All
     }
+
+    /// `experiment`'s settings if this reproduction runs it, with `--seed` as its first seed.
+    fn chosen<E: Serialize + DeserializeOwned>(
+        &self,
+        experiment: Experiment,
+        name: &str,
+        quick: fn() -> E,
+        full: fn() -> E,
+        seed: fn(&mut E) -> &mut u64,
+    ) -> perceptual_goals::Result<Option<E>> {
+        if !self.runs(experiment) {
+            return Ok(None);
+        }
+        let mut settings = self.settings(name, quick, full)?;
+        if let Some(first) = self.seed {
+            *seed(&mut settings) = first;
+        }
+        Ok(Some(settings))
+    }
 }
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.device)?;
     // Every experiment's settings first, so that a bad --config fails before hours of work.
-    let ilpo_settings = args
-        .runs(Experiment::Ilpo)
-        .then(|| {
-            args.settings(
-                "ilpo",
-                ilpo::IlpoExperiment::quick,
-                ilpo::IlpoExperiment::full,
-            )
-        })
-        .transpose()?
-        .map(|mut e| {
-            e.seed = args.seed.unwrap_or(e.seed);
-            e
-        });
-    let pvo_settings = args
-        .runs(Experiment::Pvo)
-        .then(|| args.settings("pvo", pvo::PvoExperiment::quick, pvo::PvoExperiment::full))
-        .transpose()?
-        .map(|mut e| {
-            e.seed = args.seed.unwrap_or(e.seed);
-            e
-        });
-    let prf_settings = args
-        .runs(Experiment::Prf)
-        .then(|| args.settings("prf", prf::PrfExperiment::quick, prf::PrfExperiment::full))
-        .transpose()?
-        .map(|mut e| {
-            e.seed = args.seed.unwrap_or(e.seed);
-            e
-        });
-    let cdpr_settings = args
-        .runs(Experiment::Cdpr)
-        .then(|| {
-            args.settings(
-                "cdpr",
-                cdpr::CdprExperiment::quick,
-                cdpr::CdprExperiment::full,
-            )
-        })
-        .transpose()?
-        .map(|mut e| {
-            e.seed = args.seed.unwrap_or(e.seed);
-            e
-        });
-    let platformer_settings = args
-        .runs(Experiment::Platformer)
-        .then(|| {
-            args.settings(
-                "platformer",
-                platformer::PlatformerExperiment::quick,
-                platformer::PlatformerExperiment::full,
-            )
-        })
-        .transpose()?
-        .map(|mut e| {
-            e.seed = args.seed.unwrap_or(e.seed);
-            e
-        });
-
+    let ilpo_settings = args.chosen(
+        Experiment::Ilpo,
+        "ilpo",
+        ilpo::IlpoExperiment::quick,
+        ilpo::IlpoExperiment::full,
+        |e| &mut e.seed,
+    )?;
+    let pvo_settings = args.chosen(
+        Experiment::Pvo,
+        "pvo",
+        pvo::PvoExperiment::quick,
+        pvo::PvoExperiment::full,
+        |e| &mut e.seed,
+    )?;
+    let prf_settings = args.chosen(
+        Experiment::Prf,
+        "prf",
+        prf::PrfExperiment::quick,
+        prf::PrfExperiment::full,
+        |e| &mut e.seed,
+    )?;
+    let cdpr_settings = args.chosen(
+        Experiment::Cdpr,
+        "cdpr",
+        cdpr::CdprExperiment::quick,
+        cdpr::CdprExperiment::full,
+        |e| &mut e.seed,
+    )?;
+    let platformer_settings = args.chosen(
+        Experiment::Platformer,
+        "platformer",
+        platformer::PlatformerExperiment::quick,
+        platformer::PlatformerExperiment::full,
+        |e| &mut e.seed,
+    )?;
     let mut settings = serde_json::Map::new();
     for (name, experiment) in [
         ("ilpo", ilpo_settings.as_ref().map(|e| json!(e))),

@@ -4,8 +4,8 @@ use super::{Demonstrations, Episode};
 use crate::Result;
 use crate::policy::{Policy, check_random_action_shares, epsilon_greedy_action};
 use perceptual_goals_envs::Env;
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand::rngs::StdRng;
 use std::path::PathBuf;
 
 /// Runs `policy` for `episodes` episodes (or until at least `min_transitions` transitions, if

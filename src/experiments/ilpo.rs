@@ -840,7 +840,11 @@ mod tests {
                 "summary lacks cartpole.noisy.{key}: {noisy}"
             );
         }
-        for key in ["ilpo_per_seed", "bco_per_seed", "ilpo_mean_100_1000_per_seed"] {
+        for key in [
+            "ilpo_per_seed",
+            "bco_per_seed",
+            "ilpo_mean_100_1000_per_seed",
+        ] {
             assert_eq!(
                 noisy[key].as_array().map(Vec::len),
                 Some(2),
