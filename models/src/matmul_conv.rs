@@ -141,6 +141,61 @@ fn is_cpu(device: &Device) -> bool {
     hardware == Device::flex() || hardware == ndarray
 }
 
+/// What the parity tests of both layers share: a layer here against burn's on one input.
+#[cfg(test)]
+pub(crate) mod parity {
+    use burn::prelude::*;
+    use burn::tensor::Distribution;
+    use std::fmt::Debug;
+
+    #[allow(deprecated)]
+    pub fn device() -> Device {
+        Device::ndarray().autodiff()
+    }
+
+    pub fn max_difference<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> f32 {
+        (a - b).abs().max().into_scalar::<f32>()
+    }
+
+    /// Asserts that `got` (this crate's layer on `input`) equals `expected` (burn's), and so
+    /// do the gradients of `input`, `weight` and `bias`, to 1e-4.
+    pub fn assert_same_training_step(
+        input: &Tensor<4>,
+        weight: &Tensor<4>,
+        bias: &Tensor<1>,
+        expected: Tensor<4>,
+        got: Tensor<4>,
+        case: &dyn Debug,
+    ) {
+        assert_eq!(got.dims(), expected.dims(), "{case:?}");
+        assert!(
+            max_difference(got.clone(), expected.clone()) < 1e-4,
+            "{case:?}"
+        );
+        // A random weighting of the outputs, so every output's gradient differs; centred, so
+        // the gradients' sums stay near 1 in size and f32 resolves 1e-4 in them.
+        let weights = Tensor::<4>::random(
+            expected.dims(),
+            Distribution::Normal(0.0, 1.0),
+            &expected.device(),
+        );
+        let gradients = |output: Tensor<4>| {
+            let grads = (output * weights.clone()).sum().backward();
+            (
+                input.grad(&grads).expect("the input needs a gradient"),
+                weight.grad(&grads).expect("the kernel is a parameter"),
+                bias.grad(&grads).expect("the bias is a parameter"),
+            )
+        };
+        let (input_grad, kernel, bias) = gradients(expected);
+        let (got_input, got_kernel, got_bias) = gradients(got);
+        assert!(input_grad.clone().abs().max().into_scalar::<f32>() > 0.1);
+        assert!(max_difference(got_input, input_grad) < 1e-4, "{case:?}");
+        assert!(max_difference(got_kernel, kernel) < 1e-4, "{case:?}");
+        assert!(max_difference(got_bias, bias) < 1e-4, "{case:?}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -102,18 +102,10 @@ pub(crate) fn matmul_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::matmul_conv::parity::{assert_same_training_step, device, max_difference};
     use burn::nn::conv::Conv2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
-
-    #[allow(deprecated)]
-    fn device() -> Device {
-        Device::ndarray().autodiff()
-    }
-
-    fn max_difference<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> f32 {
-        (a - b).abs().max().into_scalar::<f32>()
-    }
 
     /// A layer and a batch of pictures; `case` is
     /// `(batch, channels, filters, [height, width], kernel, stride, dilation, padding)`.
@@ -171,35 +163,8 @@ mod tests {
             .require_grad();
             let expected = conv.forward(pictures.clone());
             let got = matmul_conv2d(&conv, pictures.clone());
-            assert_eq!(got.dims(), expected.dims(), "{case:?}");
-            assert!(
-                max_difference(got.clone(), expected.clone()) < 1e-4,
-                "{case:?}"
-            );
-            // A random weighting of the outputs, so every output's gradient differs; centred,
-            // so the gradients' sums stay near 1 in size and f32 resolves 1e-4 in them.
-            let weights =
-                Tensor::<4>::random(expected.dims(), Distribution::Normal(0.0, 1.0), &device);
-            let gradients = |output: Tensor<4>| {
-                let grads = (output * weights.clone()).sum().backward();
-                let bias = conv.bias.as_ref().expect("the layer has a bias");
-                (
-                    pictures.grad(&grads).expect("the pictures need a gradient"),
-                    conv.weight.grad(&grads).expect("the kernel is a parameter"),
-                    bias.grad(&grads).expect("the bias is a parameter"),
-                )
-            };
-            let (input, kernel, bias) = gradients(expected);
-            let (got_input, got_kernel, got_bias) = gradients(got);
-            assert!(input.clone().abs().max().into_scalar::<f32>() > 0.1);
-            assert!(max_difference(got_input, input) < 1e-4, "{case:?}");
-            assert!(max_difference(got_kernel, kernel) < 1e-4, "{case:?}");
-            let d = max_difference(got_bias.clone(), bias.clone());
-            assert!(
-                d < 1e-4,
-                "{case:?} {d} {}",
-                bias.abs().max().into_scalar::<f32>()
-            );
+            let bias = conv.bias.as_ref().expect("the layer has a bias");
+            assert_same_training_step(&pictures, &conv.weight, bias, expected, got, &case);
         }
     }
 

@@ -101,18 +101,10 @@ pub(crate) fn matmul_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::matmul_conv::parity::{assert_same_training_step, device};
     use burn::nn::conv::ConvTranspose2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
-
-    #[allow(deprecated)]
-    fn device() -> Device {
-        Device::ndarray().autodiff()
-    }
-
-    fn max_difference<const D: usize>(a: Tensor<D>, b: Tensor<D>) -> f32 {
-        (a - b).abs().max().into_scalar::<f32>()
-    }
 
     /// `(batch, channels_in, channels_out, [height, width], kernel, stride, padding,
     /// padding_out, dilation)`.
@@ -169,33 +161,8 @@ mod tests {
             .require_grad();
             let expected = layer.forward(input.clone());
             let got = matmul_conv_transpose2d(&layer, input.clone());
-            assert_eq!(got.dims(), expected.dims(), "{case:?}");
-            assert!(
-                max_difference(got.clone(), expected.clone()) < 1e-4,
-                "{case:?}"
-            );
-            // A random weighting of the outputs, so every output's gradient differs; centred,
-            // so the gradients' sums stay small and f32 resolves 1e-4 in them.
-            let weights =
-                Tensor::<4>::random(expected.dims(), Distribution::Normal(0.0, 1.0), &device);
-            let gradients = |output: Tensor<4>| {
-                let grads = (output * weights.clone()).sum().backward();
-                let bias = layer.bias.as_ref().expect("the layer has a bias");
-                (
-                    input.grad(&grads).expect("the input needs a gradient"),
-                    layer
-                        .weight
-                        .grad(&grads)
-                        .expect("the kernel is a parameter"),
-                    bias.grad(&grads).expect("the bias is a parameter"),
-                )
-            };
-            let (input_grad, kernel, bias) = gradients(expected);
-            let (got_input, got_kernel, got_bias) = gradients(got);
-            assert!(input_grad.clone().abs().max().into_scalar::<f32>() > 0.1);
-            assert!(max_difference(got_input, input_grad) < 1e-4, "{case:?}");
-            assert!(max_difference(got_kernel, kernel) < 1e-4, "{case:?}");
-            assert!(max_difference(got_bias, bias) < 1e-4, "{case:?}");
+            let bias = layer.bias.as_ref().expect("the layer has a bias");
+            assert_same_training_step(&input, &layer.weight, bias, expected, got, &case);
         }
     }
 
