@@ -526,12 +526,7 @@ fn write_setting(
         .map(|p| p.0 as usize);
     let best_mean = ilpo_mean.iter().map(|p| p.1).reduce(f64::max);
     // The whole remapping's level, not one noisy point: the mean curve over t = 100..1000.
-    let late: Vec<f64> = ilpo_mean
-        .iter()
-        .filter(|p| (100.0..=1000.0).contains(&p.0))
-        .map(|p| p.1)
-        .collect();
-    let mean_100_1000 = (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64);
+    let mean_100_1000 = mean_over_100_1000(ilpo_mean.iter().map(|p| (p.0, p.1)));
     let (ilpo, bco) = (final_mean(&ilpo_curves), final_mean(bco_runs));
     // Runs sharing a step-1 network count its training once.
     let mut step1_times: Vec<f64> = ilpo_runs
@@ -580,12 +575,7 @@ fn write_setting(
     let mean_100_1000_per_seed: Vec<f64> = ilpo_curves
         .iter()
         .filter_map(|run| {
-            let late: Vec<f64> = run
-                .iter()
-                .filter(|p| (100..=1000).contains(&p.env_steps))
-                .map(|p| p.eval_return_mean)
-                .collect();
-            (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64)
+            mean_over_100_1000(run.iter().map(|p| (p.env_steps as f64, p.eval_return_mean)))
         })
         .collect();
     let mut summary = json!({
@@ -608,6 +598,16 @@ fn write_setting(
         object.extend(entries.into_iter().flatten());
     }
     Ok((row, summary))
+}
+
+/// The mean return of a curve's `(env_steps, return)` points from t = 100 to 1000 (`None`
+/// without any).
+fn mean_over_100_1000(points: impl Iterator<Item = (f64, f64)>) -> Option<f64> {
+    let late: Vec<f64> = points
+        .filter(|(steps, _)| (100.0..=1000.0).contains(steps))
+        .map(|(_, value)| value)
+        .collect();
+    (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64)
 }
 
 /// The |Z| sweep's figure and summary (final mean return per |Z|).
