@@ -4,7 +4,7 @@ use burn::prelude::Device;
 use criterion::{Criterion, criterion_group, criterion_main};
 use perceptual_goals::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
 use perceptual_goals::envs::{Observation, make};
-use perceptual_goals::replay::Transition;
+use perceptual_goals::rl::replay::Transition;
 
 fn trainer(device: &Device) -> DqnTrainer {
     let spec = make("cartpole").unwrap().spec();

@@ -11,9 +11,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use perceptual_goals::data::record_demonstrations;
 use perceptual_goals::envs::make;
 use perceptual_goals::experiments::ilpo::IlpoExperiment;
-use perceptual_goals::ilpo::{HostAdam, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::RandomPolicy;
+use perceptual_goals::imitation::ilpo::{HostAdam, train_latent_policy};
+use perceptual_goals::rl::policy::RandomPolicy;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use perceptual_goals_models::{
     ActionRemapNetworkConfig, ConvEncoderConfig, LatentDistance, LatentPolicyNetworkConfig,
 };
@@ -37,7 +37,7 @@ fn step_one_epoch(c: &mut Criterion) {
     let demos = record_demonstrations(env.as_mut(), &mut random, 1, 50_000, 0.0, 0)
         .unwrap()
         .without_actions();
-    let config = perceptual_goals::ilpo::IlpoConfig {
+    let config = perceptual_goals::imitation::ilpo::IlpoConfig {
         epochs: 1,
         validation_share: 0.0,
         ..IlpoExperiment::quick().ilpo

@@ -8,8 +8,8 @@ use burn::prelude::*;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{Maze, MazeFamily, MazeSplit};
-use perceptual_goals::observations::stack;
-use perceptual_goals::pvo::{CANVAS_CELLS, maze_config};
+use perceptual_goals::experiments::pvo::maze_setting::{CANVAS_CELLS, maze_config};
+use perceptual_goals::rl::observations::stack;
 use perceptual_goals_models::{ObservationBatch, ValueNetworkConfig, ValuePlannerConfig};
 
 const FILTERS: [usize; 5] = [16, 32, 32, 32, 32];

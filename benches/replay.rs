@@ -2,7 +2,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use perceptual_goals::envs::{Frame, Observation, ObservationSpace};
-use perceptual_goals::replay::{ReplayBuffer, Transition};
+use perceptual_goals::rl::replay::{ReplayBuffer, Transition};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 

@@ -12,8 +12,8 @@
 use burn::prelude::Device;
 use perceptual_goals::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
 use perceptual_goals::envs::make;
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::policy::{Greedy, RandomPolicy};
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::{Greedy, RandomPolicy};
 use rand::SeedableRng;
 
 fn main() -> perceptual_goals::Result<()> {

@@ -14,9 +14,11 @@
 use burn::prelude::Device;
 use perceptual_goals::data::record_demonstrations;
 use perceptual_goals::envs::{Observation, make};
-use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
-use perceptual_goals::policy::Policy;
+use perceptual_goals::imitation::ilpo::{
+    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+};
+use perceptual_goals::rl::policy::Policy;
+use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
 /// Push the cart towards where the pole is falling: a weighted sum of the state (cart position
 /// and velocity, pole angle and angular velocity) decides left (0) or right (1).

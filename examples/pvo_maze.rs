@@ -15,9 +15,9 @@ use burn::prelude::Device;
 use perceptual_goals::data::{Demonstrations, record_maze_episode};
 use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{Cell, ExpertOptions, Maze, MazeConfig, MazeFamily, MazeSplit};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
 use perceptual_goals::models::ValuePlannerConfig;
 use perceptual_goals::pvo::{PvoConfig, mean_spearman, train_value_network, value_map};
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
 fn main() -> perceptual_goals::Result<()> {
     let device = Device::flex();

@@ -8,36 +8,39 @@
 //!
 //! Everything takes an explicit burn [`Device`](burn::prelude::Device): NdArray or Flex on the
 //! CPU, wgpu (feature `wgpu`) on a GPU.
+//!
+//! ## Layers
+//!
+//! Each folder is one layer, and a layer uses only the layers listed before it:
+//!
+//! 1. [`stats`], [`figures`], [`io`], [`train`] (and [`device`]): statistics, pictures, files
+//!    and training glue, which know nothing of reinforcement learning;
+//! 2. [`rl`]: the replay buffer, the interaction loop, policies, evaluation;
+//! 3. [`data`]: demonstrations, their recording and loading;
+//! 4. [`dqn`]: the DQN trainer, whose reward and bootstrap target are plug-ins;
+//! 5. [`imitation`]: BC, BCO and ILPO, learning from demonstrations;
+//! 6. [`prf`], [`cdpr`], [`pvo`]: the dissertation's perceptual rewards and values, and the
+//!    plug-ins that give them to the DQN;
+//! 7. [`experiments`]: each chapter's tasks, runs, figures and report sections;
+//! 8. `cli` (the `pgs` binary): argument parsing and the commands that call the layers above.
+//!
+//! The networks live in the [`models`] crate and the environments in [`envs`]; every layer may
+//! use them.
 
-pub mod adam;
-pub mod atomic;
-pub mod bc;
-pub mod bco;
 pub mod cdpr;
-pub mod config_file;
 pub mod data;
 pub mod device;
 pub mod dqn;
 mod error;
-pub mod evaluation;
 pub mod experiments;
-pub mod heat_map;
-pub mod ilpo;
-pub mod image_grid;
-pub mod interaction;
-pub mod learner;
-pub mod module_file;
-pub mod observations;
-pub mod plot;
-pub mod policy;
+pub mod figures;
+pub mod imitation;
+pub mod io;
 pub mod prf;
 pub mod pvo;
-pub mod rank_correlation;
-pub mod replay;
-pub mod run_output;
-pub mod saved_policy;
-pub mod schedule;
-pub mod seeding;
+pub mod rl;
+pub mod stats;
+pub mod train;
 
 pub use error::{Error, Result};
 pub use perceptual_goals_envs as envs;

@@ -13,8 +13,8 @@ use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{Cell, MazeSplit};
 use perceptual_goals::envs::rooms::{AGENT_COLOUR, RoomColour, RoomsConfig, RoomsMaze};
 use perceptual_goals::experiments::cdpr::rooms_dqn;
-use perceptual_goals::observations::{enlarge, rgb_batch};
-use perceptual_goals::replay::{ReplayBuffer, Transition};
+use perceptual_goals::rl::observations::{enlarge, rgb_batch};
+use perceptual_goals::rl::replay::{ReplayBuffer, Transition};
 
 fn device() -> Device {
     perceptual_goals::device::ndarray()

@@ -3,13 +3,13 @@
 mod common;
 
 use common::Balancer;
-use perceptual_goals::bc::{BcConfig, train_bc};
 use perceptual_goals::data::{self, dataset_dir, record_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::make;
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::Greedy;
+use perceptual_goals::imitation::bc::{BcConfig, train_bc};
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::Greedy;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
 #[test]
 fn recorded_demonstrations_round_trip_and_keep_actions_apart() {

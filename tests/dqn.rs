@@ -7,9 +7,9 @@ use perceptual_goals::dqn::{
     td_targets,
 };
 use perceptual_goals::envs::{Env, FixedReset, Observation, ObservationSpace, make};
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::policy::RandomPolicy;
-use perceptual_goals::replay::{ReplayBuffer, Transition};
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::RandomPolicy;
+use perceptual_goals::rl::replay::{ReplayBuffer, Transition};
 use perceptual_goals_models::{MlpQNetworkConfig, ObservationBatch, QNetwork};
 use rand::SeedableRng;
 

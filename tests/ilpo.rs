@@ -3,12 +3,14 @@
 mod common;
 
 use common::{Balancer, temp_plan};
-use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::data::{Demonstrations, record_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::make;
-use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::StepProgress;
+use perceptual_goals::imitation::bco::{BcoConfig, train_bco};
+use perceptual_goals::imitation::ilpo::{
+    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+};
+use perceptual_goals::train::learner::StepProgress;
 
 /// Observation-only demonstrations of the controller with 25% random actions.
 fn demos() -> Demonstrations {

@@ -4,15 +4,15 @@
 mod common;
 
 use common::temp_plan;
-use perceptual_goals::bco::{BcoConfig, train_bco};
 use perceptual_goals::data::{Demonstrations, record_platformer_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::platformer::PlatformerExpertOptions;
 use perceptual_goals::envs::{Env, Platformer, PlatformerConfig};
-use perceptual_goals::ilpo::{
+use perceptual_goals::imitation::bco::{BcoConfig, train_bco};
+use perceptual_goals::imitation::ilpo::{
     IlpoConfig, LatentDistance, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::StepProgress;
+use perceptual_goals::train::learner::StepProgress;
 
 /// One easy training level in 16x16 pictures, with short episodes.
 fn level(image_side: usize) -> PlatformerConfig {

@@ -4,7 +4,7 @@
 use burn::prelude::*;
 use perceptual_goals::envs::face::{ActionUnit, Expression, FaceAction};
 use perceptual_goals::envs::{Env, ObservationSpace};
-use perceptual_goals::prf::face_task::{
+use perceptual_goals::experiments::prf::face_task::{
     FaceGoals, FaceTaskConfig, RewardKind, face_env, replay, template_distances, train_face,
 };
 use perceptual_goals::prf::{EpisodeRecord, MotionTemplate};

@@ -5,12 +5,11 @@ use perceptual_goals::envs::Env;
 use perceptual_goals::envs::maze::{ExpertOptions, Maze, MazeConfig, MazeFamily};
 use perceptual_goals::envs::pouring::PouringConfig;
 use perceptual_goals::envs::{Observation, ObservationSpace};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::observations::stack;
-use perceptual_goals::pvo;
-use perceptual_goals::pvo::{
-    PvoConfig, pouring_demonstrations, train_value_network, value_map, video_values,
-};
+use perceptual_goals::experiments::pvo::maze_setting::maze_demonstrations;
+use perceptual_goals::experiments::pvo::pouring::pouring_demonstrations;
+use perceptual_goals::pvo::{PvoConfig, train_value_network, value_map, video_values};
+use perceptual_goals::rl::observations::stack;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use perceptual_goals_models::ObservationBatch;
 
 fn maze_demos(episodes: u64, size: usize) -> Demonstrations {
@@ -182,7 +181,7 @@ fn the_dqn_plug_ins_compute_values_in_batch_and_refuse_other_images() {
     use burn::tensor::Tensor;
     use perceptual_goals::dqn::{BootstrapTarget, RewardSource};
     use perceptual_goals::pvo::{PvoShaping, PvoValueTarget};
-    use perceptual_goals::replay::{ReplayBuffer, Transition};
+    use perceptual_goals::rl::replay::{ReplayBuffer, Transition};
     use perceptual_goals_models::{MlpQNetworkConfig, QNetwork, ValueNetworkConfig};
 
     let device = perceptual_goals::device::ndarray();
@@ -372,8 +371,7 @@ fn values_learned_from_pouring_videos_rise_through_an_unseen_one() {
 
 #[test]
 fn maze_demonstrations_cover_every_training_size_on_one_canvas() {
-    let demos =
-        pvo::maze_demonstrations(MazeFamily::Obstacles, 17, ExpertOptions::OPTIMAL).unwrap();
+    let demos = maze_demonstrations(MazeFamily::Obstacles, 17, ExpertOptions::OPTIMAL).unwrap();
     assert_eq!(demos.episodes.len(), 17);
     assert_eq!(
         demos.space,

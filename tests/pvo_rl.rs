@@ -2,7 +2,8 @@
 
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::maze::MazeFamily;
-use perceptual_goals::pvo::{MazeRlConfig, PvoRlMethod, maze_dqn, maze_rl_run};
+use perceptual_goals::experiments::pvo::maze_rl::{MazeRlConfig, maze_dqn, maze_rl_run};
+use perceptual_goals::pvo::PvoRlMethod;
 use perceptual_goals_models::ValueNetworkConfig;
 
 /// A 3x3 unseen maze on the 25x25 canvas, short episodes and a short run.

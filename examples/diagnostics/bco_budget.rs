@@ -24,16 +24,18 @@
 //! 1000` continues from epoch 300).
 
 use clap::Parser;
-use perceptual_goals::bc::{BcConfig, train_bc};
-use perceptual_goals::bco::train_bco;
 use perceptual_goals::data::{self, dataset_dir};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::{Env, make};
-use perceptual_goals::evaluation::evaluate;
 use perceptual_goals::experiments::ilpo::IlpoExperiment;
-use perceptual_goals::experiments::statistics::mean_interval;
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan, last_checkpoint_epoch};
-use perceptual_goals::policy::Greedy;
+use perceptual_goals::imitation::bc::{BcConfig, train_bc};
+use perceptual_goals::imitation::bco::train_bco;
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::Greedy;
+use perceptual_goals::stats::statistics::mean_interval;
+use perceptual_goals::train::learner::{
+    Dashboard, StepProgress, TrainingPlan, last_checkpoint_epoch,
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -173,7 +175,7 @@ fn run_bco(args: &Args, env_name: &str, device: &burn::prelude::Device) -> anyho
     );
     let make_env = || -> Box<dyn Env> { make(env_name).expect("made once already") };
     for &gradient_steps in &args.gradient_steps {
-        let config = perceptual_goals::bco::BcoConfig {
+        let config = perceptual_goals::imitation::bco::BcoConfig {
             gradient_steps,
             ..base.clone()
         };

@@ -21,11 +21,13 @@ use clap::Parser;
 use perceptual_goals::data::dataset_dir;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::{Acrobot, AcrobotState, Env, Observation, make};
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
+use perceptual_goals::imitation::ilpo::{
+    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+};
 use perceptual_goals::models::LatentPolicyNetwork;
-use perceptual_goals::policy::Policy;
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::Policy;
+use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
 const DIM: usize = 6;
 const ACTIONS: usize = 3;

@@ -22,16 +22,16 @@ use clap::Parser;
 use perceptual_goals::data::{Demonstrations, dataset_dir};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::make;
-use perceptual_goals::evaluation::{CurvePoint, evaluate};
 use perceptual_goals::experiments::parallel_map;
-use perceptual_goals::ilpo::{
+use perceptual_goals::imitation::ilpo::{
     IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
+use perceptual_goals::io::module_file::{load_module, save_module};
 use perceptual_goals::models::{LatentDistance, LatentPolicyNetwork, ObservationBatch};
-use perceptual_goals::module_file::{load_module, save_module};
-use perceptual_goals::observations::stack;
-use perceptual_goals::policy::Policy;
+use perceptual_goals::rl::evaluation::{CurvePoint, evaluate};
+use perceptual_goals::rl::observations::stack;
+use perceptual_goals::rl::policy::Policy;
+use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -109,7 +109,7 @@ fn step1(
     device: &burn::prelude::Device,
 ) -> anyhow::Result<Step1> {
     let file = cache.map(|dir| step1_file(dir, config, seed));
-    let fresh = perceptual_goals::ilpo::latent_network(demos.space, actions, config)?;
+    let fresh = perceptual_goals::imitation::ilpo::latent_network(demos.space, actions, config)?;
     let (network, seconds_per_epoch) = match &file {
         Some(file) if file.is_file() => (load_module(fresh.init(device), file)?, None),
         _ => {

@@ -21,14 +21,14 @@ use perceptual_goals::data::record_platformer_demonstrations;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::platformer::{LevelSplit, PlatformerExpertOptions};
 use perceptual_goals::envs::{Difficulty, Env, Observation, Platformer, PlatformerConfig};
-use perceptual_goals::evaluation::evaluate_exploring;
-use perceptual_goals::ilpo::{
+use perceptual_goals::imitation::ilpo::{
     IlpoConfig, LatentDistance, latent_usage, remap_actions, train_latent_policy,
 };
-use perceptual_goals::learner::{Dashboard, StepProgress, TrainingPlan};
 use perceptual_goals::models::{LatentPolicyNetwork, ObservationBatch};
-use perceptual_goals::observations::stack;
-use perceptual_goals::policy::Policy;
+use perceptual_goals::rl::evaluation::evaluate_exploring;
+use perceptual_goals::rl::observations::stack;
+use perceptual_goals::rl::policy::Policy;
+use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
 const ACTIONS: usize = 7;
 

@@ -13,9 +13,9 @@ use clap::{Parser, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::dqn::TargetUpdate;
 use perceptual_goals::envs::PlatformerConfig;
-use perceptual_goals::experiments::Report;
+use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::platformer::PlatformerExperiment;
-use perceptual_goals::experiments::platformer_pvo;
+use perceptual_goals::experiments::platformer::pvo_runs;
 use perceptual_goals::pvo::PvoRlMethod;
 
 /// Runs the platformer's PVO comparison (value network, then DQN on unseen easy levels) alone.
@@ -91,14 +91,16 @@ fn main() -> anyhow::Result<()> {
     };
     let device = DeviceChoice::Flex.device()?;
     let started = std::time::Instant::now();
-    let summary = platformer_pvo::run(
+    let summary = pvo_runs::run(
         &pvo,
         &game,
         experiment.workers,
-        &out,
-        &device,
-        &mut Report::default(),
+        &mut RunContext::new(&out, &device),
     )?;
-    println!("{summary:#}\n{:.0} s", started.elapsed().as_secs_f64());
+    println!(
+        "{}\n{:.0} s",
+        serde_json::to_string_pretty(&summary)?,
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -14,7 +14,9 @@
 use clap::{Parser, ValueEnum};
 use perceptual_goals::envs::face::{ActionUnit, Expression, FaceAction};
 use perceptual_goals::envs::{Env, Observation};
-use perceptual_goals::prf::face_task::{FaceGoals, FaceTaskConfig, RewardKind, face_env, replay};
+use perceptual_goals::experiments::prf::face_task::{
+    FaceGoals, FaceTaskConfig, RewardKind, face_env, replay,
+};
 
 /// Scores action sequences of the robot face with the motion PRF against a rendered human video.
 #[derive(Parser)]

@@ -17,13 +17,16 @@ use clap::{Parser, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::maze::{ExpertOptions, MazeFamily, MazeSplit};
 use perceptual_goals::envs::{Env, Observation, maze::Maze};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
+use perceptual_goals::experiments::pvo::heat_map::heat_map;
+use perceptual_goals::experiments::pvo::maze_setting::{
+    CANVAS_CELLS, TRAINING_SIZES, maze_config, maze_demonstrations, unseen_value_maps,
+};
 use perceptual_goals::pvo::{
-    CANVAS_CELLS, PvoConfig, SYMMETRIES, TRAINING_SIZES, apply_symmetry, heat_map, maze_config,
-    maze_demonstrations, mean_spearman, train_value_network, unseen_value_maps, value_map,
+    PvoConfig, SYMMETRIES, apply_symmetry, mean_spearman, train_value_network, value_map,
     value_map_with, values_of, video_values,
 };
-use perceptual_goals::rank_correlation::spearman;
+use perceptual_goals::stats::rank_correlation::spearman;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
 /// Trains a PVO value network on A* maze demonstrations and scores it on unseen mazes.
 #[derive(Parser)]
@@ -144,7 +147,7 @@ fn main() -> anyhow::Result<()> {
                 .unwrap_or(0.0))
         })
         .collect::<perceptual_goals::Result<_>>()?;
-    let mean = perceptual_goals::evaluation::mean(&along);
+    let mean = perceptual_goals::stats::statistics::mean(&along);
     println!("value_spearman against time along 40 training demonstrations: {mean:.3}");
 
     // The first 20 training levels, as the demonstrations drew them (sizes in turn).
@@ -246,7 +249,7 @@ fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<(f64, V
             spearman(&manhattan, &path).unwrap_or(0.0)
         })
         .collect::<Vec<_>>();
-    Ok((perceptual_goals::evaluation::mean(&rhos), rhos))
+    Ok((perceptual_goals::stats::statistics::mean(&rhos), rhos))
 }
 
 /// What a trained planner makes of each colour the maze draws.

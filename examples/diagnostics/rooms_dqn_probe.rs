@@ -18,14 +18,14 @@
 
 use clap::Parser;
 use perceptual_goals::cdpr::{GoalMaze, Start};
-use perceptual_goals::config_file::with_overrides;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::dqn::{DqnConfig, DqnTrainer, EnvReward};
 use perceptual_goals::envs::maze::MazeSplit;
 use perceptual_goals::envs::rooms::{RoomColour, RoomsConfig};
 use perceptual_goals::envs::{Env, Observation};
 use perceptual_goals::experiments::cdpr::CdprExperiment;
-use perceptual_goals::observations::stack;
+use perceptual_goals::io::config_file::with_overrides;
+use perceptual_goals::rl::observations::stack;
 
 /// Trains DQN on a rooms test maze with the standard reward and prints its greedy policy.
 #[derive(Parser)]

@@ -5,7 +5,7 @@
 
 use super::GoalBank;
 use crate::Result;
-use crate::observations::rgb_batch;
+use crate::rl::observations::rgb_batch;
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
 use perceptual_goals_envs::Env;

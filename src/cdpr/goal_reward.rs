@@ -1,7 +1,7 @@
 //! What the rooms experiments need of a learned cross-domain reward, so CDPR and its IFO baseline
 //! share the heat maps, `room_accuracy` and the DQN plug-in.
 
-use crate::observations::rgb_batch;
+use crate::rl::observations::rgb_batch;
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::RgbImage;

@@ -4,8 +4,8 @@
 use super::GoalReward;
 use super::reward_cache::RewardCache;
 use crate::dqn::RewardSource;
-use crate::observations::{enlarge, stack};
-use crate::replay::TransitionBatch;
+use crate::rl::observations::{enlarge, stack};
+use crate::rl::replay::TransitionBatch;
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::RgbImage;

@@ -4,10 +4,10 @@
 
 use super::goal_pairs::level_mazes;
 use super::{CdprConfig, GoalBank, GoalDomain};
-use crate::adam::tensorflow_adam;
-use crate::learner::{TrainingPlan, supervised_training, train_loader, valid_loader};
-use crate::observations::rgb_batch;
-use crate::seeding::initialise_seeded;
+use crate::rl::observations::rgb_batch;
+use crate::train::adam::tensorflow_adam;
+use crate::train::learner::{TrainingPlan, supervised_training, train_loader, valid_loader};
+use crate::train::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;

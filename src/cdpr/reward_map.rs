@@ -1,7 +1,7 @@
 //! A learned reward over every agent position of a rooms maze (Fig. 16), and the room it favours.
 
 use super::GoalReward;
-use crate::observations::rgb_batch;
+use crate::rl::observations::rgb_batch;
 use burn::prelude::*;
 use perceptual_goals_envs::rooms::{RoomColour, RoomsMaze};
 
@@ -52,7 +52,7 @@ impl RewardMap {
             .filter_map(|cell| self.rewards[layout.index(cell)])
             .map(f64::from)
             .collect();
-        Some(crate::evaluation::mean(&rewards))
+        Some(crate::stats::statistics::mean(&rewards))
     }
 
     /// The room with the highest mean reward (section 5.5.2's reading of Fig. 16).

@@ -4,8 +4,8 @@
 
 use super::goal_pairs::{PairBatcher, level_mazes, sample_pairs};
 use super::{CdprConfig, GoalBank, GoalDomain};
-use crate::learner::{TrainingPlan, supervised_training, train_loader, valid_loader};
-use crate::seeding::initialise_seeded;
+use crate::train::learner::{TrainingPlan, supervised_training, train_loader, valid_loader};
+use crate::train::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::optim::SgdConfig;
 use burn::optim::momentum::MomentumConfig;

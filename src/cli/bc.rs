@@ -1,16 +1,16 @@
 //! `pgs bc`: behavioural cloning from demonstrations with actions.
 
 use super::common::CommonArgs;
+use super::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
 use clap::Args;
-use perceptual_goals::bc::{BcConfig, train_bc};
-use perceptual_goals::config_file;
 use perceptual_goals::data::dataset_dir;
 use perceptual_goals::envs::make;
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::Greedy;
-use perceptual_goals::run_output::{RunDir, Summary};
-use perceptual_goals::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
+use perceptual_goals::imitation::bc::{BcConfig, train_bc};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::rl::evaluation::evaluate;
+use perceptual_goals::rl::policy::Greedy;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;

@@ -3,10 +3,11 @@
 use super::common::CommonArgs;
 use super::imitation_outputs::ImitationRun;
 use clap::Args;
-use perceptual_goals::bco::{BcoConfig, train_bco};
+use perceptual_goals::data;
 use perceptual_goals::envs::make;
-use perceptual_goals::run_output::RunDir;
-use perceptual_goals::{config_file, data};
+use perceptual_goals::imitation::bco::{BcoConfig, train_bco};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::run_output::RunDir;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -53,7 +54,10 @@ pub fn run(args: BcoArgs) -> anyhow::Result<()> {
         &mut progress,
     )?;
     progress.finish();
-    perceptual_goals::module_file::save_module(&outcome.agent.policy, &out.path("bco_policy.bpk"))?;
+    perceptual_goals::io::module_file::save_module(
+        &outcome.agent.policy,
+        &out.path("bco_policy.bpk"),
+    )?;
     ImitationRun {
         method: "bco",
         label: "BCO",

@@ -6,11 +6,11 @@ use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
-use perceptual_goals::config_file;
-use perceptual_goals::experiments::Report;
+use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
-use perceptual_goals::module_file::load_module;
-use perceptual_goals::run_output::{RunDir, Summary};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::module_file::load_module;
+use perceptual_goals::io::run_output::{RunDir, Summary};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -104,10 +104,10 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         "method": "cdpr", "domain": domain, "seed": args.run.seed, "device": args.run.device,
         "cdpr": experiment.cdpr, "experiment": experiment,
     }))?;
-    let mut report = Report::default();
-    report.heading(1, &format!("CDPR for {domain} goals"));
-    let result = domain_reward(&experiment, domain, out.dir(), &device, &mut report)?;
-    report.write(&out.path("report.md"))?;
+    let mut ctx = RunContext::new(out.dir(), &device);
+    ctx.report.heading(1, &format!("CDPR for {domain} goals"));
+    let result = domain_reward(&experiment, domain, &mut ctx)?;
+    ctx.report.write(&out.path("report.md"))?;
     out.write_summary(&Summary {
         method: "cdpr".into(),
         env: "rooms".into(),

@@ -3,7 +3,7 @@
 use burn::prelude::Device;
 use clap::Args;
 use perceptual_goals::device::DeviceChoice;
-use perceptual_goals::learner::{Dashboard, StepProgress};
+use perceptual_goals::train::learner::{Dashboard, StepProgress};
 use std::path::PathBuf;
 
 /// The chosen device. Some burn internals (optimizer-state loading, data loaders without a

@@ -1,13 +1,13 @@
 //! `pgs demos`: record observation-only demonstrations (actions kept in a separate folder).
 
 use super::common::CommonArgs;
+use super::saved_policy::load_policy;
 use anyhow::bail;
 use clap::Args;
 use perceptual_goals::data::{dataset_dir, record_demonstrations};
 use perceptual_goals::envs::make;
-use perceptual_goals::policy::{Policy, RandomPolicy};
-use perceptual_goals::run_output::{RunDir, Summary};
-use perceptual_goals::saved_policy::load_policy;
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::rl::policy::{Policy, RandomPolicy};
 use rand::SeedableRng;
 use serde_json::json;
 use std::path::PathBuf;
@@ -79,8 +79,8 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
         .iter()
         .filter_map(|e| e.episode_return)
         .collect();
-    let mean = perceptual_goals::evaluation::mean(&returns);
-    let std = perceptual_goals::evaluation::std(&returns);
+    let mean = perceptual_goals::stats::statistics::mean(&returns);
+    let std = perceptual_goals::stats::statistics::std(&returns);
     out.write_summary(&Summary {
         method: "demos".into(),
         env: spec.name.clone(),

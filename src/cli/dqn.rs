@@ -1,17 +1,18 @@
 //! `pgs dqn`: train a DQN agent on the environment's reward.
 
 use super::common::CommonArgs;
+use super::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
 use anyhow::{Context, bail};
 use clap::Args;
+use perceptual_goals::Result;
 use perceptual_goals::dqn::{
     DqnCheckpoint, DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint,
 };
 use perceptual_goals::envs::make;
-use perceptual_goals::learner::{Dashboard, StepProgress};
-use perceptual_goals::plot::{Curve, learning_curves};
-use perceptual_goals::run_output::{RunDir, Summary};
-use perceptual_goals::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
-use perceptual_goals::{Result, config_file};
+use perceptual_goals::figures::plot::{Curve, learning_curves};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::train::learner::{Dashboard, StepProgress};
 use serde_json::json;
 
 #[derive(Args)]
@@ -160,7 +161,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
         .clone()
         .context("the run ended before its first evaluation")?;
     save_policy(out.dir(), &description, PolicyNetwork::Dqn(&best_net))?;
-    perceptual_goals::module_file::save_module(&outcome.last, &out.path("last.bpk"))?;
+    perceptual_goals::io::module_file::save_module(&outcome.last, &out.path("last.bpk"))?;
     let last = outcome.evaluations.last().cloned();
     let mut extra = serde_json::Map::new();
     extra.insert("env_steps_total".into(), json!(outcome.env_steps));

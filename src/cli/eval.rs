@@ -1,12 +1,12 @@
 //! `pgs eval`: greedy evaluation of a saved policy.
 
+use super::saved_policy::load_policy;
 use anyhow::bail;
 use clap::Args;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::envs::make;
-use perceptual_goals::evaluation::evaluate;
-use perceptual_goals::run_output::{RunDir, Summary};
-use perceptual_goals::saved_policy::load_policy;
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::rl::evaluation::evaluate;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;

@@ -3,12 +3,14 @@
 use super::common::CommonArgs;
 use super::imitation_outputs::ImitationRun;
 use clap::Args;
-use perceptual_goals::config_file;
 use perceptual_goals::data;
 use perceptual_goals::envs::make;
-use perceptual_goals::ilpo::{IlpoConfig, latent_usage, remap_actions, train_latent_policy};
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::run_output::RunDir;
+use perceptual_goals::imitation::ilpo::{
+    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::run_output::RunDir;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -80,11 +82,11 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
         &mut progress,
     )?;
     progress.finish();
-    perceptual_goals::module_file::save_module(
+    perceptual_goals::io::module_file::save_module(
         &outcome.policy.latent,
         &out.path("latent_policy.bpk"),
     )?;
-    perceptual_goals::module_file::save_module(
+    perceptual_goals::io::module_file::save_module(
         &outcome.policy.remap,
         &out.path("action_remap.bpk"),
     )?;

@@ -3,9 +3,9 @@
 
 use perceptual_goals::Result;
 use perceptual_goals::data::Demonstrations;
-use perceptual_goals::evaluation::CurvePoint;
-use perceptual_goals::plot::{Curve, Reference, learning_curves};
-use perceptual_goals::run_output::{RunDir, Summary};
+use perceptual_goals::figures::plot::{Curve, Reference, learning_curves};
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::rl::evaluation::CurvePoint;
 use serde_json::json;
 use std::time::Instant;
 

@@ -12,6 +12,7 @@ mod imitation_outputs;
 mod prf;
 mod pvo;
 mod reproduce;
+mod saved_policy;
 
 use clap::{Parser, Subcommand};
 

@@ -5,16 +5,17 @@ use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use perceptual_goals::atomic::write_png;
-use perceptual_goals::config_file;
 use perceptual_goals::data::frames::read_episode;
 use perceptual_goals::envs::face::Expression;
-use perceptual_goals::image_grid::{grey_to_rgb, image_grid};
-use perceptual_goals::plot::{Curve, learning_curves};
-use perceptual_goals::prf::face_task::{
+use perceptual_goals::experiments::prf::face_task::{
     FaceGoals, FaceTaskConfig, RewardKind, replay, template_distances, train_face,
 };
-use perceptual_goals::run_output::{RunDir, Summary};
+use perceptual_goals::figures::image_grid::{grey_to_rgb, image_grid};
+use perceptual_goals::figures::plot::{Curve, learning_curves};
+use perceptual_goals::io::atomic::write_png;
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::csv_table::write_csv;
+use perceptual_goals::io::run_output::{RunDir, Summary};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -100,15 +101,16 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     let distances = template_distances(&run.episodes, &goals, &config, &device)?;
     let rows: Vec<_> = run.evaluations.iter().map(metrics_row).collect();
     out.write_metrics(&METRICS_HEADER, &rows)?;
-    let mut episodes_csv = String::from("episode,reward,template_distance\n");
-    for (i, (episode, distance)) in run.episodes.iter().zip(&distances).enumerate() {
-        episodes_csv.push_str(&format!(
-            "{},{},{distance}\n",
-            i + 1,
-            episode.total_reward()
-        ));
-    }
-    perceptual_goals::atomic::write_atomic(&out.path("episodes.csv"), episodes_csv.as_bytes())?;
+    let episodes = run.episodes.iter().zip(&distances).enumerate();
+    let rows = episodes.map(|(i, (episode, distance))| {
+        [
+            (i + 1).to_string(),
+            episode.total_reward().to_string(),
+            distance.to_string(),
+        ]
+    });
+    let header = ["episode", "reward", "template_distance"];
+    write_csv(&out.path("episodes.csv"), &header, rows)?;
 
     let points = |values: Vec<f64>| -> Vec<(f64, f64, f64)> {
         values
@@ -159,7 +161,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
         eval_episodes: config.dqn.eval_episodes,
         extra,
     })?;
-    perceptual_goals::module_file::save_module(&run.network, &out.path("q_network.bpk"))?;
+    perceptual_goals::io::module_file::save_module(&run.network, &out.path("q_network.bpk"))?;
     println!(
         "{} with the {} reward: final face {:.3} from the standard goal; wrote {}",
         expression.name(),

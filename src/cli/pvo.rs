@@ -5,15 +5,16 @@
 use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use clap::{Args, Subcommand, ValueEnum};
-use perceptual_goals::config_file;
 use perceptual_goals::data::{self, Demonstrations, Episode};
 use perceptual_goals::envs::maze::MazeFamily;
-use perceptual_goals::experiments::Report;
+use perceptual_goals::experiments::RunContext;
+use perceptual_goals::experiments::pvo::maze_rl::maze_rl_run;
 use perceptual_goals::experiments::pvo::{
     MazeExpert, MazeNetwork, PvoExperiment, maze_values, pouring_values, video_experiment,
 };
-use perceptual_goals::pvo::{PvoRlMethod, load_value_network, maze_rl_run};
-use perceptual_goals::run_output::{RunDir, Summary};
+use perceptual_goals::io::config_file;
+use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::pvo::{PvoRlMethod, load_value_network};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -218,26 +219,23 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         "method": "pvo", "demos": source, "unseen": args.unseen, "seed": args.run.seed,
         "device": args.run.device, "pvo": config, "experiment": experiment,
     }))?;
-    let mut report = Report::default();
-    report.heading(1, &format!("PVO values learned from {source}"));
-    let (result, transitions) = match (maze_family, source) {
+    let mut ctx = RunContext::new(out.dir(), &device);
+    ctx.report
+        .heading(1, &format!("PVO values learned from {source}"));
+    let (spearman, transitions, details) = match (maze_family, source) {
         (Some(family), _) => {
-            let (result, _) = maze_values(
-                &experiment,
-                family,
-                MazeExpert::Optimal,
-                network,
-                out.dir(),
-                &device,
-                &mut report,
-            )?;
-            let transitions = result["demo_transitions"].as_u64().unwrap_or(0) as usize;
-            (result, transitions)
+            let (figures, _) =
+                maze_values(&experiment, family, MazeExpert::Optimal, network, &mut ctx)?;
+            (
+                figures.value_spearman,
+                figures.demo_transitions,
+                json!(figures),
+            )
         }
         (None, "pouring") => {
             let transitions = experiment.pouring_videos * (experiment.pouring_video.frames - 1);
-            let result = pouring_values(&experiment, out.dir(), &device, &mut report)?;
-            (result, transitions)
+            let figures = pouring_values(&experiment, &mut ctx)?;
+            (figures.value_spearman, transitions, json!(figures))
         }
         (None, path) => {
             let demos = data::load(path.as_ref())?;
@@ -246,21 +244,12 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
                 None => hold_out_tenth(&demos)?,
             };
             let transitions = train.transitions();
-            let result = video_experiment(
-                "video",
-                &train,
-                &unseen,
-                &config,
-                args.run.seed,
-                out.dir(),
-                &device,
-                &mut report,
-            )?;
-            (result, transitions)
+            let figures =
+                video_experiment("video", &train, &unseen, &config, args.run.seed, &mut ctx)?;
+            (figures.value_spearman, transitions, json!(figures))
         }
     };
-    report.write(&out.path("report.md"))?;
-    let spearman = result["value_spearman"].as_f64();
+    ctx.report.write(&out.path("report.md"))?;
     out.write_summary(&Summary {
         method: "pvo".into(),
         env: source.into(),
@@ -273,7 +262,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         eval_episodes: 0,
         extra: serde_json::Map::from_iter([
             ("value_spearman".to_string(), json!(spearman)),
-            ("details".to_string(), result),
+            ("details".to_string(), details),
         ]),
     })?;
     println!(
@@ -283,7 +272,11 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         } else {
             "videos"
         },
-        spearman.map_or("undefined".into(), |r| format!("{r:.3}"))
+        if spearman.is_finite() {
+            format!("{spearman:.3}")
+        } else {
+            "undefined".into()
+        }
     );
     Ok(())
 }

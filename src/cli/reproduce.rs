@@ -1,13 +1,14 @@
 //! `pgs reproduce <experiment|all> [--quick]`: regenerate the dissertation's figures.
 
+use burn::prelude::Device;
 use clap::{Args, ValueEnum};
-use perceptual_goals::atomic::write_json;
-use perceptual_goals::config_file;
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::experiments::{
-    Claim, Report, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
+    Claim, Report, RunContext, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
 };
-use perceptual_goals::learner::{Dashboard, StepProgress};
+use perceptual_goals::io::atomic::write_json;
+use perceptual_goals::io::config_file;
+use perceptual_goals::train::learner::{Dashboard, StepProgress};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -174,6 +175,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     };
     let mut chapters = Chapters {
         out: &args.out,
+        device: &device,
         summary: &mut summary,
         report: &mut report,
         finished,
@@ -181,33 +183,25 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     };
     if let Some(experiment) = &ilpo_settings {
         let summary_path = args.out.join("summary.json");
-        chapters.run("ilpo", experiment, |e, section| {
+        chapters.run("ilpo", experiment, |e, ctx| {
             // ILPO is the first experiment, so its partial figures are the whole summary so far.
-            let mut partial = |so_far: &serde_json::Value| {
+            let mut partial = |so_far: &ilpo::IlpoSummary| {
                 write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false }))
             };
-            ilpo::run(e, &args.out, &device, section, &mut partial)
+            ilpo::run(e, ctx, &mut partial)
         })?;
     }
     if let Some(experiment) = &pvo_settings {
-        chapters.run("pvo", experiment, |e, section| {
-            pvo::run(e, &args.out, &device, section)
-        })?;
+        chapters.run("pvo", experiment, pvo::run)?;
     }
     if let Some(experiment) = &prf_settings {
-        chapters.run("prf", experiment, |e, section| {
-            prf::run(e, &args.out, &device, section)
-        })?;
+        chapters.run("prf", experiment, prf::run)?;
     }
     if let Some(experiment) = &cdpr_settings {
-        chapters.run("cdpr", experiment, |e, section| {
-            cdpr::run(e, &args.out, &device, section)
-        })?;
+        chapters.run("cdpr", experiment, cdpr::run)?;
     }
     if let Some(experiment) = &platformer_settings {
-        chapters.run("platformer", experiment, |e, section| {
-            platformer::run(e, &args.out, &device, section)
-        })?;
+        chapters.run("platformer", experiment, platformer::run)?;
     }
     overall.progress.finish();
     let report_path = args.out.join("report.md");
@@ -292,6 +286,7 @@ impl Overall {
 /// The summary and report of the chapters run so far, the summary written as each one ends.
 struct Chapters<'a> {
     out: &'a Path,
+    device: &'a Device,
     summary: &'a mut serde_json::Map<String, serde_json::Value>,
     report: &'a mut Report,
     finished: FinishedExperiments,
@@ -302,11 +297,11 @@ impl Chapters<'_> {
     /// Records `experiment`'s configuration, runs it (or, resuming, takes what a run before
     /// left), and records its figures in a summary marked incomplete, so a crash or Ctrl-C
     /// keeps the chapters already finished.
-    fn run<E: serde::Serialize>(
+    fn run<E: Serialize, R: Serialize>(
         &mut self,
         name: &str,
         experiment: &E,
-        run: impl FnOnce(&E, &mut Report) -> perceptual_goals::Result<serde_json::Value>,
+        run: impl FnOnce(&E, &mut RunContext) -> perceptual_goals::Result<R>,
     ) -> anyhow::Result<()> {
         self.overall.begin(name);
         let done = match self.finished.take(name) {
@@ -318,12 +313,12 @@ impl Chapters<'_> {
             }
             None => {
                 let began = Instant::now();
-                let mut section = Report::default();
-                let result = run(experiment, &mut section)?;
+                let mut ctx = RunContext::new(self.out, self.device);
+                let result = serde_json::to_value(run(experiment, &mut ctx)?)?;
                 let done = FinishedExperiment {
                     config: json!(experiment),
                     summary: with_wall_seconds(result, began),
-                    report: section.text().to_string(),
+                    report: ctx.report.text().to_string(),
                 };
                 self.finished.record(name, &done)?;
                 done

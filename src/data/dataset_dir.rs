@@ -8,7 +8,7 @@
 
 use super::npy::{read_actions, read_observations, write_actions, write_observations};
 use super::{Demonstrations, Episode};
-use crate::atomic::write_json;
+use crate::io::atomic::write_json;
 use crate::{Error, Result};
 use perceptual_goals_envs::ObservationSpace;
 use serde::{Deserialize, Serialize};

@@ -2,7 +2,7 @@
 //! `[T + 1, H, W, C]` (u8), and actions `[T]` (integers).
 
 use super::{Demonstrations, Episode, sorted_entries};
-use crate::atomic::write_atomic;
+use crate::io::atomic::write_atomic;
 use crate::{Error, Result};
 use npyz::WriterBuilder;
 use perceptual_goals_envs::{Frame, Observation, ObservationSpace};

@@ -2,7 +2,8 @@
 
 use super::{Demonstrations, Episode};
 use crate::Result;
-use crate::policy::{Policy, check_random_action_shares, epsilon_greedy_action};
+use crate::rl::policy::{Policy, check_random_action_shares, epsilon_greedy_action};
+use crate::train::seeding::SeedStream;
 use perceptual_goals_envs::Env;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -30,7 +31,7 @@ pub fn record_demonstrations(
     let mut transitions = 0;
     while recorded.len() < episodes || transitions < min_transitions {
         let mut observation =
-            env.reset(seed.wrapping_add(recorded.len() as u64).wrapping_mul(7919));
+            env.reset(SeedStream::Demonstration.seed(seed, recorded.len() as u64));
         let mut observations = vec![observation.clone()];
         let mut actions = Vec::new();
         let mut episode_return = 0.0;

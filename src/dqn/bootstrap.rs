@@ -1,6 +1,6 @@
 //! The value of the next state that the TD target bootstraps from.
 
-use crate::replay::TransitionBatch;
+use crate::rl::replay::TransitionBatch;
 use burn::prelude::*;
 use perceptual_goals_models::QNetwork;
 

@@ -13,10 +13,10 @@
 
 use super::trainer::{DqnTrainer, EvalPoint, adam};
 use super::{DqnConfig, trainer::build_network};
-use crate::atomic::write_json;
-use crate::module_file::{load_module, save_module};
-use crate::replay::ReplayBuffer;
-use crate::seeding::{RngPosition, run_rng};
+use crate::io::atomic::write_json;
+use crate::io::module_file::{load_module, save_module};
+use crate::rl::replay::ReplayBuffer;
+use crate::train::seeding::{RngPosition, run_rng};
 use crate::{Error, Result};
 use burn::prelude::*;
 use burn::tensor::Bytes;
@@ -148,7 +148,7 @@ impl DqnCheckpoint {
             .optimizer
             .into_bytes()
             .map_err(|e| Error::Model(format!("cannot serialise the optimizer: {e}")))?;
-        crate::atomic::write_atomic(&self.file("optimizer", generation), &optimizer)?;
+        crate::io::atomic::write_atomic(&self.file("optimizer", generation), &optimizer)?;
         if self.replay_buffer {
             trainer.buffer.save(&self.replay_dir(generation))?;
         }

@@ -1,7 +1,7 @@
 //! DQN hyperparameters, with defaults per environment.
 
 use super::{BootstrapTarget, DoubleQ, MaxTargetQ};
-use crate::schedule::LinearSchedule;
+use crate::rl::schedule::LinearSchedule;
 use serde::{Deserialize, Serialize};
 
 /// How the target network follows the online one.
@@ -49,7 +49,7 @@ pub struct DqnConfig {
     pub learning_starts: usize,
     pub gamma: f64,
     /// Rewards summed before the target bootstraps (1: the DQN paper's one-step target; see
-    /// [`crate::replay::NStepBatch`]).
+    /// [`crate::rl::replay::NStepBatch`]).
     #[serde(default = "one_step")]
     pub n_step: usize,
     /// Run a training round every `train_freq` environment steps...
@@ -202,5 +202,71 @@ impl DqnConfig {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+/// Configuration files laid over the DQN defaults: typos and wrong types are errors.
+mod config_file_overrides {
+    use super::*;
+    use crate::io::config_file::{with_overrides, with_section_overrides};
+
+    #[test]
+    fn a_section_overrides_its_own_keys_and_unknown_sections_are_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.toml");
+        let defaults = DqnConfig::for_env("cartpole");
+        let sections = ["cartpole", "acrobot"];
+        std::fs::write(&path, "[cartpole]\ngamma = 0.9\n[acrobot]\ngamma = 0.5\n").unwrap();
+        let config = with_section_overrides(&defaults, &path, "cartpole", &sections).unwrap();
+        assert_eq!(config.gamma, 0.9);
+        assert_eq!(config.batch_size, defaults.batch_size);
+        let untouched = with_section_overrides(
+            &defaults,
+            &path,
+            "pendulum",
+            &["cartpole", "acrobot", "pendulum"],
+        );
+        assert_eq!(untouched.unwrap().gamma, defaults.gamma);
+
+        std::fs::write(&path, "[cartpol]\ngamma = 0.9\n").unwrap();
+        let err = with_section_overrides(&defaults, &path, "cartpole", &sections)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("c.toml") && err.contains("[cartpol]"), "{err}");
+        std::fs::write(&path, "cartpole = 3\n").unwrap();
+        let err = with_section_overrides(&defaults, &path, "cartpole", &sections)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("must be a table"), "{err}");
+    }
+
+    #[test]
+    fn overrides_keys_and_rejects_typos() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.toml");
+        let defaults = DqnConfig::for_env("cartpole");
+        std::fs::write(
+            &path,
+            "learning_rate = 0.01\n[exploration]\nend = 0.2\n[target_update.polyak]\ntau = 0.005\n",
+        )
+        .unwrap();
+        let config = with_overrides(&defaults, Some(&path)).unwrap();
+        assert_eq!(config.learning_rate, 0.01);
+        assert_eq!(config.exploration.end, 0.2);
+        assert_eq!(config.exploration.start, defaults.exploration.start);
+        assert_eq!(config.target_update, TargetUpdate::Polyak { tau: 0.005 });
+        assert_eq!(config.batch_size, defaults.batch_size);
+
+        std::fs::write(&path, "learning_rat = 0.01\n").unwrap();
+        let err = with_overrides(&defaults, Some(&path))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.toml") && err.contains("learning_rat"),
+            "{err}"
+        );
+        std::fs::write(&path, "batch_size = \"many\"\n").unwrap();
+        assert!(with_overrides(&defaults, Some(&path)).is_err());
     }
 }

@@ -1,6 +1,6 @@
 //! Where the learner's reward comes from.
 
-use crate::replay::TransitionBatch;
+use crate::rl::replay::TransitionBatch;
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
@@ -9,7 +9,7 @@ use rand::{RngExt, SeedableRng};
 
 /// Computes the reward of each transition the learner stores, in batch, on the batch's device.
 /// The trainer asks once per transition, before its next gradient step, and keeps the answer in
-/// the replay buffer (see [`crate::replay::ReplayBuffer::label_pending`]), so n-step returns can
+/// the replay buffer (see [`crate::rl::replay::ReplayBuffer::label_pending`]), so n-step returns can
 /// sum learned rewards and no reward is computed twice.
 ///
 /// Rewards that are a function of `(s, s')` (CDPR, IFO, PVO shaping) implement this; rewards that

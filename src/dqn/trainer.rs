@@ -1,12 +1,12 @@
 //! The DQN interaction loop: act epsilon-greedily, store, sample, regress on TD targets.
 
 use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
-use crate::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
-use crate::interaction::Interaction;
-use crate::learner::StepProgress;
-use crate::policy::{Greedy, Policy, epsilon_greedy_action};
-use crate::replay::{NStepBatch, ReplayBuffer, Transition};
-use crate::seeding::{RunRng, initialise_seeded, run_rng};
+use crate::rl::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
+use crate::rl::interaction::Interaction;
+use crate::rl::policy::{Greedy, Policy, epsilon_greedy_action};
+use crate::rl::replay::{NStepBatch, ReplayBuffer, Transition};
+use crate::train::learner::StepProgress;
+use crate::train::seeding::{RunRng, initialise_seeded, run_rng};
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::nn::loss::{HuberLossConfig, Reduction};

@@ -2,9 +2,8 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::{Report, final_mean, mean_curve, one_epoch_plan, parallel_map, success_curve};
+use super::{RunContext, final_mean, mean_curve, one_epoch_plan, parallel_map, success_curve};
 use crate::Result;
-use crate::atomic::write_png;
 use crate::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
     level_mazes, random_walk_pictures, reward_map, room_accuracy, train_cdpr, train_ifo,
@@ -13,19 +12,38 @@ use crate::dqn::{
     DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource,
     TargetUpdate,
 };
-use crate::evaluation::CurvePoint;
-use crate::heat_map::heat_map;
-use crate::module_file::save_module;
-use crate::plot::{Curve, learning_curves};
-use crate::schedule::LinearSchedule;
+use crate::figures::heat_map::heat_map;
+use crate::figures::plot::{Curve, learning_curves};
+use crate::io::atomic::write_png;
+use crate::io::module_file::save_module;
+use crate::rl::evaluation::CurvePoint;
+use crate::rl::schedule::LinearSchedule;
 use burn::prelude::*;
 use image::Rgb;
 use perceptual_goals_envs::Env;
 use perceptual_goals_envs::maze::MazeSplit;
 use perceptual_goals_envs::rooms::{RoomColour, RoomsConfig, RoomsMaze};
 use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
-use std::path::Path;
+use std::collections::BTreeMap;
+
+/// One reward's DQN figures (`summary.json`'s `cdpr.rl.<reward>`): the final greedy success
+/// rate over seeds and goals, and per goal.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RlSuccess {
+    pub success: f64,
+    pub success_per_goal: Vec<f64>,
+}
+
+/// The chapter's figures: `summary.json`'s `cdpr` object.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CdprSummary {
+    /// Per goal domain, the learned reward's `room_accuracy` on unseen mazes and goals.
+    pub room_accuracy: BTreeMap<String, f64>,
+    /// The same for the IFO translator's reward.
+    pub ifo_room_accuracy: BTreeMap<String, f64>,
+    /// Per reward (`standard`, each domain's, each domain's IFO).
+    pub rl: BTreeMap<String, RlSuccess>,
+}
 
 /// The two evaluation goals of Fig. 15: a goal colour on an unseen maze with all three rooms.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -169,10 +187,9 @@ pub struct DomainResult {
 pub fn domain_reward(
     experiment: &CdprExperiment,
     domain: GoalDomain,
-    out: &Path,
-    device: &Device,
-    report: &mut Report,
+    ctx: &mut RunContext,
 ) -> Result<DomainResult> {
+    let (out, device, report) = ctx.parts();
     let dir = out.join("cdpr").join(domain.name());
     let config = &experiment.cdpr;
     let towers = train_cdpr(
@@ -202,12 +219,8 @@ pub fn domain_reward(
         ),
         mazes: level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?,
     };
-    let room_accuracy = score_reward(
-        "CDPR", &cdpr, &unseen, experiment, domain, out, device, report,
-    )?;
-    let ifo_room_accuracy = score_reward(
-        "IFO", &ifo, &unseen, experiment, domain, out, device, report,
-    )?;
+    let room_accuracy = score_reward("CDPR", &cdpr, &unseen, experiment, domain, ctx)?;
+    let ifo_room_accuracy = score_reward("IFO", &ifo, &unseen, experiment, domain, ctx)?;
     Ok(DomainResult {
         domain,
         cdpr,
@@ -224,17 +237,15 @@ struct Unseen {
 }
 
 /// `room_accuracy` of `reward` and its heat maps of the evaluation goals, into the report.
-#[allow(clippy::too_many_arguments)]
 fn score_reward(
     name: &str,
     reward: &dyn GoalReward,
     unseen: &Unseen,
     experiment: &CdprExperiment,
     domain: GoalDomain,
-    out: &Path,
-    device: &Device,
-    report: &mut Report,
+    ctx: &mut RunContext,
 ) -> Result<f64> {
+    let (out, device, report) = ctx.parts();
     let config = &experiment.cdpr;
     let accuracy = room_accuracy(
         reward,
@@ -399,48 +410,18 @@ pub fn success(eval_return: f64) -> f64 {
 pub fn rl_experiment(
     experiment: &CdprExperiment,
     rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
-    out: &Path,
-    device: &Device,
-    report: &mut Report,
-) -> Result<Value> {
+    ctx: &mut RunContext,
+) -> Result<BTreeMap<String, RlSuccess>> {
+    let (out, device, report) = ctx.parts();
     let choices: Vec<RewardChoice> = std::iter::once(RewardChoice::Standard)
         .chain((0..rewards.len()).map(RewardChoice::Learned))
         .collect();
-    let jobs: Vec<RlJob> = (0..experiment.goals.len())
-        .flat_map(|goal| {
-            choices.iter().flat_map(move |&reward| {
-                (0..experiment.seeds as u64).map(move |i| RlJob {
-                    goal,
-                    reward,
-                    seed: experiment.seed + i,
-                })
-            })
-        })
-        .collect();
-    let runs = parallel_map(&jobs, experiment.workers, |job| {
-        let reward = match job.reward {
-            RewardChoice::Standard => None,
-            RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
-        };
-        let outcome = rl_run(
-            experiment,
-            &experiment.goals[job.goal],
-            reward,
-            job.seed,
-            device,
-            &mut (),
-        )?;
-        Ok(outcome
-            .evaluations
-            .iter()
-            .map(|p| p.curve_point())
-            .collect::<Vec<_>>())
-    })?;
+    let (jobs, runs) = rl_runs(experiment, rewards, &choices, device)?;
     let name = |choice: RewardChoice| match choice {
         RewardChoice::Standard => "standard".to_string(),
         RewardChoice::Learned(i) => rewards[i].0.clone(),
     };
-    let mut summary = serde_json::Map::new();
+    let mut summary = BTreeMap::new();
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &choice in &choices {
         let runs_of = |goal: Option<usize>| -> Vec<Vec<CurvePoint>> {
@@ -458,7 +439,10 @@ pub fn rl_experiment(
         let overall = final_success(&successes);
         summary.insert(
             name(choice),
-            json!({ "success": overall, "success_per_goal": per_goal }),
+            RlSuccess {
+                success: overall,
+                success_per_goal: per_goal.clone(),
+            },
         );
         rows.push(
             std::iter::once(name(choice))
@@ -489,32 +473,68 @@ pub fn rl_experiment(
         "Greedy success rate over both goals (Fig. 17)",
         "cdpr_rl_success.png",
     );
-    Ok(Value::Object(summary))
+    Ok(summary)
+}
+
+/// Every (goal, reward, seed) DQN run, side by side: the jobs and their success curves.
+fn rl_runs(
+    experiment: &CdprExperiment,
+    rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
+    choices: &[RewardChoice],
+    device: &Device,
+) -> Result<(Vec<RlJob>, Vec<Vec<CurvePoint>>)> {
+    let jobs: Vec<RlJob> = (0..experiment.goals.len())
+        .flat_map(|goal| {
+            choices.iter().flat_map(move |&reward| {
+                (0..experiment.seeds as u64).map(move |i| RlJob {
+                    goal,
+                    reward,
+                    seed: experiment.seed + i,
+                })
+            })
+        })
+        .collect();
+    let runs = parallel_map(&jobs, experiment.workers, |job| {
+        let reward = match job.reward {
+            RewardChoice::Standard => None,
+            RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
+        };
+        let outcome = rl_run(
+            experiment,
+            &experiment.goals[job.goal],
+            reward,
+            job.seed,
+            device,
+            &mut (),
+        )?;
+        Ok(outcome
+            .evaluations
+            .iter()
+            .map(|p| p.curve_point())
+            .collect::<Vec<_>>())
+    })?;
+    Ok((jobs, runs))
 }
 
 /// The whole chapter: both domains' rewards, then RL with them; `summary.json`'s `cdpr` object.
-pub fn run(
-    experiment: &CdprExperiment,
-    out: &Path,
-    device: &Device,
-    report: &mut Report,
-) -> Result<Value> {
+pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSummary> {
+    let (out, device, report) = ctx.parts();
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
-    let mut accuracy = serde_json::Map::new();
-    let mut ifo_accuracy = serde_json::Map::new();
+    let mut accuracy = BTreeMap::new();
+    let mut ifo_accuracy = BTreeMap::new();
     // The domains share nothing, so their trainings run side by side: one CDPR's steps keep
     // only about 1.2 of the two cores busy.
     let domains = parallel_map(&GoalDomain::ALL, experiment.workers, |&domain| {
-        let mut section = Report::default();
-        let result = domain_reward(experiment, domain, out, device, &mut section)?;
-        Ok((result, section))
+        let mut worker = RunContext::new(out, device);
+        let result = domain_reward(experiment, domain, &mut worker)?;
+        Ok((result, worker.report))
     })?;
     let mut trained = Vec::new();
     for (result, section) in domains {
         report.append(section);
         let name = result.domain.name();
-        accuracy.insert(name.into(), json!(result.room_accuracy));
-        ifo_accuracy.insert(name.into(), json!(result.ifo_room_accuracy));
+        accuracy.insert(name.to_string(), result.room_accuracy);
+        ifo_accuracy.insert(name.to_string(), result.ifo_room_accuracy);
         trained.push(result);
     }
     let mut rewards: Vec<(String, &(dyn GoalReward + Sync), GoalDomain)> = Vec::new();
@@ -523,10 +543,10 @@ pub fn run(
         rewards.push((name.to_string(), &result.cdpr, result.domain));
         rewards.push((format!("ifo_{name}"), &result.ifo, result.domain));
     }
-    let rl = rl_experiment(experiment, &rewards, out, device, report)?;
-    Ok(json!({
-        "room_accuracy": accuracy,
-        "ifo_room_accuracy": ifo_accuracy,
-        "rl": rl,
-    }))
+    let rl = rl_experiment(experiment, &rewards, ctx)?;
+    Ok(CdprSummary {
+        room_accuracy: accuracy,
+        ifo_room_accuracy: ifo_accuracy,
+        rl,
+    })
 }

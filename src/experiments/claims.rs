@@ -2,11 +2,11 @@
 //! opens the report and the `claims` list of `summary.json`.
 //!
 //! A comparison holds only when its 95% interval over seeds says so
-//! ([`statistics`](super::statistics)): a claim whose interval straddles the line, or that rests
+//! ([`statistics`](crate::stats::statistics)): a claim whose interval straddles the line, or that rests
 //! on one seed, is undecided, however its means compare.
 
 use super::Report;
-use super::statistics::{Interval, difference_interval, mean_interval};
+use crate::stats::statistics::{Interval, difference_interval, mean_interval};
 use serde::Serialize;
 use serde_json::Value;
 

@@ -3,24 +3,28 @@
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
 use super::report::cell;
-use super::statistics::seed_entries;
-use super::{Report, final_mean, final_returns, mean_curve, parallel_map};
-use crate::bc::{BcConfig, train_bc};
-use crate::bco::{BcoConfig, train_bco};
+use super::{Report, RunContext, final_mean, final_returns, mean_curve, parallel_map};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
 use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
-use crate::evaluation::{CurvePoint, evaluate};
-use crate::ilpo::{IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy};
-use crate::learner::{Dashboard, StepProgress, TrainingPlan};
-use crate::plot::{Curve, Reference, bars, learning_curves};
-use crate::policy::{Greedy, RandomPolicy};
+use crate::figures::plot::{Curve, Reference, bars, learning_curves};
+use crate::imitation::bc::{BcConfig, train_bc};
+use crate::imitation::bco::{BcoConfig, train_bco};
+use crate::imitation::ilpo::{
+    IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy,
+};
+use crate::io::csv_table::write_csv;
+use crate::rl::evaluation::{CurvePoint, evaluate};
+use crate::rl::policy::{Greedy, RandomPolicy};
+use crate::stats::statistics::SeedFigures;
+use crate::train::learner::{Dashboard, StepProgress, TrainingPlan};
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, make};
 use perceptual_goals_models::LatentPolicyNetwork;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
+use serde_json::json;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The scale of a run.
@@ -227,18 +231,27 @@ fn remap_run(
 
 /// Every run's curve as CSV rows `method,seed,env_steps,eval_return_mean,eval_return_std`.
 fn write_curves(path: &Path, methods: &[(&str, &[Vec<CurvePoint>])]) -> Result<()> {
-    let mut text = String::from("method,seed,env_steps,eval_return_mean,eval_return_std\n");
-    for (method, runs) in methods {
-        for (seed, run) in runs.iter().enumerate() {
-            for p in run {
-                text.push_str(&format!(
-                    "{method},{seed},{},{},{}\n",
-                    p.env_steps, p.eval_return_mean, p.eval_return_std
-                ));
-            }
-        }
-    }
-    crate::atomic::write_atomic(path, text.as_bytes())
+    let rows = methods.iter().flat_map(|(method, runs)| {
+        runs.iter().enumerate().flat_map(move |(seed, run)| {
+            run.iter().map(move |p| {
+                [
+                    method.to_string(),
+                    seed.to_string(),
+                    p.env_steps.to_string(),
+                    p.eval_return_mean.to_string(),
+                    p.eval_return_std.to_string(),
+                ]
+            })
+        })
+    });
+    let header = [
+        "method",
+        "seed",
+        "env_steps",
+        "eval_return_mean",
+        "eval_return_std",
+    ];
+    write_csv(path, &header, rows)
 }
 
 fn curve_of(label: &str, runs: &[Vec<CurvePoint>]) -> Curve {
@@ -494,16 +507,15 @@ fn run_pool(
     Ok((jobs, results))
 }
 
-/// Writes one regime's curves, figures and latent-usage histograms; returns its report row
-/// and summary object.
-fn write_setting(
-    experiment: &IlpoExperiment,
+/// One regime's latent-usage histograms, curves (`curves.csv`) and return figure.
+fn plot_setting(
     root: &Path,
     setting: &Setting,
     ilpo_runs: &[&IlpoRun],
+    ilpo_curves: &[Vec<CurvePoint>],
     bco_runs: &[Vec<CurvePoint>],
     report: &mut Report,
-) -> Result<(Vec<String>, Value)> {
+) -> Result<()> {
     let (env_name, regime, dir) = (&setting.env_name, &setting.regime, &setting.dir);
     for (seed, run) in ilpo_runs.iter().enumerate() {
         bars(
@@ -514,11 +526,89 @@ fn write_setting(
             &run.usage.closest,
         )?;
     }
-    let ilpo_curves: Vec<Vec<CurvePoint>> = ilpo_runs.iter().map(|r| r.curve.clone()).collect();
     write_curves(
         &dir.join("curves.csv"),
-        &[("ilpo", &ilpo_curves), ("bco", bco_runs)],
+        &[("ilpo", ilpo_curves), ("bco", bco_runs)],
     )?;
+    let figure = format!("ilpo/{env_name}/{regime}/returns.png");
+    let reference = |label: &str, value: f64| Reference {
+        label: label.into(),
+        value,
+    };
+    learning_curves(
+        &root.join(&figure),
+        &format!("{env_name}, {regime} demonstrations"),
+        "environment steps",
+        "greedy return",
+        &[curve_of("ILPO", ilpo_curves), curve_of("BCO", bco_runs)],
+        &[
+            reference("expert", setting.expert),
+            reference("demonstrations", setting.demo),
+            reference("BC", setting.bc),
+            reference("random", setting.random),
+        ],
+    )?;
+    report.figure(
+        &format!("{env_name}, {regime} demonstrations: greedy return over env steps (Fig. 26)"),
+        &figure,
+    );
+    Ok(())
+}
+
+/// One regime's figures (`summary.json`'s `ilpo.<env>.<regime>`): ILPO's and BCO's final
+/// greedy returns (means over seeds, `None` without evaluations) against the reference lines,
+/// and the settings they were measured with.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RegimeFigures {
+    pub ilpo: Option<f64>,
+    /// ILPO's mean curve averaged over t = 100..1000: the remapping's level, not one point.
+    pub ilpo_mean_100_1000: Option<f64>,
+    /// The highest point of ILPO's mean curve.
+    pub ilpo_best_mean: Option<f64>,
+    pub bco: Option<f64>,
+    pub bc: f64,
+    /// The expert's greedy return, its demonstrations' mean return, a random policy's.
+    pub expert: f64,
+    pub demo: f64,
+    pub random: f64,
+    /// Environment steps at which ILPO's mean curve first reaches the demonstrations.
+    pub steps_to_demo: Option<usize>,
+    pub remap_env_steps: usize,
+    pub bco_gradient_steps_per_iteration: usize,
+    pub step1_epochs: usize,
+    pub step1_seconds_per_epoch: Option<f64>,
+    /// Each seed's latent usage on the demonstrations.
+    pub latent_usage: Vec<LatentUsage>,
+    /// `ilpo`, `bco` and `ilpo_mean_100_1000`, seed by seed, with their intervals.
+    #[serde(flatten)]
+    pub seeds: SeedFigures,
+}
+
+/// One environment's figures (`summary.json`'s `ilpo.<env>`): each regime's, by name, and the
+/// |Z| sweep's final mean return per number of latents.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvFigures {
+    #[serde(flatten)]
+    pub regimes: BTreeMap<String, RegimeFigures>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub latent_sweep: Option<BTreeMap<String, Option<f64>>>,
+}
+
+/// The chapter's figures (`summary.json`'s `ilpo`), per environment.
+pub type IlpoSummary = BTreeMap<String, EnvFigures>;
+
+/// Writes one regime's curves, figures and latent-usage histograms; returns its report row
+/// and figures.
+fn write_setting(
+    experiment: &IlpoExperiment,
+    root: &Path,
+    setting: &Setting,
+    ilpo_runs: &[&IlpoRun],
+    bco_runs: &[Vec<CurvePoint>],
+    report: &mut Report,
+) -> Result<(Vec<String>, RegimeFigures)> {
+    let ilpo_curves: Vec<Vec<CurvePoint>> = ilpo_runs.iter().map(|r| r.curve.clone()).collect();
+    plot_setting(root, setting, ilpo_runs, &ilpo_curves, bco_runs, report)?;
     let ilpo_mean = mean_curve(&ilpo_curves);
     let steps_to_demo = ilpo_mean
         .iter()
@@ -536,30 +626,8 @@ fn write_setting(
     step1_times.dedup();
     let step1_seconds_per_epoch = (!step1_times.is_empty())
         .then(|| step1_times.iter().sum::<f64>() / step1_times.len() as f64);
-    let figure = format!("ilpo/{env_name}/{regime}/returns.png");
-    let reference = |label: &str, value: f64| Reference {
-        label: label.into(),
-        value,
-    };
-    learning_curves(
-        &root.join(&figure),
-        &format!("{env_name}, {regime} demonstrations"),
-        "environment steps",
-        "greedy return",
-        &[curve_of("ILPO", &ilpo_curves), curve_of("BCO", bco_runs)],
-        &[
-            reference("expert", setting.expert),
-            reference("demonstrations", setting.demo),
-            reference("BC", setting.bc),
-            reference("random", setting.random),
-        ],
-    )?;
-    report.figure(
-        &format!("{env_name}, {regime} demonstrations: greedy return over env steps (Fig. 26)"),
-        &figure,
-    );
     let row = vec![
-        format!("{env_name} {regime}"),
+        format!("{} {}", setting.env_name, setting.regime),
         cell(ilpo),
         cell(mean_100_1000),
         cell(best_mean),
@@ -578,26 +646,27 @@ fn write_setting(
             mean_over_100_1000(run.iter().map(|p| (p.env_steps as f64, p.eval_return_mean)))
         })
         .collect();
-    let mut summary = json!({
-        "ilpo": ilpo, "ilpo_mean_100_1000": mean_100_1000, "ilpo_best_mean": best_mean,
-        "bco": bco, "bc": setting.bc,
-        "expert": setting.expert, "demo": setting.demo, "random": setting.random,
-        "steps_to_demo": steps_to_demo,
-        "remap_env_steps": experiment.ilpo.remap_env_steps,
-        "bco_gradient_steps_per_iteration": experiment.bco.gradient_steps,
-        "step1_epochs": experiment.ilpo.epochs,
-        "step1_seconds_per_epoch": step1_seconds_per_epoch,
-        "latent_usage": ilpo_runs.iter().map(|r| &r.usage).collect::<Vec<_>>(),
-    });
-    let entries = [
-        seed_entries("ilpo", &final_returns(&ilpo_curves)),
-        seed_entries("bco", &final_returns(bco_runs)),
-        seed_entries("ilpo_mean_100_1000", &mean_100_1000_per_seed),
-    ];
-    if let Value::Object(object) = &mut summary {
-        object.extend(entries.into_iter().flatten());
-    }
-    Ok((row, summary))
+    let figures = RegimeFigures {
+        ilpo,
+        ilpo_mean_100_1000: mean_100_1000,
+        ilpo_best_mean: best_mean,
+        bco,
+        bc: setting.bc,
+        expert: setting.expert,
+        demo: setting.demo,
+        random: setting.random,
+        steps_to_demo,
+        remap_env_steps: experiment.ilpo.remap_env_steps,
+        bco_gradient_steps_per_iteration: experiment.bco.gradient_steps,
+        step1_epochs: experiment.ilpo.epochs,
+        step1_seconds_per_epoch,
+        latent_usage: ilpo_runs.iter().map(|r| r.usage.clone()).collect(),
+        seeds: SeedFigures::default()
+            .with("ilpo", final_returns(&ilpo_curves))
+            .with("bco", final_returns(bco_runs))
+            .with("ilpo_mean_100_1000", mean_100_1000_per_seed),
+    };
+    Ok((row, figures))
 }
 
 /// The mean return of a curve's `(env_steps, return)` points from t = 100 to 1000 (`None`
@@ -618,9 +687,9 @@ fn write_sweep(
     sweep_runs: &[(usize, &IlpoRun)],
     main_runs: &[&IlpoRun],
     report: &mut Report,
-) -> Result<Value> {
+) -> Result<BTreeMap<String, Option<f64>>> {
     let mut curves = Vec::new();
-    let mut sweep = serde_json::Map::new();
+    let mut sweep = BTreeMap::new();
     for &z in &experiment.sweep_latents {
         let mut runs: Vec<Vec<CurvePoint>> = sweep_runs
             .iter()
@@ -634,7 +703,7 @@ fn write_sweep(
                 .map(|r| r.curve.clone())
                 .collect();
         }
-        sweep.insert(z.to_string(), json!(final_mean(&runs)));
+        sweep.insert(z.to_string(), final_mean(&runs));
         curves.push(curve_of(&format!("|Z| = {z}"), &runs));
     }
     let env_name = &setting.env_name;
@@ -654,21 +723,20 @@ fn write_sweep(
         &format!("{env_name}: greedy return for each number of latents |Z| (Fig. 27)"),
         &figure,
     );
-    Ok(Value::Object(sweep))
+    Ok(sweep)
 }
 
 /// Runs every part of the experiment under `root/ilpo` (figures linked from a report at
-/// `root`); returns the `ilpo` summary object.
+/// `root`); returns the chapter's figures.
 /// `finished` receives the summary so far after each environment, so a crash or Ctrl-C loses
 /// no finished environment.
 pub fn run(
     experiment: &IlpoExperiment,
-    root: &Path,
-    device: &Device,
-    report: &mut Report,
-    finished: &mut dyn FnMut(&Value) -> Result<()>,
-) -> Result<Value> {
-    let mut summary = serde_json::Map::new();
+    ctx: &mut RunContext,
+    finished: &mut dyn FnMut(&IlpoSummary) -> Result<()>,
+) -> Result<IlpoSummary> {
+    let (root, device, report) = ctx.parts();
+    let mut summary = IlpoSummary::new();
     report.heading(
         2,
         "ILPO: imitating latent policies from observation (chapter 7)",
@@ -696,7 +764,10 @@ pub fn run(
         println!("ILPO experiment on {env_name}: ILPO and BCO runs");
         let num_actions = make(env_name)?.spec().num_actions();
         let (jobs, results) = run_pool(experiment, &settings, num_actions, device)?;
-        let mut env_summary = serde_json::Map::new();
+        let mut env_summary = EnvFigures {
+            regimes: BTreeMap::new(),
+            latent_sweep: None,
+        };
         let mut rows = Vec::new();
         for (index, setting) in settings.iter().enumerate() {
             let (mut main, mut sweep, mut bco) = (Vec::new(), Vec::new(), Vec::new());
@@ -717,10 +788,12 @@ pub fn run(
             let (row, regime_summary) =
                 write_setting(experiment, root, setting, &main, &bco, report)?;
             rows.push(row);
-            env_summary.insert(setting.regime.clone(), regime_summary);
+            env_summary
+                .regimes
+                .insert(setting.regime.clone(), regime_summary);
             if index == 0 {
                 let sweep = write_sweep(experiment, root, setting, &sweep, &main, report)?;
-                env_summary.insert("latent_sweep".into(), sweep);
+                env_summary.latent_sweep = Some(sweep);
             }
             let _ = std::fs::remove_dir_all(setting.dir.join("scratch"));
         }
@@ -740,10 +813,10 @@ pub fn run(
             ],
             &rows,
         );
-        summary.insert(env_name.clone(), Value::Object(env_summary));
-        finished(&Value::Object(summary.clone()))?;
+        summary.insert(env_name.clone(), env_summary);
+        finished(&summary)?;
     }
-    Ok(Value::Object(summary))
+    Ok(summary)
 }
 
 #[cfg(test)]
@@ -808,12 +881,16 @@ mod tests {
             seed: 0,
         };
         let root = tempfile::tempdir().unwrap();
-        let mut report = Report::default();
+        let mut ctx = RunContext::new(root.path(), &device);
         let mut partial_calls = 0;
-        let summary = run(&experiment, root.path(), &device, &mut report, &mut |_| {
-            partial_calls += 1;
-            Ok(())
-        })
+        // The figures as summary.json holds them.
+        let summary = serde_json::to_value(
+            run(&experiment, &mut ctx, &mut |_| {
+                partial_calls += 1;
+                Ok(())
+            })
+            .unwrap(),
+        )
         .unwrap();
         assert_eq!(partial_calls, 1);
         let noisy = &summary["cartpole"]["noisy"];

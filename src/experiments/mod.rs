@@ -6,20 +6,69 @@ mod claims;
 pub mod ilpo;
 mod parallel;
 pub mod platformer;
-pub mod platformer_pvo;
 pub mod prf;
 pub mod pvo;
-pub mod pvo_rl;
 mod report;
-pub mod statistics;
 
 pub use claims::{Claim, check_claims, write_claims};
 pub use parallel::parallel_map;
 pub use report::Report;
 
-use crate::evaluation::CurvePoint;
-use crate::learner::{Dashboard, TrainingPlan};
+use crate::rl::evaluation::CurvePoint;
+use crate::stats::statistics::{SeedFigures, mean, normal_half_width};
+use crate::train::learner::{Dashboard, TrainingPlan};
+use burn::prelude::Device;
+use serde::Serialize;
 use std::path::Path;
+
+/// What an experiment writes to and computes on: its output directory, the device, and the
+/// report its section goes into. Trainings that run side by side each get a context of their
+/// own ([`RunContext::new`] with the same directory and device), whose report is appended in a
+/// fixed order afterwards, so the report does not depend on which finished first.
+pub struct RunContext<'a> {
+    pub out: &'a Path,
+    pub device: &'a Device,
+    pub report: Report,
+}
+
+impl<'a> RunContext<'a> {
+    /// A context writing under `out`, computing on `device`, with an empty report.
+    pub fn new(out: &'a Path, device: &'a Device) -> Self {
+        Self {
+            out,
+            device,
+            report: Report::default(),
+        }
+    }
+
+    /// The directory, the device and the report, to use side by side.
+    pub fn parts(&mut self) -> (&'a Path, &'a Device, &mut Report) {
+        (self.out, self.device, &mut self.report)
+    }
+}
+
+/// A DQN comparison's figures for one method: the mean curve's last and average points, and
+/// each seed's final return with their interval (`final_return_per_seed`, `final_return_ci`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReturnFigures {
+    pub final_return: Option<f64>,
+    /// The mean of the mean return curve over its evaluations: the area under it.
+    pub mean_return: f64,
+    #[serde(flatten)]
+    pub seeds: SeedFigures,
+}
+
+impl ReturnFigures {
+    /// The figures of `runs`, learning curves that share their evaluation steps.
+    pub fn of(runs: &[Vec<CurvePoint>]) -> Self {
+        let curve = mean_curve(runs);
+        Self {
+            final_return: curve.last().map(|p| p.1),
+            mean_return: mean(&curve.iter().map(|p| p.1).collect::<Vec<_>>()),
+            seeds: SeedFigures::default().with("final_return", final_returns(runs)),
+        }
+    }
+}
 
 /// A one-epoch Learner plan in `dir` with text progress and no checkpoints: the experiments'
 /// supervised trainings draw their samples up front, so one epoch is the whole run.
@@ -57,10 +106,11 @@ pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
                 .filter_map(|r| r.get(i))
                 .map(|p| p.eval_return_mean)
                 .collect();
-            let n = values.len() as f64;
-            let mean = values.iter().sum::<f64>() / n;
-            let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-            (first[i].env_steps as f64, mean, 1.96 * (var / n).sqrt())
+            (
+                first[i].env_steps as f64,
+                mean(&values),
+                normal_half_width(&values),
+            )
         })
         .collect()
 }

@@ -1,7 +1,7 @@
 //! The Markdown report `pgs reproduce` writes beside its figures.
 
 use crate::Result;
-use crate::atomic::write_atomic;
+use crate::io::atomic::write_atomic;
 use std::path::Path;
 
 /// A Markdown document built section by section.

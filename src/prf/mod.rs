@@ -5,18 +5,17 @@
 //! is the agent's mirror state (a direct task descriptor) or the motion template of its episode
 //! ([`MotionTemplate`], [`MotionTemplateObservation`]); `T_G` may come from another domain
 //! altogether, here videos of a human face. Both rewards are env wrappers
-//! ([`PerceptualRewardEnv`]), so the foundation's DQN trains on them unchanged; [`face_task`]
-//! sets up the chapter's experiment, a robot face learning expressions.
+//! ([`PerceptualRewardEnv`]), so the foundation's DQN trains on them unchanged. The chapter's
+//! experiment, a robot face learning expressions, is `experiments::prf`.
 
 mod episode_log;
-pub mod face_task;
 mod motion_observation;
 mod motion_template;
 mod perceptual_reward;
 mod perceptual_reward_env;
 
 pub use episode_log::{EpisodeLog, EpisodeRecord};
-pub use motion_observation::MotionTemplateObservation;
+pub use motion_observation::{MotionTemplateObservation, grey_image};
 pub use motion_template::{DurationUnits, MotionTemplate, MotionTemplateConfig};
 pub use perceptual_reward::{Cropping, PerceptualReward, Template};
 pub use perceptual_reward_env::PerceptualRewardEnv;

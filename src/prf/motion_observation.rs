@@ -115,7 +115,7 @@ pub(super) fn grey_frame_size(spec: &EnvSpec) -> Result<(u32, u32)> {
 }
 
 /// A grey frame as an image; callers checked the env's spec with [`grey_frame_size`].
-pub(super) fn grey_image(observation: &Observation) -> GrayImage {
+pub fn grey_image(observation: &Observation) -> GrayImage {
     let frame = observation
         .as_image()
         .expect("the env's spec declares image observations");

@@ -4,7 +4,7 @@
 
 use super::network_values::input_space;
 use crate::dqn::{BootstrapTarget, RewardSource};
-use crate::replay::TransitionBatch;
+use crate::rl::replay::TransitionBatch;
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::ObservationSpace;

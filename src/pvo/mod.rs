@@ -6,9 +6,6 @@
 //! shaped by these values) plugs into the foundation's DQN trainer.
 
 mod dqn_plugins;
-mod heat_map;
-mod maze_rl;
-mod maze_setting;
 mod network_values;
 mod rl_methods;
 mod shift_augmentation;
@@ -20,20 +17,14 @@ mod value_training;
 mod video_values;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget, value_spread};
-pub use heat_map::heat_map;
-pub use maze_rl::{MazeRlConfig, maze_dqn, maze_rl_run};
-pub use maze_setting::{
-    CANVAS_CELLS, TRAINING_SIZES, goal_reached_share, maze_config, maze_demonstrations,
-    mean_spearman, unseen_value_maps,
-};
 pub use network_values::values_of;
-pub use rl_methods::{PvoRlMethod, pvo_dqn_run};
+pub use rl_methods::{PvoRlMethod, PvoRlSetup, pvo_dqn_run};
 pub use symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
-pub use value_map::{ValueMap, value_map, value_map_with};
+pub use value_map::{ValueMap, mean_spearman, value_map, value_map_with};
 pub use value_training::{ValueBatch, train_value_network};
-pub use video_values::{VideoValues, pouring_demonstrations, video_values, videos_values};
+pub use video_values::{VideoValues, video_values, videos_values};
 
 use crate::{Error, Result};
 use perceptual_goals_models::ValuePlannerConfig;

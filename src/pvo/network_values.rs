@@ -1,7 +1,7 @@
 //! Running a value network over observations: in batches, checked against the image size it
 //! was built for, the one way value maps, video values and the DQN plug-ins feed it.
 
-use crate::observations::stack;
+use crate::rl::observations::stack;
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Observation, ObservationSpace};

@@ -34,22 +34,33 @@ impl PvoRlMethod {
     }
 }
 
-/// One DQN run of `method` in `env`, evaluated on fresh `make_eval_env()` episodes; `value`
-/// is needed by PVO value and shaping. `goal_reward` is what reaching the goal pays in `env`
-/// (the maze's 1, the platformer's coin 10): the values `gamma^d` are those of a goal worth 1,
-/// and both PVO methods multiply them by it to be in the units of the task's returns.
-#[allow(clippy::too_many_arguments)]
+/// Which variant a PVO DQN run is, and what it needs to be it.
+#[derive(Debug, Clone, Copy)]
+pub struct PvoRlSetup<'a> {
+    pub method: PvoRlMethod,
+    /// The learned values, needed by PVO value and shaping.
+    pub value: Option<&'a ValueNetwork>,
+    /// What reaching the goal pays in the environment (the maze's 1, the platformer's coin
+    /// 10): the values `gamma^d` are those of a goal worth 1, and both PVO methods multiply
+    /// them by it to be in the units of the task's returns.
+    pub goal_reward: f64,
+}
+
+/// One DQN run of `setup`'s method in `env`, evaluated on fresh `make_eval_env()` episodes.
 pub fn pvo_dqn_run(
     env: &mut dyn Env,
     make_eval_env: &dyn Fn() -> Box<dyn Env>,
     dqn: &DqnConfig,
-    method: PvoRlMethod,
-    value: Option<&ValueNetwork>,
-    goal_reward: f64,
+    setup: PvoRlSetup,
     seed: u64,
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
+    let PvoRlSetup {
+        method,
+        value,
+        goal_reward,
+    } = setup;
     if !(goal_reward.is_finite() && goal_reward > 0.0) {
         return Err(crate::Error::Config(format!(
             "PVO needs the goal's reward to be positive, got {goal_reward}"
@@ -108,10 +119,15 @@ mod tests {
             let error = pvo_dqn_run(
                 &mut env,
                 &make_eval,
-                &super::super::maze_dqn(10),
-                PvoRlMethod::Sparse,
-                None,
-                goal_reward,
+                &crate::dqn::DqnConfig {
+                    total_env_steps: 10,
+                    ..crate::dqn::DqnConfig::for_env("cartpole")
+                },
+                PvoRlSetup {
+                    method: PvoRlMethod::Sparse,
+                    value: None,
+                    goal_reward,
+                },
                 0,
                 &device,
                 &mut (),

@@ -1,8 +1,8 @@
 //! A trained value network on disk: its configuration as JSON beside its parameters, so
 //! `pgs pvo rl` or a user's code can rebuild and reload it.
 
-use crate::atomic::write_json;
-use crate::module_file::{load_module, save_module};
+use crate::io::atomic::write_json;
+use crate::io::module_file::{load_module, save_module};
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_models::{ValueNetwork, ValueNetworkConfig};

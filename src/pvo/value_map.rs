@@ -3,7 +3,7 @@
 
 use super::network_values::values_of;
 use crate::Result;
-use crate::rank_correlation::spearman;
+use crate::stats::rank_correlation::{mean_rho, spearman};
 use burn::prelude::*;
 use perceptual_goals_envs::Observation;
 use perceptual_goals_envs::maze::{Cell, Maze};
@@ -62,4 +62,9 @@ pub fn value_map_with(
         values,
         spearman: spearman(&as_f64, &minus_distance),
     })
+}
+
+/// The mean Spearman correlation of `maps`, an undefined one counted as 0.
+pub fn mean_spearman(maps: &[ValueMap]) -> f64 {
+    mean_rho(maps.iter().map(|m| m.spearman))
 }

@@ -2,14 +2,12 @@
 //! time, for rendered pouring videos or any folder of frames.
 
 use super::network_values::values_of;
-use crate::data::{Demonstrations, Episode};
-use crate::rank_correlation::spearman;
-use crate::{Error, Result};
+use crate::Result;
+use crate::data::Demonstrations;
+use crate::stats::rank_correlation::spearman;
 use burn::prelude::*;
 use perceptual_goals_envs::Observation;
-use perceptual_goals_envs::pouring::{PouringConfig, render_pouring_video};
 use perceptual_goals_models::ValueNetwork;
-use std::ops::Range;
 
 /// The value of each frame of one video, in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,26 +15,6 @@ pub struct VideoValues {
     pub values: Vec<f32>,
     /// Spearman's rho between the values and the frame index; `None` if undefined.
     pub spearman: Option<f64>,
-}
-
-/// The pouring videos of `seeds` as observation-only demonstrations, one episode per video.
-pub fn pouring_demonstrations(config: &PouringConfig, seeds: Range<u64>) -> Result<Demonstrations> {
-    let episodes = seeds
-        .clone()
-        .map(|seed| {
-            let video = render_pouring_video(config, seed)
-                .map_err(|e| Error::Config(format!("pouring video {seed}: {e}")))?;
-            Ok(Episode {
-                observations: video.frames.into_iter().map(Observation::Image).collect(),
-                actions: None,
-                episode_return: None,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let first = seeds.start;
-    Demonstrations::new(episodes, None, &|i| {
-        format!("pouring video {}", first + i as u64).into()
-    })
 }
 
 /// Values every frame of `frames` with `value`; the frames must be images of the size the

@@ -4,8 +4,8 @@
 #![allow(dead_code)]
 
 use perceptual_goals::envs::Observation;
-use perceptual_goals::learner::{Dashboard, TrainingPlan};
-use perceptual_goals::policy::Policy;
+use perceptual_goals::rl::policy::Policy;
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
 /// A hand-written CartPole controller: push towards where the pole is falling.
 pub struct Balancer;

@@ -1,0 +1,273 @@
+//! BCO(alpha), behavioural cloning from observation (Torabi et al. 2018), the baseline of
+//! ch. 7: learn an inverse dynamics model from the agent's own transitions, label the expert's
+//! transitions with it, clone the labels; repeat, collecting more experience with the policy.
+
+use crate::data::Demonstrations;
+use crate::rl::evaluation::{CurvePoint, evaluate_exploring};
+use crate::rl::interaction::Interaction;
+use crate::rl::observations::stack;
+use crate::rl::policy::{Policy, argmax_rows, check_random_action_shares};
+use crate::rl::replay::ReplayBuffer;
+use crate::train::adam::tensorflow_adam;
+use crate::train::learner::StepProgress;
+use crate::train::seeding::initialise_seeded;
+use crate::{Error, Result};
+use burn::optim::GradientsParams;
+use burn::prelude::*;
+use perceptual_goals_envs::{Env, Observation, ObservationSpace};
+use perceptual_goals_models::{BcoNetworksConfig, BcoPolicy, InverseDynamics, ObservationBatch};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+/// BCO hyperparameters (appendix A.4.1.3, with fewer gradient steps per iteration).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BcoConfig {
+    /// Total environment steps of interaction.
+    pub env_steps: usize,
+    /// Environment steps per iteration (the first iteration acts randomly).
+    pub steps_per_iteration: usize,
+    /// Gradient steps per iteration, for the inverse model and for the policy each.
+    pub gradient_steps: usize,
+    pub batch_size: usize,
+    pub learning_rate: f64,
+    pub eval_episodes: usize,
+    /// Evaluate after the iterations that end on a multiple of this many environment steps,
+    /// and after the last; `None` after every iteration.
+    #[serde(default)]
+    pub eval_every: Option<usize>,
+    /// Share of random actions while collecting with the policy (A.4.2 takes 0.2).
+    pub exploration: f64,
+    /// Share of random actions in evaluations (0: greedy; A.4.2 takes 0.1).
+    pub eval_exploration: f64,
+}
+
+impl Default for BcoConfig {
+    fn default() -> Self {
+        Self {
+            env_steps: 1000,
+            steps_per_iteration: 50,
+            gradient_steps: 300,
+            batch_size: 32,
+            learning_rate: 2e-4,
+            eval_episodes: 10,
+            eval_every: None,
+            exploration: 0.0,
+            eval_exploration: 0.0,
+        }
+    }
+}
+
+/// Acts greedily on a BCO policy.
+pub struct BcoAgent {
+    pub policy: BcoPolicy,
+    space: ObservationSpace,
+    device: Device,
+}
+
+impl Policy for BcoAgent {
+    fn act(&mut self, observations: &[&Observation]) -> Vec<usize> {
+        let states = stack(observations.iter().copied(), self.space, &self.device)
+            .map(ObservationBatch::flatten)
+            .expect("observations of the space BCO was trained on");
+        argmax_rows(self.policy.forward(states))
+    }
+}
+
+/// What a BCO run produced.
+pub struct BcoOutcome {
+    pub agent: BcoAgent,
+    /// Greedy evaluations after each iteration's interaction.
+    pub curve: Vec<CurvePoint>,
+}
+
+/// Flat `[n, dim]` observations of `space` on `device`.
+fn flat_batch(
+    observations: &[&Observation],
+    space: ObservationSpace,
+    device: &Device,
+) -> Tensor<2> {
+    stack(observations.iter().copied(), space, device)
+        .map(ObservationBatch::flatten)
+        .expect("demonstrations checked to be of the environment's space")
+}
+
+/// BCO's networks for observations of `space` (A.4.1.3 for vectors, A.4.2.2 for pictures).
+fn networks_config(space: ObservationSpace, num_actions: usize) -> Result<BcoNetworksConfig> {
+    match space {
+        ObservationSpace::Vector { dim } => Ok(BcoNetworksConfig::new(dim, num_actions)),
+        ObservationSpace::Image {
+            height,
+            width,
+            channels,
+        } => {
+            let config = BcoNetworksConfig::image(channels, height, width, num_actions);
+            if let Some(Err(reason)) = config.image.as_ref().map(|e| e.output_side()) {
+                return Err(Error::Config(format!("image BCO: {reason}")));
+            }
+            Ok(config)
+        }
+    }
+}
+
+/// The inverse model's action for every demonstrated transition, in chunks that bound memory.
+fn label_expert(
+    inverse: &InverseDynamics,
+    pairs: &[(&Observation, &Observation)],
+    space: ObservationSpace,
+    device: &Device,
+) -> Vec<i64> {
+    let chunk = if space.len() > 1024 { 256 } else { 8192 };
+    pairs
+        .chunks(chunk)
+        .flat_map(|chunk| {
+            let (s, n): (Vec<&Observation>, Vec<&Observation>) = chunk.iter().copied().unzip();
+            let logits =
+                inverse.forward(flat_batch(&s, space, device), flat_batch(&n, space, device));
+            logits
+                .argmax(1)
+                .into_data()
+                .iter::<i64>()
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// Runs BCO(alpha) in `env` against observation-only `demos`.
+pub fn train_bco(
+    demos: &Demonstrations,
+    env: &mut dyn Env,
+    make_eval_env: &dyn Fn() -> Box<dyn Env>,
+    config: &BcoConfig,
+    seed: u64,
+    device: &Device,
+    progress: &mut StepProgress,
+) -> Result<BcoOutcome> {
+    let spec = env.spec();
+    demos.check_space(spec.observation, &spec.name)?;
+    if config.steps_per_iteration == 0
+        || config.batch_size == 0
+        || config.eval_episodes == 0
+        || config.eval_every == Some(0)
+    {
+        return Err(Error::Config(
+            "BCO needs steps_per_iteration, batch_size, eval_episodes and eval_every >= 1".into(),
+        ));
+    }
+    check_random_action_shares(
+        "BCO",
+        &[
+            ("exploration", config.exploration),
+            ("eval_exploration", config.eval_exploration),
+        ],
+    )?;
+    let train_device = device.clone().autodiff();
+    let inner = device.clone().inner();
+    let networks = networks_config(spec.observation, spec.num_actions())?;
+    let (mut inverse, mut policy): (InverseDynamics, BcoPolicy) = initialise_seeded(
+        (
+            networks.init_inverse(&train_device),
+            networks.init_policy(&train_device),
+        ),
+        &train_device,
+        seed,
+    );
+    let (mut inverse_optim, mut policy_optim) =
+        (tensorflow_adam().init(), tensorflow_adam().init());
+    let expert: Vec<(&Observation, &Observation)> = demos.pairs().collect();
+    let mut buffer = ReplayBuffer::new(spec.observation, config.env_steps.max(1))?;
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut curve = Vec::new();
+    let mut play = Interaction::start(env, seed, 0);
+    let mut env_steps = 0;
+    while env_steps < config.env_steps {
+        // Collect: random actions in iteration 0 (the pre-demonstration policy), then the policy.
+        let mut agent = BcoAgent {
+            policy: policy.valid(),
+            space: spec.observation,
+            device: inner.clone(),
+        };
+        let steps = config.steps_per_iteration.min(config.env_steps - env_steps);
+        for _ in 0..steps {
+            // (No draw at all when exploration is 0, so vector runs keep their random stream.)
+            let explore = config.exploration > 0.0 && rng.random_bool(config.exploration);
+            let action = if env_steps < config.steps_per_iteration || explore {
+                rng.random_range(0..spec.num_actions())
+            } else {
+                agent.act(&[play.observation()])[0]
+            };
+            play.step(action, &mut buffer)?;
+            env_steps += 1;
+        }
+        progress.set(env_steps as u64);
+        // Inverse dynamics on all the agent's experience so far.
+        for _ in 0..config.gradient_steps {
+            let batch = buffer.sample(config.batch_size, &mut rng, &inner);
+            let s = batch.observations.flatten().autodiff();
+            let n = batch.next_observations.flatten().autodiff();
+            let loss = inverse.loss(s, n, batch.actions.autodiff());
+            let grads = GradientsParams::from_grads(loss.backward(), &inverse);
+            inverse = inverse_optim.step(config.learning_rate, inverse, grads);
+            progress.set(env_steps as u64);
+        }
+        // Label the expert's transitions, then clone the labels.
+        let labels = label_expert(&inverse.valid(), &expert, spec.observation, &inner);
+        let mut policy_loss = None;
+        for _ in 0..config.gradient_steps {
+            let picks: Vec<usize> = (0..config.batch_size)
+                .map(|_| rng.random_range(0..expert.len()))
+                .collect();
+            let states: Vec<&Observation> = picks.iter().map(|&i| expert[i].0).collect();
+            let s = flat_batch(&states, spec.observation, &inner).autodiff();
+            let actions: Vec<i64> = picks.iter().map(|&i| labels[i]).collect();
+            let a =
+                Tensor::<1, Int>::from_data(TensorData::new(actions, [config.batch_size]), &inner)
+                    .autodiff();
+            let loss = policy.loss(s, a);
+            policy_loss = Some(loss.clone());
+            let grads = GradientsParams::from_grads(loss.backward(), &policy);
+            policy = policy_optim.step(config.learning_rate, policy, grads);
+            progress.set(env_steps as u64);
+        }
+        if let Some(loss) = policy_loss.take() {
+            progress.set_loss(loss.into_scalar::<f32>() as f64);
+        }
+        agent = BcoAgent {
+            policy: policy.valid(),
+            space: spec.observation,
+            device: inner.clone(),
+        };
+        let last = env_steps >= config.env_steps;
+        if !last
+            && config
+                .eval_every
+                .is_some_and(|every| env_steps % every != 0)
+        {
+            continue;
+        }
+        let point = CurvePoint::new(
+            env_steps,
+            &evaluate_exploring(
+                make_eval_env,
+                &mut agent,
+                config.eval_episodes,
+                seed,
+                config.eval_exploration,
+            ),
+        );
+        progress.report(format!(
+            "env_steps {:>7}  eval {:8.2} ± {:6.2}",
+            point.env_steps, point.eval_return_mean, point.eval_return_std
+        ));
+        curve.push(point);
+    }
+    Ok(BcoOutcome {
+        agent: BcoAgent {
+            policy: policy.valid(),
+            space: spec.observation,
+            device: inner,
+        },
+        curve,
+    })
+}

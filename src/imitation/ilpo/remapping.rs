@@ -1,0 +1,178 @@
+//! ILPO step 2 (§7.2.3): interact, label each transition with the latent it looks like, and
+//! learn `pi_xi(a | z, s)` by cross-entropy, with the latent network frozen.
+
+use super::{IlpoConfig, IlpoPolicy, remap_network_config};
+use crate::rl::evaluation::{CurvePoint, evaluate_exploring};
+use crate::rl::interaction::Interaction;
+use crate::rl::observations::stack;
+use crate::rl::policy::{Policy, check_random_action_shares, epsilon_greedy_probability};
+use crate::rl::replay::ReplayBuffer;
+use crate::train::adam::tensorflow_adam;
+use crate::train::learner::StepProgress;
+use crate::train::seeding::{SeedStream, initialise_seeded};
+use crate::{Error, Result};
+use burn::optim::GradientsParams;
+use burn::prelude::*;
+use perceptual_goals_envs::Env;
+use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+/// What step 2 produced.
+pub struct RemapOutcome {
+    pub policy: IlpoPolicy,
+    /// Greedy evaluations, the first before any interaction.
+    pub curve: Vec<CurvePoint>,
+    pub env_steps: usize,
+}
+
+/// The evaluation seed of the point after `steps` env steps of a run seeded `seed`, when
+/// every point has start states of its own (distinct for each point of each run).
+fn fresh_eval_seed(seed: u64, steps: usize) -> u64 {
+    SeedStream::FreshEvaluation.seed(seed, steps as u64 + 1)
+}
+
+/// Learns the action remapping for a trained latent policy network in `env`.
+pub fn remap_actions(
+    latent: &LatentPolicyNetwork,
+    env: &mut dyn Env,
+    make_eval_env: &dyn Fn() -> Box<dyn Env>,
+    config: &IlpoConfig,
+    seed: u64,
+    device: &Device,
+    progress: &mut StepProgress,
+) -> Result<RemapOutcome> {
+    let spec = env.spec();
+    if config.remap_batch_size == 0 || config.eval_every == 0 || config.eval_episodes == 0 {
+        return Err(Error::Config(
+            "remap_batch_size, eval_every and eval_episodes must be at least 1".into(),
+        ));
+    }
+    check_random_action_shares(
+        "ILPO's remapping",
+        &[
+            ("exploration", config.exploration),
+            ("eval_exploration", config.eval_exploration),
+        ],
+    )?;
+    if latent.state_dim() != spec.observation.len() {
+        return Err(Error::Config(format!(
+            "the latent policy network takes states of {} values but {} observes {:?}",
+            latent.state_dim(),
+            spec.name,
+            spec.observation
+        )));
+    }
+    let train_device = device.clone().autodiff();
+    let inner = device.clone().inner();
+    let latent = latent.valid();
+    let network = remap_network_config(
+        spec.observation,
+        latent.num_latents(),
+        spec.num_actions(),
+        config,
+    )?;
+    let mut remap = initialise_seeded(network.init(&train_device), &train_device, seed);
+    let mut optimizer = tensorflow_adam().init();
+    let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
+    let mut rng = StdRng::seed_from_u64(seed);
+
+    // The acting copy (no autodiff) is refreshed after each update, not rebuilt every step.
+    let mut agent = IlpoPolicy::new(&latent, &remap, spec.observation, &inner);
+    let evaluate_now = |agent: &mut IlpoPolicy, steps: usize| {
+        let starts = if config.eval_fresh_starts {
+            fresh_eval_seed(seed, steps)
+        } else {
+            seed
+        };
+        CurvePoint::new(
+            steps,
+            &evaluate_exploring(
+                make_eval_env,
+                agent,
+                config.eval_episodes,
+                starts,
+                config.eval_exploration,
+            ),
+        )
+    };
+    let mut curve = vec![evaluate_now(&mut agent, 0)];
+    // The latent network is frozen, so each transition's latent is computed once, when it is
+    // stored (`labels[slot]`), rather than again every time it is sampled.
+    let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
+    // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy;
+    // otherwise it stays empty.
+    let mut weights: Vec<f32> = Vec::new();
+    let mut play = Interaction::start(env, seed, 0);
+    for step in 1..=config.remap_env_steps {
+        let explore = rng.random_bool(config.exploration);
+        // The weights need the greedy action on exploring steps too.
+        let greedy = (!explore || config.remap_importance_weights)
+            .then(|| agent.act(&[play.observation()])[0]);
+        let action = match greedy {
+            Some(greedy) if !explore => greedy,
+            _ => rng.random_range(0..spec.num_actions()),
+        };
+        if let Some(greedy) = greedy.filter(|_| config.remap_importance_weights) {
+            let probability =
+                epsilon_greedy_probability(action, greedy, config.exploration, spec.num_actions());
+            weights.push((1.0 / probability) as f32);
+        }
+        let state = play.observation().clone();
+        let next = play.step(action, &mut buffer)?.observation;
+        let flat = |o: &_| {
+            stack([o], spec.observation, &inner)
+                .map(ObservationBatch::flatten)
+                .expect("the environment's own observations")
+        };
+        let label = latent.closest_latent(flat(&state), flat(&next), config.latent_distance);
+        labels.push(
+            label
+                .into_data()
+                .iter::<i64>()
+                .next()
+                .expect("one transition"),
+        );
+
+        if buffer.len() >= config.remap_batch_size {
+            let slots = buffer.draw_slots(config.remap_batch_size, &mut rng);
+            let batch = buffer.batch(&slots, &inner);
+            let batch_labels: Vec<i64> = slots.iter().map(|&i| labels[i]).collect();
+            let batch_labels =
+                Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), &inner);
+            let (states, batch_labels, actions) = (
+                batch.observations.flatten().autodiff(),
+                batch_labels.autodiff(),
+                batch.actions.autodiff(),
+            );
+            let loss = if config.remap_importance_weights {
+                let batch_weights: Vec<f32> = slots.iter().map(|&i| weights[i]).collect();
+                let batch_weights =
+                    Tensor::<1>::from_data(TensorData::new(batch_weights, [slots.len()]), &inner);
+                remap.weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
+            } else {
+                remap.loss(states, batch_labels, actions)
+            };
+            let grads = GradientsParams::from_grads(loss.backward(), &remap);
+            remap = optimizer.step(config.remap_learning_rate, remap, grads);
+            agent.remap = remap.valid();
+        }
+        progress.set(step as u64);
+        if step % config.eval_every == 0 || step == config.remap_env_steps {
+            let point = evaluate_now(&mut agent, step);
+            progress.report(format!(
+                "env_steps {:>7}  eval {:8.2} ± {:6.2}",
+                point.env_steps, point.eval_return_mean, point.eval_return_std
+            ));
+            curve.push(point);
+            if config.reset_after_eval {
+                play.restart();
+            }
+        }
+    }
+    Ok(RemapOutcome {
+        policy: agent,
+        curve,
+        env_steps: config.remap_env_steps,
+    })
+}
