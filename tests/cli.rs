@@ -679,3 +679,187 @@ fn reproduce_resume_keeps_finished_experiments_and_refuses_other_settings() {
     );
     assert!(!stderr.contains("ilpo.sweep_seeds"), "{stderr}");
 }
+
+/// A PRF reproduction of seconds: one seed, 200 environment steps a run.
+const TINY_PRF: &str = r#"
+[prf]
+seeds = 1
+smoothing = 2
+workers = 2
+[prf.task]
+reward_standardisation_steps = 20
+[prf.task.dqn]
+total_env_steps = 200
+learning_starts = 50
+buffer_capacity = 1000
+eval_every = 100
+eval_episodes = 1
+"#;
+
+/// `summary` without what depends on the machine's speed (run times).
+fn without_timings(summary: &serde_json::Value) -> serde_json::Value {
+    match summary {
+        serde_json::Value::Object(map) => serde_json::Value::Object(
+            map.iter()
+                .filter(|(key, _)| {
+                    !matches!(key.as_str(), "wall_seconds" | "step1_seconds_per_epoch")
+                })
+                .map(|(key, value)| (key.clone(), without_timings(value)))
+                .collect(),
+        ),
+        serde_json::Value::Array(items) => {
+            serde_json::Value::Array(items.iter().map(without_timings).collect())
+        }
+        other => other.clone(),
+    }
+}
+
+#[test]
+fn a_plan_run_unit_by_unit_in_separate_processes_equals_one_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, format!("{TINY_ILPO}{TINY_PRF}")).unwrap();
+    let config = config.to_str().unwrap();
+    let run = |out: &Path, extra: &[&str]| {
+        let out = out.to_str().unwrap();
+        let mut args = vec!["reproduce", "ilpo", "prf", "--no-tui", "--out", out];
+        args.extend(["--config", config]);
+        args.extend(extra);
+        let output = pgs(&args);
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        output
+    };
+
+    let whole = dir.path().join("whole");
+    run(&whole, &[]);
+
+    let spread = dir.path().join("spread");
+    let plan: serde_json::Value =
+        serde_json::from_slice(&run(&spread, &["--plan"]).stdout).unwrap();
+    let ids: Vec<&str> = plan["units"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|unit| {
+            assert_eq!(unit["needs"], serde_json::json!([]), "{plan}");
+            unit["id"].as_str().unwrap()
+        })
+        .collect();
+    assert_eq!(ids, ["ilpo", "prf"]);
+    // Assembling before every unit has run is refused, naming the missing one.
+    let early = pgs(&[
+        "reproduce",
+        "ilpo",
+        "prf",
+        "--no-tui",
+        "--merge",
+        "--config",
+        config,
+        "--out",
+        spread.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&early.stderr);
+    assert!(
+        !early.status.success() && stderr.contains("unit ilpo is not finished"),
+        "{stderr}"
+    );
+    // Units in another order than the plan's, each in a process of its own.
+    for id in ids.iter().rev() {
+        run(&spread, &["--unit", id]);
+    }
+    assert!(
+        !spread.join("summary.json").exists(),
+        "units leave the summary to --merge"
+    );
+    run(&spread, &["--merge"]);
+
+    let (one, merged) = (
+        json(&whole.join("summary.json")),
+        json(&spread.join("summary.json")),
+    );
+    assert_eq!(merged["complete"], serde_json::json!(true));
+    assert!(
+        merged["prf"]["goal_state_distance"]["happiness"]["standard"].is_number(),
+        "{merged}"
+    );
+    assert_eq!(without_timings(&merged), without_timings(&one));
+    assert!(spread.join("report.md").exists());
+}
+
+#[test]
+fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    // PRF long enough (a few seconds) to be killed in.
+    let prf = TINY_PRF.replace("total_env_steps = 200", "total_env_steps = 600");
+    std::fs::write(&config, format!("{TINY_ILPO}{prf}")).unwrap();
+    let args = |out: &Path| -> Vec<String> {
+        let (out, config) = (out.to_str().unwrap(), config.to_str().unwrap());
+        [
+            "reproduce",
+            "ilpo",
+            "prf",
+            "--no-tui",
+            "--out",
+            out,
+            "--config",
+            config,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let uninterrupted = dir.path().join("uninterrupted");
+    let output = pgs(&args(&uninterrupted)
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+
+    // The process, killed (SIGKILL) once ILPO is recorded finished and PRF has begun.
+    let killed = dir.path().join("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pgs"))
+        .args(args(&killed))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    while !killed.join("finished/ilpo.json").exists() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "pgs ended before ILPO was recorded"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the run was killed, not finished");
+    assert!(
+        !killed.join("finished/prf.json").exists(),
+        "killed before PRF ended"
+    );
+    let partial = json(&killed.join("summary.json"));
+    assert_eq!(partial["complete"], serde_json::json!(false), "{partial}");
+
+    let mut resume = args(&killed);
+    resume.push("--resume".into());
+    let output = pgs(&resume.iter().map(String::as_str).collect::<Vec<_>>());
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("ilpo: finished before, kept"), "{stdout}");
+    assert_eq!(
+        without_timings(&json(&killed.join("summary.json"))),
+        without_timings(&json(&uninterrupted.join("summary.json")))
+    );
+}

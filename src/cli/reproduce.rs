@@ -1,4 +1,5 @@
-//! `pgs reproduce <experiment|all> [--quick]`: regenerate the dissertation's figures.
+//! `pgs reproduce <experiment...|all> [--quick]`: regenerate the dissertation's figures, in one
+//! process or as a plan of units for many (`--plan`, `--unit`, `--merge`).
 
 use burn::prelude::Device;
 use clap::{Args, ValueEnum};
@@ -33,8 +34,9 @@ enum Experiment {
 
 #[derive(Args)]
 pub struct ReproduceArgs {
-    #[arg(value_enum)]
-    experiment: Experiment,
+    /// The experiments to run, one or several (`all`: every one).
+    #[arg(value_enum, required = true, num_args = 1..)]
+    experiments: Vec<Experiment>,
     /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 10 (PRF)
     /// to 16 (the platformer) minutes an experiment: docs/benchmarks.md lists each one's time.
     #[arg(long)]
@@ -62,6 +64,52 @@ pub struct ReproduceArgs {
     /// differ from those the directory was started with.
     #[arg(long)]
     resume: bool,
+    /// Prepare --out for a reproduction spread over many processes or machines: write its
+    /// config.json and print its units as JSON (one per experiment; none needs another). Run
+    /// each with `--unit ID` (same flags, same --out), then assemble them with `--merge`.
+    #[arg(long, conflicts_with_all = ["unit", "merge", "resume"])]
+    plan: bool,
+    /// Run one unit of the plan in --out (which `--plan` prepared, with the same settings); a
+    /// unit finished there before is kept.
+    #[arg(long, value_name = "ID", conflicts_with_all = ["merge", "resume"])]
+    unit: Option<String>,
+    /// Assemble summary.json and report.md from the units finished in --out; refused while
+    /// any unit of the plan is unfinished.
+    #[arg(long, conflicts_with = "resume")]
+    merge: bool,
+}
+
+/// What a reproduction does with its experiments.
+#[derive(Debug, Clone, PartialEq)]
+enum Mode {
+    /// Run every one (keeping those finished before, with `--resume`) and assemble.
+    Whole { resume: bool },
+    /// Print the units.
+    Plan,
+    /// Run one.
+    Unit(String),
+    /// Assemble finished ones.
+    Merge,
+}
+
+impl ReproduceArgs {
+    fn mode(&self) -> Mode {
+        match (&self.unit, self.plan, self.merge) {
+            (Some(unit), _, _) => Mode::Unit(unit.clone()),
+            (None, true, _) => Mode::Plan,
+            (None, false, true) => Mode::Merge,
+            (None, false, false) => Mode::Whole {
+                resume: self.resume,
+            },
+        }
+    }
+}
+
+/// One unit of a plan: an experiment, and the units it needs first.
+#[derive(Debug, Serialize, Deserialize)]
+struct Unit {
+    id: String,
+    needs: Vec<String>,
 }
 
 /// The tables a `--config` file may hold, one per experiment.
@@ -83,7 +131,9 @@ impl ReproduceArgs {
     }
 
     fn runs(&self, experiment: Experiment) -> bool {
-        self.experiment == experiment || self.experiment == Experiment::All
+        self.experiments
+            .iter()
+            .any(|&chosen| chosen == experiment || chosen == Experiment::All)
     }
 
     /// `experiment`'s settings if this reproduction runs it, with `--seed` as its first seed.
@@ -158,21 +208,51 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         }
     }
     std::fs::create_dir_all(&args.out)?;
-    let finished = FinishedExperiments::open(&args.out, args.resume, &settings)?;
-    write_json(&args.out.join("config.json"), &settings)?;
+    let mode = args.mode();
+    if let Mode::Unit(id) = &mode
+        && !settings.contains_key(id)
+    {
+        anyhow::bail!(
+            "--unit {id}: not a unit of this reproduction; its units are {}",
+            settings.keys().cloned().collect::<Vec<_>>().join(", ")
+        );
+    }
+    let keep_finished = mode != Mode::Whole { resume: false };
+    let finished =
+        FinishedExperiments::open(&args.out, keep_finished, mode == Mode::Plan, &settings)?;
+    if matches!(mode, Mode::Whole { .. } | Mode::Plan) {
+        write_json(&args.out.join("config.json"), &settings)?;
+    }
+    if mode == Mode::Plan {
+        let units: Vec<Unit> = settings
+            .keys()
+            .map(|id| Unit {
+                id: id.clone(),
+                needs: Vec::new(),
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "units": units }))?
+        );
+        return Ok(());
+    }
+    let runs = |name: &str| match &mode {
+        Mode::Unit(id) => id == name,
+        _ => true,
+    };
     let mut report = Report::default();
     let mut summary = serde_json::Map::new();
+    let total = settings.keys().filter(|name| runs(name)).count();
     let mut overall = Overall {
-        progress: StepProgress::new(
-            "reproduce",
-            settings.len() as u64,
-            0,
-            Dashboard::detect(args.no_tui),
-        ),
+        progress: StepProgress::new("reproduce", total as u64, 0, Dashboard::detect(args.no_tui)),
         done: 0,
-        total: settings.len(),
+        total,
         started,
     };
+    // Units that run side by side must not write one summary.json; only a whole run's
+    // chapters keep it up to date as each one ends.
+    let whole = matches!(mode, Mode::Whole { .. });
     let mut chapters = Chapters {
         out: &args.out,
         device: &device,
@@ -180,43 +260,56 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         report: &mut report,
         finished,
         overall: &mut overall,
+        may_run: mode != Mode::Merge,
+        partial_summaries: whole,
     };
-    if let Some(experiment) = &ilpo_settings {
+    if let Some(experiment) = ilpo_settings.as_ref().filter(|_| runs("ilpo")) {
         let summary_path = args.out.join("summary.json");
         chapters.run("ilpo", experiment, |e, ctx| {
             // ILPO is the first experiment, so its partial figures are the whole summary so far.
-            let mut partial = |so_far: &ilpo::IlpoSummary| {
-                write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false }))
+            let mut partial = |so_far: &ilpo::IlpoSummary| match whole {
+                true => write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false })),
+                false => Ok(()),
             };
             ilpo::run(e, ctx, &mut partial)
         })?;
     }
-    if let Some(experiment) = &pvo_settings {
+    if let Some(experiment) = pvo_settings.as_ref().filter(|_| runs("pvo")) {
         chapters.run("pvo", experiment, pvo::run)?;
     }
-    if let Some(experiment) = &prf_settings {
+    if let Some(experiment) = prf_settings.as_ref().filter(|_| runs("prf")) {
         chapters.run("prf", experiment, prf::run)?;
     }
-    if let Some(experiment) = &cdpr_settings {
+    if let Some(experiment) = cdpr_settings.as_ref().filter(|_| runs("cdpr")) {
         chapters.run("cdpr", experiment, cdpr::run)?;
     }
-    if let Some(experiment) = &platformer_settings {
+    if let Some(experiment) = platformer_settings.as_ref().filter(|_| runs("platformer")) {
         chapters.run("platformer", experiment, platformer::run)?;
+    }
+    if let Mode::Unit(id) = &mode {
+        overall.progress.finish();
+        println!(
+            "unit {id} finished in {}; `--merge` assembles the report once every unit is",
+            args.out.display()
+        );
+        return Ok(());
     }
     overall.progress.finish();
     let report_path = args.out.join("report.md");
     let claims = check_claims(&json!(summary));
+    // Assembled units ran elsewhere: their time is the sum of theirs.
+    let wall_seconds = match mode {
+        Mode::Merge => summary
+            .values()
+            .filter_map(|experiment| experiment["wall_seconds"].as_f64())
+            .sum(),
+        _ => started.elapsed().as_secs_f64(),
+    };
     summary.insert("claims".into(), json!(claims));
-    summary.insert(
-        "wall_seconds".into(),
-        json!(started.elapsed().as_secs_f64()),
-    );
+    summary.insert("wall_seconds".into(), json!(wall_seconds));
     summary.insert("complete".into(), json!(true));
     write_json(&args.out.join("summary.json"), &summary)?;
-    report.paragraph(&format!(
-        "Wall time: {:.0} s.",
-        started.elapsed().as_secs_f64()
-    ));
+    report.paragraph(&format!("Wall time: {wall_seconds:.0} s."));
     document(args.quick, &claims, report).write(&report_path)?;
     println!(
         "wrote {} and {}",
@@ -291,6 +384,11 @@ struct Chapters<'a> {
     report: &'a mut Report,
     finished: FinishedExperiments,
     overall: &'a mut Overall,
+    /// Whether an experiment not finished before runs (false: `--merge`, which only
+    /// assembles).
+    may_run: bool,
+    /// Whether summary.json is rewritten, marked incomplete, as each experiment ends.
+    partial_summaries: bool,
 }
 
 impl Chapters<'_> {
@@ -311,6 +409,10 @@ impl Chapters<'_> {
                     .report(format!("{name}: finished before, kept"));
                 done
             }
+            None if !self.may_run => anyhow::bail!(
+                "--merge: unit {name} is not finished in {}; run it with `--unit {name}`",
+                self.out.display()
+            ),
             None => {
                 let began = Instant::now();
                 let mut ctx = RunContext::new(self.out, self.device);
@@ -326,9 +428,11 @@ impl Chapters<'_> {
         };
         self.summary.insert(name.into(), done.summary);
         self.report.append(Report::from_text(done.report));
-        let mut partial = self.summary.clone();
-        partial.insert("complete".into(), json!(false));
-        write_json(&self.out.join("summary.json"), &partial)?;
+        if self.partial_summaries {
+            let mut partial = self.summary.clone();
+            partial.insert("complete".into(), json!(false));
+            write_json(&self.out.join("summary.json"), &partial)?;
+        }
         self.overall.end();
         Ok(())
     }
@@ -350,17 +454,21 @@ struct FinishedExperiments {
 }
 
 impl FinishedExperiments {
-    /// Without `resume`, forgets what the directory holds; with it, keeps the finished
+    /// Without `keep`, forgets what the directory holds; with it, keeps the finished
     /// experiments, after checking that `settings` (one entry per experiment to run) are those
-    /// the directory was started with.
+    /// the directory was started with. A `plan` may also start a directory afresh.
     fn open(
         out: &Path,
-        resume: bool,
+        keep: bool,
+        plan: bool,
         settings: &serde_json::Map<String, serde_json::Value>,
     ) -> anyhow::Result<Self> {
         let dir = out.join("finished");
         let mut kept = std::collections::BTreeMap::new();
-        if !resume {
+        if plan && !out.join("config.json").exists() {
+            return Ok(Self { dir, kept });
+        }
+        if !keep {
             if dir.exists() {
                 std::fs::remove_dir_all(&dir)?;
             }
@@ -371,7 +479,8 @@ impl FinishedExperiments {
                 Ok(text) => serde_json::from_str(&text)
                     .map_err(|e| anyhow::anyhow!("{}: {e}", out.join("config.json").display()))?,
                 Err(_) => anyhow::bail!(
-                    "--resume: {} holds no reproduction to continue (no config.json)",
+                    "{} holds no reproduction to continue (no config.json; `--plan` prepares \
+                     one for `--unit`)",
                     out.display()
                 ),
             };
@@ -383,8 +492,8 @@ impl FinishedExperiments {
         }
         if !differing.is_empty() {
             anyhow::bail!(
-                "--resume: the settings differ from those {} was started with, at {}; \
-                 run without --resume to start again",
+                "the settings differ from those {} was started with, at {}; run without \
+                 --resume (or plan in another directory) to start again",
                 out.display(),
                 differing.join(", ")
             );

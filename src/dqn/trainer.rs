@@ -96,6 +96,16 @@ pub struct DqnOutcome {
     pub reached_target: bool,
 }
 
+impl DqnOutcome {
+    /// The run's learning curve: one point per evaluation.
+    pub fn curve(&self) -> Vec<CurvePoint> {
+        self.evaluations
+            .iter()
+            .map(EvalPoint::curve_point)
+            .collect()
+    }
+}
+
 /// `y = r + discount * (1 - terminated) * V(s')`: a time-limit truncation still bootstraps, a
 /// terminal state does not (eq. 23 with the terminal case made explicit). `discount` is gamma
 /// for one-step transitions and `gamma^m` for n-step ones (see [`NStepBatch`]).

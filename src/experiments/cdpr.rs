@@ -507,11 +507,7 @@ fn rl_runs(
             device,
             &mut (),
         )?;
-        Ok(outcome
-            .evaluations
-            .iter()
-            .map(|p| p.curve_point())
-            .collect::<Vec<_>>())
+        Ok(outcome.curve())
     })?;
     Ok((jobs, runs))
 }

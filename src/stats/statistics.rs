@@ -100,31 +100,43 @@ fn resample(values: &[f64], rng: &mut StdRng) -> Vec<f64> {
         .collect()
 }
 
-/// `statistic` of `values` with its bootstrap interval (none below two seeds). Seeded, so the
-/// same values always give the same interval.
-pub fn interval(values: &[f64], statistic: fn(&[f64]) -> f64) -> Option<Interval> {
-    if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let estimate = statistic(values);
-    if values.len() < 2 {
-        return Some(Interval {
+/// `estimate` over `seeds` seeds with the percentile interval of `RESAMPLES` draws of
+/// `resampled` (no bounds below two seeds). Seeded, so the same values always give the same
+/// interval.
+fn bootstrap(
+    estimate: f64,
+    seeds: usize,
+    mut resampled: impl FnMut(&mut StdRng) -> f64,
+) -> Interval {
+    if seeds < 2 {
+        return Interval {
             estimate,
             low: None,
             high: None,
-            seeds: values.len(),
-        });
+            seeds,
+        };
     }
     let mut rng = StdRng::seed_from_u64(0);
-    let draws = (0..RESAMPLES)
-        .map(|_| statistic(&resample(values, &mut rng)))
-        .collect();
+    let draws = (0..RESAMPLES).map(|_| resampled(&mut rng)).collect();
     let (low, high) = percentiles(draws);
-    Some(Interval {
+    Interval {
         estimate,
         low: Some(low),
         high: Some(high),
-        seeds: values.len(),
+        seeds,
+    }
+}
+
+fn all_finite(values: &[f64]) -> bool {
+    !values.is_empty() && values.iter().all(|v| v.is_finite())
+}
+
+/// `statistic` of `values` with its bootstrap interval (none below two seeds).
+pub fn interval(values: &[f64], statistic: fn(&[f64]) -> f64) -> Option<Interval> {
+    all_finite(values).then(|| {
+        bootstrap(statistic(values), values.len(), |rng| {
+            statistic(&resample(values, rng))
+        })
     })
 }
 
@@ -135,30 +147,10 @@ pub fn mean_interval(values: &[f64]) -> Option<Interval> {
 
 /// `mean(a) - mean(b)` with its interval, each method's seeds resampled on their own.
 pub fn difference_interval(a: &[f64], b: &[f64]) -> Option<Interval> {
-    let finite = |v: &[f64]| !v.is_empty() && v.iter().all(|x| x.is_finite());
-    if !finite(a) || !finite(b) {
-        return None;
-    }
-    let estimate = mean(a) - mean(b);
-    let seeds = a.len().min(b.len());
-    if seeds < 2 {
-        return Some(Interval {
-            estimate,
-            low: None,
-            high: None,
-            seeds,
-        });
-    }
-    let mut rng = StdRng::seed_from_u64(0);
-    let draws = (0..RESAMPLES)
-        .map(|_| mean(&resample(a, &mut rng)) - mean(&resample(b, &mut rng)))
-        .collect();
-    let (low, high) = percentiles(draws);
-    Some(Interval {
-        estimate,
-        low: Some(low),
-        high: Some(high),
-        seeds,
+    (all_finite(a) && all_finite(b)).then(|| {
+        bootstrap(mean(a) - mean(b), a.len().min(b.len()), |rng| {
+            mean(&resample(a, rng)) - mean(&resample(b, rng))
+        })
     })
 }
 

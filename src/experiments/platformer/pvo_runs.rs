@@ -174,11 +174,7 @@ pub fn dqn_run(
         device,
         &mut (),
     )?;
-    let curve: Vec<CurvePoint> = outcome
-        .evaluations
-        .iter()
-        .map(|p| p.curve_point())
-        .collect();
+    let curve: Vec<CurvePoint> = outcome.curve();
     println!(
         "  platformer PVO: {} on unseen level {seed} ends at return {:.1} ({:.0} s)",
         method.name(),

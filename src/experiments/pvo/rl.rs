@@ -152,11 +152,7 @@ fn train_runs(
             device,
             &mut (),
         )?;
-        Ok(outcome
-            .evaluations
-            .iter()
-            .map(|p| p.curve_point())
-            .collect::<Run>())
+        Ok(outcome.curve())
     })?;
     let mut runs: BTreeMap<&'static str, Vec<Run>> = BTreeMap::new();
     for (&(method, _), run) in jobs.iter().zip(finished) {
