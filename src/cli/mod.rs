@@ -9,6 +9,7 @@ mod dqn;
 mod eval;
 mod ilpo;
 mod imitation_outputs;
+mod overall_progress;
 mod prf;
 mod pvo;
 mod reproduce;

@@ -1,6 +1,7 @@
 //! `pgs reproduce <experiment...|all> [--quick]`: regenerate the dissertation's figures, in one
 //! process or as a plan of units for many (`--plan`, `--unit`, `--merge`).
 
+use super::overall_progress::OverallProgress;
 use burn::prelude::Device;
 use clap::{Args, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
@@ -9,7 +10,7 @@ use perceptual_goals::experiments::{
 };
 use perceptual_goals::io::atomic::write_json;
 use perceptual_goals::io::config_file;
-use perceptual_goals::train::learner::{Dashboard, StepProgress};
+use perceptual_goals::train::learner::Dashboard;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -244,12 +245,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let mut report = Report::default();
     let mut summary = serde_json::Map::new();
     let total = settings.keys().filter(|name| runs(name)).count();
-    let mut overall = Overall {
-        progress: StepProgress::new("reproduce", total as u64, 0, Dashboard::detect(args.no_tui)),
-        done: 0,
-        total,
-        started,
-    };
+    let mut overall = OverallProgress::new(total, Dashboard::detect(args.no_tui));
     // Units that run side by side must not write one summary.json; only a whole run's
     // chapters keep it up to date as each one ends.
     let whole = matches!(mode, Mode::Whole { .. });
@@ -287,14 +283,14 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         chapters.run("platformer", experiment, platformer::run)?;
     }
     if let Mode::Unit(id) = &mode {
-        overall.progress.finish();
+        overall.finish();
         println!(
             "unit {id} finished in {}; `--merge` assembles the report once every unit is",
             args.out.display()
         );
         return Ok(());
     }
-    overall.progress.finish();
+    overall.finish();
     let report_path = args.out.join("report.md");
     let claims = check_claims(&json!(summary));
     // Assembled units ran elsewhere: their time is the sum of theirs.
@@ -352,30 +348,6 @@ fn document(quick: bool, claims: &[Claim], sections: Report) -> Report {
     document
 }
 
-/// Progress over the experiments of a reproduction: a line as each one starts.
-struct Overall {
-    progress: StepProgress,
-    done: usize,
-    total: usize,
-    started: Instant,
-}
-
-impl Overall {
-    fn begin(&mut self, name: &str) {
-        self.progress.report(format!(
-            "experiment {}/{}: {name} ({:.0} s so far)",
-            self.done + 1,
-            self.total,
-            self.started.elapsed().as_secs_f64()
-        ));
-    }
-
-    fn end(&mut self) {
-        self.done += 1;
-        self.progress.set(self.done as u64);
-    }
-}
-
 /// The summary and report of the chapters run so far, the summary written as each one ends.
 struct Chapters<'a> {
     out: &'a Path,
@@ -383,7 +355,7 @@ struct Chapters<'a> {
     summary: &'a mut serde_json::Map<String, serde_json::Value>,
     report: &'a mut Report,
     finished: FinishedExperiments,
-    overall: &'a mut Overall,
+    overall: &'a mut OverallProgress,
     /// Whether an experiment not finished before runs (false: `--merge`, which only
     /// assembles).
     may_run: bool,
@@ -402,11 +374,11 @@ impl Chapters<'_> {
         run: impl FnOnce(&E, &mut RunContext) -> perceptual_goals::Result<R>,
     ) -> anyhow::Result<()> {
         self.overall.begin(name);
-        let done = match self.finished.take(name) {
+        let kept = self.finished.take(name);
+        let ran = kept.is_none();
+        let done = match kept {
             Some(done) => {
-                self.overall
-                    .progress
-                    .report(format!("{name}: finished before, kept"));
+                self.overall.note(format!("{name}: finished before, kept"));
                 done
             }
             None if !self.may_run => anyhow::bail!(
@@ -433,7 +405,7 @@ impl Chapters<'_> {
             partial.insert("complete".into(), json!(false));
             write_json(&self.out.join("summary.json"), &partial)?;
         }
-        self.overall.end();
+        self.overall.end(ran);
         Ok(())
     }
 }
