@@ -1,8 +1,9 @@
 //! A DQN run stopped at a checkpoint and resumed is the run that never stopped: the same
 //! evaluations and the same final network, value for value.
 
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::prelude::*;
+mod common;
+
+use common::parameters;
 use perceptual_goals::device::ndarray;
 use perceptual_goals::dqn::{
     DqnCheckpoint, DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, EvalPoint, MaxTargetQ,
@@ -38,19 +39,6 @@ fn config() -> DqnConfig {
         network: NetworkConfig::Mlp { hidden: vec![16] },
         ..DqnConfig::for_env("cartpole")
     }
-}
-
-/// Every parameter of a network, in visiting order.
-fn parameters(network: &impl Module) -> Vec<f32> {
-    struct Collect(Vec<f32>);
-    impl ModuleVisitor for Collect {
-        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-            self.0.extend(param.val().into_data().iter::<f32>());
-        }
-    }
-    let mut collect = Collect(Vec::new());
-    network.visit(&mut collect);
-    collect.0
 }
 
 /// The evaluation curve without its wall-clock column, which differs between any two runs.

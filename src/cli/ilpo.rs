@@ -6,7 +6,7 @@ use clap::Args;
 use perceptual_goals::data;
 use perceptual_goals::envs::make;
 use perceptual_goals::imitation::ilpo::{
-    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+    IlpoConfig, RemapCheckpoint, RemapSession, latent_usage, remap_actions_in, train_latent_policy,
 };
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::run_output::RunDir;
@@ -28,6 +28,10 @@ pub struct IlpoArgs {
     /// Step-1 epochs (overrides the config).
     #[arg(long)]
     epochs: Option<usize>,
+    /// Continue an interrupted run in --out: step 1 from its last epoch, the remapping from its
+    /// last evaluation point (exactly where it stopped: buffer, labels and random state).
+    #[arg(long)]
+    resume: bool,
 }
 
 pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
@@ -56,7 +60,7 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
         epochs: config.epochs,
         dashboard: Dashboard::detect(common.run.no_tui),
         checkpoints: true,
-        resume: false,
+        resume: args.resume,
     };
     let latent = train_latent_policy(
         &demos,
@@ -72,14 +76,22 @@ pub fn run(args: IlpoArgs) -> anyhow::Result<()> {
     let mut progress = common
         .run
         .progress("ilpo remapping", config.remap_env_steps);
-    let outcome = remap_actions(
+    let checkpoint = RemapCheckpoint::new(out.path("remap_checkpoint"));
+    if !args.resume && checkpoint.exists() {
+        std::fs::remove_dir_all(checkpoint.dir())?;
+    }
+    let session = RemapSession {
+        progress: &mut progress,
+        checkpoint: Some(&checkpoint),
+    };
+    let outcome = remap_actions_in(
         &latent,
         env.as_mut(),
         &make_env,
         &config,
         common.run.seed,
         &device,
-        &mut progress,
+        session,
     )?;
     progress.finish();
     perceptual_goals::io::module_file::save_module(

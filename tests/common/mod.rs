@@ -3,6 +3,8 @@
 // Each test crate that includes this module uses only some of its helpers.
 #![allow(dead_code)]
 
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::prelude::*;
 use perceptual_goals::envs::Observation;
 use perceptual_goals::rl::policy::Policy;
 use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
@@ -38,4 +40,17 @@ pub fn temp_plan(epochs: usize) -> TempPlan {
         resume: false,
     };
     TempPlan { _dir: dir, plan }
+}
+
+/// Every parameter of a network, in visiting order.
+pub fn parameters(network: &impl Module) -> Vec<f32> {
+    struct Collect(Vec<f32>);
+    impl ModuleVisitor for Collect {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            self.0.extend(param.val().into_data().iter::<f32>());
+        }
+    }
+    let mut collect = Collect(Vec::new());
+    network.visit(&mut collect);
+    collect.0
 }

@@ -8,13 +8,15 @@
 mod host_adam;
 mod latent_training;
 mod latent_usage;
+mod remap_checkpoint;
 mod remapping;
 
 pub use host_adam::HostAdam;
 pub use latent_training::train_latent_policy;
 pub use latent_usage::{LatentUsage, latent_usage};
 pub use perceptual_goals_models::LatentDistance;
-pub use remapping::{RemapOutcome, remap_actions};
+pub use remap_checkpoint::RemapCheckpoint;
+pub use remapping::{RemapOutcome, RemapSession, remap_actions, remap_actions_in};
 
 use crate::rl::observations::stack;
 use crate::rl::policy::{Policy, argmax_rows};

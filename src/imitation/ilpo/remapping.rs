@@ -1,6 +1,7 @@
 //! ILPO step 2 (§7.2.3): interact, label each transition with the latent it looks like, and
 //! learn `pi_xi(a | z, s)` by cross-entropy, with the latent network frozen.
 
+use super::remap_checkpoint::{RemapCheckpoint, RemapState};
 use super::{IlpoConfig, IlpoPolicy, remap_network_config};
 use crate::rl::evaluation::{CurvePoint, evaluate_exploring};
 use crate::rl::interaction::Interaction;
@@ -9,14 +10,13 @@ use crate::rl::policy::{Policy, check_random_action_shares, epsilon_greedy_proba
 use crate::rl::replay::ReplayBuffer;
 use crate::train::adam::tensorflow_adam;
 use crate::train::learner::StepProgress;
-use crate::train::seeding::{SeedStream, initialise_seeded};
+use crate::train::seeding::{SeedStream, initialise_seeded, run_rng};
 use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
 use perceptual_goals_envs::Env;
 use perceptual_goals_models::{LatentPolicyNetwork, ObservationBatch};
-use rand::rngs::StdRng;
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 
 /// What step 2 produced.
 pub struct RemapOutcome {
@@ -32,6 +32,13 @@ fn fresh_eval_seed(seed: u64, steps: usize) -> u64 {
     SeedStream::FreshEvaluation.seed(seed, steps as u64 + 1)
 }
 
+/// What a remapping run needs beyond its settings: where it reports progress, and where it
+/// keeps its checkpoint (`None`: it keeps none).
+pub struct RemapSession<'a> {
+    pub progress: &'a mut StepProgress,
+    pub checkpoint: Option<&'a RemapCheckpoint>,
+}
+
 /// Learns the action remapping for a trained latent policy network in `env`.
 pub fn remap_actions(
     latent: &LatentPolicyNetwork,
@@ -42,6 +49,29 @@ pub fn remap_actions(
     device: &Device,
     progress: &mut StepProgress,
 ) -> Result<RemapOutcome> {
+    let session = RemapSession {
+        progress,
+        checkpoint: None,
+    };
+    remap_actions_in(latent, env, make_eval_env, config, seed, device, session)
+}
+
+/// [`remap_actions`], saving the run's whole state at each evaluation point into
+/// `session.checkpoint` and, when that holds a checkpoint of this run, continuing from it: a run
+/// stopped and resumed gives the curve and the network of the run never stopped.
+pub fn remap_actions_in(
+    latent: &LatentPolicyNetwork,
+    env: &mut dyn Env,
+    make_eval_env: &dyn Fn() -> Box<dyn Env>,
+    config: &IlpoConfig,
+    seed: u64,
+    device: &Device,
+    session: RemapSession,
+) -> Result<RemapOutcome> {
+    let RemapSession {
+        progress,
+        checkpoint,
+    } = session;
     let spec = env.spec();
     if config.remap_batch_size == 0 || config.eval_every == 0 || config.eval_episodes == 0 {
         return Err(Error::Config(
@@ -72,13 +102,29 @@ pub fn remap_actions(
         spec.num_actions(),
         config,
     )?;
-    let mut remap = initialise_seeded(network.init(&train_device), &train_device, seed);
-    let mut optimizer = tensorflow_adam().init();
-    let mut buffer = ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?;
-    let mut rng = StdRng::seed_from_u64(seed);
+    let fresh = initialise_seeded(network.init(&train_device), &train_device, seed);
+    let mut state = match checkpoint.filter(|c| c.exists()) {
+        Some(checkpoint) => checkpoint.load(config, seed, fresh, tensorflow_adam().init())?,
+        None => RemapState {
+            step: 0,
+            curve: Vec::new(),
+            // The latent network is frozen, so each transition's latent is computed once, when
+            // it is stored (`labels[slot]`), rather than again every time it is sampled.
+            labels: Vec::with_capacity(config.remap_env_steps),
+            // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting
+            // policy; otherwise it stays empty.
+            weights: Vec::new(),
+            rng: run_rng(seed),
+            episodes: 0,
+            episode_actions: Vec::new(),
+            remap: fresh,
+            optimizer: tensorflow_adam().init(),
+            buffer: ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?,
+        },
+    };
 
     // The acting copy (no autodiff) is refreshed after each update, not rebuilt every step.
-    let mut agent = IlpoPolicy::new(&latent, &remap, spec.observation, &inner);
+    let mut agent = IlpoPolicy::new(&latent, &state.remap, spec.observation, &inner);
     let evaluate_now = |agent: &mut IlpoPolicy, steps: usize| {
         let starts = if config.eval_fresh_starts {
             fresh_eval_seed(seed, steps)
@@ -96,15 +142,12 @@ pub fn remap_actions(
             ),
         )
     };
-    let mut curve = vec![evaluate_now(&mut agent, 0)];
-    // The latent network is frozen, so each transition's latent is computed once, when it is
-    // stored (`labels[slot]`), rather than again every time it is sampled.
-    let mut labels: Vec<i64> = Vec::with_capacity(config.remap_env_steps);
-    // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting policy;
-    // otherwise it stays empty.
-    let mut weights: Vec<f32> = Vec::new();
-    let mut play = Interaction::start(env, seed, 0);
-    for step in 1..=config.remap_env_steps {
+    if state.curve.is_empty() {
+        state.curve.push(evaluate_now(&mut agent, 0));
+    }
+    let mut play = Interaction::resume(env, seed, state.episodes, &state.episode_actions)?;
+    for step in state.step + 1..=config.remap_env_steps {
+        let rng = &mut state.rng;
         let explore = rng.random_bool(config.exploration);
         // The weights need the greedy action on exploring steps too.
         let greedy = (!explore || config.remap_importance_weights)
@@ -116,17 +159,17 @@ pub fn remap_actions(
         if let Some(greedy) = greedy.filter(|_| config.remap_importance_weights) {
             let probability =
                 epsilon_greedy_probability(action, greedy, config.exploration, spec.num_actions());
-            weights.push((1.0 / probability) as f32);
+            state.weights.push((1.0 / probability) as f32);
         }
-        let state = play.observation().clone();
-        let next = play.step(action, &mut buffer)?.observation;
+        let before = play.observation().clone();
+        let next = play.step(action, &mut state.buffer)?.observation;
         let flat = |o: &_| {
             stack([o], spec.observation, &inner)
                 .map(ObservationBatch::flatten)
                 .expect("the environment's own observations")
         };
-        let label = latent.closest_latent(flat(&state), flat(&next), config.latent_distance);
-        labels.push(
+        let label = latent.closest_latent(flat(&before), flat(&next), config.latent_distance);
+        state.labels.push(
             label
                 .into_data()
                 .iter::<i64>()
@@ -134,10 +177,12 @@ pub fn remap_actions(
                 .expect("one transition"),
         );
 
-        if buffer.len() >= config.remap_batch_size {
-            let slots = buffer.draw_slots(config.remap_batch_size, &mut rng);
-            let batch = buffer.batch(&slots, &inner);
-            let batch_labels: Vec<i64> = slots.iter().map(|&i| labels[i]).collect();
+        if state.buffer.len() >= config.remap_batch_size {
+            let slots = state
+                .buffer
+                .draw_slots(config.remap_batch_size, &mut state.rng);
+            let batch = state.buffer.batch(&slots, &inner);
+            let batch_labels: Vec<i64> = slots.iter().map(|&i| state.labels[i]).collect();
             let batch_labels =
                 Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), &inner);
             let (states, batch_labels, actions) = (
@@ -146,16 +191,21 @@ pub fn remap_actions(
                 batch.actions.autodiff(),
             );
             let loss = if config.remap_importance_weights {
-                let batch_weights: Vec<f32> = slots.iter().map(|&i| weights[i]).collect();
+                let batch_weights: Vec<f32> = slots.iter().map(|&i| state.weights[i]).collect();
                 let batch_weights =
                     Tensor::<1>::from_data(TensorData::new(batch_weights, [slots.len()]), &inner);
-                remap.weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
+                state
+                    .remap
+                    .weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
             } else {
-                remap.loss(states, batch_labels, actions)
+                state.remap.loss(states, batch_labels, actions)
             };
-            let grads = GradientsParams::from_grads(loss.backward(), &remap);
-            remap = optimizer.step(config.remap_learning_rate, remap, grads);
-            agent.remap = remap.valid();
+            let grads = GradientsParams::from_grads(loss.backward(), &state.remap);
+            state.remap =
+                state
+                    .optimizer
+                    .step(config.remap_learning_rate, state.remap.clone(), grads);
+            agent.remap = state.remap.valid();
         }
         progress.set(step as u64);
         if step % config.eval_every == 0 || step == config.remap_env_steps {
@@ -164,15 +214,21 @@ pub fn remap_actions(
                 "env_steps {:>7}  eval {:8.2} ± {:6.2}",
                 point.env_steps, point.eval_return_mean, point.eval_return_std
             ));
-            curve.push(point);
+            state.curve.push(point);
             if config.reset_after_eval {
                 play.restart();
+            }
+            if let Some(checkpoint) = checkpoint {
+                state.step = step;
+                state.episodes = play.episodes();
+                state.episode_actions = play.episode_actions().to_vec();
+                checkpoint.save(&state, config, seed)?;
             }
         }
     }
     Ok(RemapOutcome {
         policy: agent,
-        curve,
+        curve: state.curve,
         env_steps: config.remap_env_steps,
     })
 }
