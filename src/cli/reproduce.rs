@@ -157,57 +157,112 @@ impl ReproduceArgs {
     }
 }
 
+/// Every chosen experiment's settings, read before anything runs, so that a bad --config fails
+/// before hours of work.
+struct Chosen {
+    ilpo: Option<ilpo::IlpoExperiment>,
+    pvo: Option<pvo::PvoExperiment>,
+    prf: Option<prf::PrfExperiment>,
+    cdpr: Option<cdpr::CdprExperiment>,
+    platformer: Option<platformer::PlatformerExperiment>,
+}
+
+impl Chosen {
+    fn of(args: &ReproduceArgs) -> perceptual_goals::Result<Self> {
+        use Experiment as E;
+        Ok(Self {
+            ilpo: args.chosen(
+                E::Ilpo,
+                "ilpo",
+                ilpo::IlpoExperiment::quick,
+                ilpo::IlpoExperiment::full,
+                |e| &mut e.seed,
+            )?,
+            pvo: args.chosen(
+                E::Pvo,
+                "pvo",
+                pvo::PvoExperiment::quick,
+                pvo::PvoExperiment::full,
+                |e| &mut e.seed,
+            )?,
+            prf: args.chosen(
+                E::Prf,
+                "prf",
+                prf::PrfExperiment::quick,
+                prf::PrfExperiment::full,
+                |e| &mut e.seed,
+            )?,
+            cdpr: args.chosen(
+                E::Cdpr,
+                "cdpr",
+                cdpr::CdprExperiment::quick,
+                cdpr::CdprExperiment::full,
+                |e| &mut e.seed,
+            )?,
+            platformer: args.chosen(
+                E::Platformer,
+                "platformer",
+                platformer::PlatformerExperiment::quick,
+                platformer::PlatformerExperiment::full,
+                |e| &mut e.seed,
+            )?,
+        })
+    }
+
+    /// The settings by experiment name, in the order they run: config.json's content.
+    fn settings(&self) -> serde_json::Map<String, serde_json::Value> {
+        [
+            ("ilpo", self.ilpo.as_ref().map(|e| json!(e))),
+            ("pvo", self.pvo.as_ref().map(|e| json!(e))),
+            ("prf", self.prf.as_ref().map(|e| json!(e))),
+            ("cdpr", self.cdpr.as_ref().map(|e| json!(e))),
+            ("platformer", self.platformer.as_ref().map(|e| json!(e))),
+        ]
+        .into_iter()
+        .filter_map(|(name, settings)| Some((name.to_string(), settings?)))
+        .collect()
+    }
+
+    /// Runs (or, resuming or merging, takes) each experiment for which `runs(name)` holds.
+    fn run(
+        &self,
+        chapters: &mut Chapters,
+        runs: &dyn Fn(&str) -> bool,
+        summary_path: &Path,
+    ) -> anyhow::Result<()> {
+        let partial_summaries = chapters.partial_summaries;
+        if let Some(experiment) = self.ilpo.as_ref().filter(|_| runs("ilpo")) {
+            chapters.run("ilpo", experiment, |e, ctx| {
+                // ILPO is the first experiment, so its partial figures are the whole summary
+                // so far.
+                let mut partial = |so_far: &ilpo::IlpoSummary| match partial_summaries {
+                    true => write_json(summary_path, &json!({ "ilpo": so_far, "complete": false })),
+                    false => Ok(()),
+                };
+                ilpo::run(e, ctx, &mut partial)
+            })?;
+        }
+        if let Some(experiment) = self.pvo.as_ref().filter(|_| runs("pvo")) {
+            chapters.run("pvo", experiment, pvo::run)?;
+        }
+        if let Some(experiment) = self.prf.as_ref().filter(|_| runs("prf")) {
+            chapters.run("prf", experiment, prf::run)?;
+        }
+        if let Some(experiment) = self.cdpr.as_ref().filter(|_| runs("cdpr")) {
+            chapters.run("cdpr", experiment, cdpr::run)?;
+        }
+        if let Some(experiment) = self.platformer.as_ref().filter(|_| runs("platformer")) {
+            chapters.run("platformer", experiment, platformer::run)?;
+        }
+        Ok(())
+    }
+}
+
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.device)?;
-    // Every experiment's settings first, so that a bad --config fails before hours of work.
-    let ilpo_settings = args.chosen(
-        Experiment::Ilpo,
-        "ilpo",
-        ilpo::IlpoExperiment::quick,
-        ilpo::IlpoExperiment::full,
-        |e| &mut e.seed,
-    )?;
-    let pvo_settings = args.chosen(
-        Experiment::Pvo,
-        "pvo",
-        pvo::PvoExperiment::quick,
-        pvo::PvoExperiment::full,
-        |e| &mut e.seed,
-    )?;
-    let prf_settings = args.chosen(
-        Experiment::Prf,
-        "prf",
-        prf::PrfExperiment::quick,
-        prf::PrfExperiment::full,
-        |e| &mut e.seed,
-    )?;
-    let cdpr_settings = args.chosen(
-        Experiment::Cdpr,
-        "cdpr",
-        cdpr::CdprExperiment::quick,
-        cdpr::CdprExperiment::full,
-        |e| &mut e.seed,
-    )?;
-    let platformer_settings = args.chosen(
-        Experiment::Platformer,
-        "platformer",
-        platformer::PlatformerExperiment::quick,
-        platformer::PlatformerExperiment::full,
-        |e| &mut e.seed,
-    )?;
-    let mut settings = serde_json::Map::new();
-    for (name, experiment) in [
-        ("ilpo", ilpo_settings.as_ref().map(|e| json!(e))),
-        ("pvo", pvo_settings.as_ref().map(|e| json!(e))),
-        ("prf", prf_settings.as_ref().map(|e| json!(e))),
-        ("cdpr", cdpr_settings.as_ref().map(|e| json!(e))),
-        ("platformer", platformer_settings.as_ref().map(|e| json!(e))),
-    ] {
-        if let Some(experiment) = experiment {
-            settings.insert(name.into(), experiment);
-        }
-    }
+    let chosen = Chosen::of(&args)?;
+    let settings = chosen.settings();
     std::fs::create_dir_all(&args.out)?;
     let mode = args.mode();
     if let Mode::Unit(id) = &mode
@@ -246,9 +301,6 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let mut summary = serde_json::Map::new();
     let total = settings.keys().filter(|name| runs(name)).count();
     let mut overall = OverallProgress::new(total, Dashboard::detect(args.no_tui));
-    // Units that run side by side must not write one summary.json; only a whole run's
-    // chapters keep it up to date as each one ends.
-    let whole = matches!(mode, Mode::Whole { .. });
     let mut chapters = Chapters {
         out: &args.out,
         device: &device,
@@ -257,50 +309,40 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         finished,
         overall: &mut overall,
         may_run: mode != Mode::Merge,
-        partial_summaries: whole,
+        // Units that run side by side must not write one summary.json; only a whole run's
+        // chapters keep it up to date as each one ends.
+        partial_summaries: matches!(mode, Mode::Whole { .. }),
     };
-    if let Some(experiment) = ilpo_settings.as_ref().filter(|_| runs("ilpo")) {
-        let summary_path = args.out.join("summary.json");
-        chapters.run("ilpo", experiment, |e, ctx| {
-            // ILPO is the first experiment, so its partial figures are the whole summary so far.
-            let mut partial = |so_far: &ilpo::IlpoSummary| match whole {
-                true => write_json(&summary_path, &json!({ "ilpo": so_far, "complete": false })),
-                false => Ok(()),
-            };
-            ilpo::run(e, ctx, &mut partial)
-        })?;
-    }
-    if let Some(experiment) = pvo_settings.as_ref().filter(|_| runs("pvo")) {
-        chapters.run("pvo", experiment, pvo::run)?;
-    }
-    if let Some(experiment) = prf_settings.as_ref().filter(|_| runs("prf")) {
-        chapters.run("prf", experiment, prf::run)?;
-    }
-    if let Some(experiment) = cdpr_settings.as_ref().filter(|_| runs("cdpr")) {
-        chapters.run("cdpr", experiment, cdpr::run)?;
-    }
-    if let Some(experiment) = platformer_settings.as_ref().filter(|_| runs("platformer")) {
-        chapters.run("platformer", experiment, platformer::run)?;
-    }
+    chosen.run(&mut chapters, &runs, &args.out.join("summary.json"))?;
+    overall.finish();
     if let Mode::Unit(id) = &mode {
-        overall.finish();
         println!(
             "unit {id} finished in {}; `--merge` assembles the report once every unit is",
             args.out.display()
         );
         return Ok(());
     }
-    overall.finish();
-    let report_path = args.out.join("report.md");
-    let claims = check_claims(&json!(summary));
-    // Assembled units ran elsewhere: their time is the sum of theirs.
     let wall_seconds = match mode {
+        // Assembled units ran elsewhere: their time is the sum of theirs.
         Mode::Merge => summary
             .values()
             .filter_map(|experiment| experiment["wall_seconds"].as_f64())
             .sum(),
         _ => started.elapsed().as_secs_f64(),
     };
+    assemble(&args, summary, report, wall_seconds)
+}
+
+/// Writes summary.json (the experiments' figures, the claims checked against them) and
+/// report.md.
+fn assemble(
+    args: &ReproduceArgs,
+    mut summary: serde_json::Map<String, serde_json::Value>,
+    mut report: Report,
+    wall_seconds: f64,
+) -> anyhow::Result<()> {
+    let report_path = args.out.join("report.md");
+    let claims = check_claims(&json!(summary));
     summary.insert("claims".into(), json!(claims));
     summary.insert("wall_seconds".into(), json!(wall_seconds));
     summary.insert("complete".into(), json!(true));

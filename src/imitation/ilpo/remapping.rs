@@ -105,22 +105,7 @@ pub fn remap_actions_in(
     let fresh = initialise_seeded(network.init(&train_device), &train_device, seed);
     let mut state = match checkpoint.filter(|c| c.exists()) {
         Some(checkpoint) => checkpoint.load(config, seed, fresh, tensorflow_adam().init())?,
-        None => RemapState {
-            step: 0,
-            curve: Vec::new(),
-            // The latent network is frozen, so each transition's latent is computed once, when
-            // it is stored (`labels[slot]`), rather than again every time it is sampled.
-            labels: Vec::with_capacity(config.remap_env_steps),
-            // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting
-            // policy; otherwise it stays empty.
-            weights: Vec::new(),
-            rng: run_rng(seed),
-            episodes: 0,
-            episode_actions: Vec::new(),
-            remap: fresh,
-            optimizer: tensorflow_adam().init(),
-            buffer: ReplayBuffer::new(spec.observation, config.remap_env_steps.max(1))?,
-        },
+        None => fresh_state(fresh, spec.observation, config, seed)?,
     };
 
     // The acting copy (no autodiff) is refreshed after each update, not rebuilt every step.
@@ -178,33 +163,7 @@ pub fn remap_actions_in(
         );
 
         if state.buffer.len() >= config.remap_batch_size {
-            let slots = state
-                .buffer
-                .draw_slots(config.remap_batch_size, &mut state.rng);
-            let batch = state.buffer.batch(&slots, &inner);
-            let batch_labels: Vec<i64> = slots.iter().map(|&i| state.labels[i]).collect();
-            let batch_labels =
-                Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), &inner);
-            let (states, batch_labels, actions) = (
-                batch.observations.flatten().autodiff(),
-                batch_labels.autodiff(),
-                batch.actions.autodiff(),
-            );
-            let loss = if config.remap_importance_weights {
-                let batch_weights: Vec<f32> = slots.iter().map(|&i| state.weights[i]).collect();
-                let batch_weights =
-                    Tensor::<1>::from_data(TensorData::new(batch_weights, [slots.len()]), &inner);
-                state
-                    .remap
-                    .weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
-            } else {
-                state.remap.loss(states, batch_labels, actions)
-            };
-            let grads = GradientsParams::from_grads(loss.backward(), &state.remap);
-            state.remap =
-                state
-                    .optimizer
-                    .step(config.remap_learning_rate, state.remap.clone(), grads);
+            train_step(&mut state, config, &inner);
             agent.remap = state.remap.valid();
         }
         progress.set(step as u64);
@@ -231,4 +190,60 @@ pub fn remap_actions_in(
         curve: state.curve,
         env_steps: config.remap_env_steps,
     })
+}
+
+/// A remapping at its start: no steps taken, nothing stored, a fresh network and optimizer.
+fn fresh_state(
+    remap: perceptual_goals_models::ActionRemapNetwork,
+    space: perceptual_goals_envs::ObservationSpace,
+    config: &IlpoConfig,
+    seed: u64,
+) -> Result<RemapState> {
+    Ok(RemapState {
+        step: 0,
+        curve: Vec::new(),
+        // The latent network is frozen, so each transition's latent is computed once, when it
+        // is stored (`labels[slot]`), rather than again every time it is sampled.
+        labels: Vec::with_capacity(config.remap_env_steps),
+        // With `remap_importance_weights`, `weights[slot]` is 1 / p(a | s) of the acting
+        // policy; otherwise it stays empty.
+        weights: Vec::new(),
+        rng: run_rng(seed),
+        episodes: 0,
+        episode_actions: Vec::new(),
+        remap,
+        optimizer: tensorflow_adam().init(),
+        buffer: ReplayBuffer::new(space, config.remap_env_steps.max(1))?,
+    })
+}
+
+/// One cross-entropy step of `pi_xi` on a batch drawn from the stored transitions, each with
+/// the latent it was labelled with (weighted by 1 / p(a | s) if the config asks).
+fn train_step(state: &mut RemapState, config: &IlpoConfig, inner: &Device) {
+    let slots = state
+        .buffer
+        .draw_slots(config.remap_batch_size, &mut state.rng);
+    let batch = state.buffer.batch(&slots, inner);
+    let batch_labels: Vec<i64> = slots.iter().map(|&i| state.labels[i]).collect();
+    let batch_labels =
+        Tensor::<1, Int>::from_data(TensorData::new(batch_labels, [slots.len()]), inner);
+    let (states, batch_labels, actions) = (
+        batch.observations.flatten().autodiff(),
+        batch_labels.autodiff(),
+        batch.actions.autodiff(),
+    );
+    let loss = if config.remap_importance_weights {
+        let batch_weights: Vec<f32> = slots.iter().map(|&i| state.weights[i]).collect();
+        let batch_weights =
+            Tensor::<1>::from_data(TensorData::new(batch_weights, [slots.len()]), inner);
+        state
+            .remap
+            .weighted_loss(states, batch_labels, actions, batch_weights.autodiff())
+    } else {
+        state.remap.loss(states, batch_labels, actions)
+    };
+    let grads = GradientsParams::from_grads(loss.backward(), &state.remap);
+    state.remap = state
+        .optimizer
+        .step(config.remap_learning_rate, state.remap.clone(), grads);
 }
