@@ -3,12 +3,13 @@
 use super::common::CommonArgs;
 use super::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
 use anyhow::{Context, bail};
+use burn::prelude::Device;
 use clap::Args;
 use perceptual_goals::Result;
 use perceptual_goals::dqn::{
-    DqnCheckpoint, DqnConfig, DqnMonitor, DqnTrainer, EnvReward, EvalPoint,
+    DqnCheckpoint, DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, EvalPoint,
 };
-use perceptual_goals::envs::make;
+use perceptual_goals::envs::{EnvSpec, make};
 use perceptual_goals::figures::plot::{Curve, learning_curves};
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::run_output::{RunDir, Summary};
@@ -89,36 +90,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     if args.no_replay_checkpoint {
         checkpoint = checkpoint.without_replay_buffer();
     }
-
-    let mut trainer = if args.resume && checkpoint.exists() {
-        let trainer = checkpoint
-            .load(&device, args.steps)
-            .context("cannot resume")?;
-        println!(
-            "resuming from {} at env step {}",
-            checkpoint.dir().display(),
-            trainer.env_steps()
-        );
-        trainer
-    } else {
-        if args.resume {
-            println!(
-                "no checkpoint in {}: starting afresh",
-                checkpoint.dir().display()
-            );
-        }
-        let mut config = config_file::with_overrides(
-            &DqnConfig::for_env(&spec.name),
-            common.run.config.as_deref(),
-        )?;
-        if let Some(steps) = args.steps {
-            config.total_env_steps = steps;
-        }
-        if args.no_early_stop {
-            config.stop_at_return = None;
-        }
-        DqnTrainer::new(config, spec.clone(), common.run.seed, &device)?
-    };
+    let mut trainer = trainer(&args, &spec, &checkpoint, &device)?;
     let config = trainer.config().clone();
     if trainer.env_steps() >= config.total_env_steps {
         bail!(
@@ -150,11 +122,64 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
         &mut monitor,
     )?;
     monitor.progress.finish();
+    write_outputs(&out, &spec, &config, common.run.seed, &outcome)
+}
 
-    let network = config.network.clone();
+/// The run's trainer: continued from `checkpoint` with `--resume` (when it holds one), fresh
+/// from the environment's defaults and `--config` otherwise.
+fn trainer(
+    args: &DqnArgs,
+    spec: &EnvSpec,
+    checkpoint: &DqnCheckpoint,
+    device: &Device,
+) -> anyhow::Result<DqnTrainer> {
+    if args.resume && checkpoint.exists() {
+        let trainer = checkpoint
+            .load(device, args.steps)
+            .context("cannot resume")?;
+        println!(
+            "resuming from {} at env step {}",
+            checkpoint.dir().display(),
+            trainer.env_steps()
+        );
+        return Ok(trainer);
+    }
+    if args.resume {
+        println!(
+            "no checkpoint in {}: starting afresh",
+            checkpoint.dir().display()
+        );
+    }
+    let mut config = config_file::with_overrides(
+        &DqnConfig::for_env(&spec.name),
+        args.common.run.config.as_deref(),
+    )?;
+    if let Some(steps) = args.steps {
+        config.total_env_steps = steps;
+    }
+    if args.no_early_stop {
+        config.stop_at_return = None;
+    }
+    Ok(DqnTrainer::new(
+        config,
+        spec.clone(),
+        args.common.run.seed,
+        device,
+    )?)
+}
+
+/// The best policy (`model.bpk`, `model.json`), the last network, `summary.json` and the
+/// learning curve.
+fn write_outputs(
+    out: &RunDir,
+    spec: &EnvSpec,
+    config: &DqnConfig,
+    seed: u64,
+    outcome: &DqnOutcome,
+) -> anyhow::Result<()> {
     let description = PolicyDescription::Dqn {
         spec: spec.clone(),
-        network,
+        network: config.network.clone(),
     };
     let (best_point, best_net) = outcome
         .best
@@ -175,7 +200,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
     out.write_summary(&Summary {
         method: "dqn".into(),
         env: spec.name.clone(),
-        seed: common.run.seed,
+        seed,
         env_steps: best_point.env_steps,
         demo_transitions: 0,
         wall_seconds: last.map_or(0.0, |p| p.wall_seconds),
@@ -185,7 +210,7 @@ pub fn run(args: DqnArgs) -> anyhow::Result<()> {
         extra,
     })?;
     let curve = Curve {
-        label: format!("DQN (seed {})", common.run.seed),
+        label: format!("DQN (seed {seed})"),
         points: outcome
             .evaluations
             .iter()

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use perceptual_goals::data::frames::read_episode;
 use perceptual_goals::envs::face::Expression;
 use perceptual_goals::experiments::prf::face_task::{
-    FaceGoals, FaceTaskConfig, RewardKind, replay, template_distances, train_face,
+    FaceGoals, FaceRun, FaceTaskConfig, RewardKind, replay, template_distances, train_face,
 };
 use perceptual_goals::figures::image_grid::{grey_to_rgb, image_grid};
 use perceptual_goals::figures::plot::{Curve, learning_curves};
@@ -69,26 +69,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
         &FaceTaskConfig::appendix(args.episodes),
         args.run.config.as_deref(),
     )?;
-    let goals = match &args.goal_video {
-        None => FaceGoals::rendered(expression, &config)?,
-        Some(dir) => {
-            let frames = read_episode(dir)?
-                .iter()
-                .map(|o| {
-                    let frame = o.as_image().expect("PNG frames are images");
-                    let rgb = image::RgbImage::from_raw(
-                        frame.width as u32,
-                        frame.height as u32,
-                        frame.pixels.clone(),
-                    )
-                    .expect("RGB frames");
-                    image::imageops::grayscale(&rgb)
-                })
-                .collect();
-            FaceGoals::from_video(expression, frames, &config)
-                .with_context(|| format!("goal video {}", dir.display()))?
-        }
-    };
+    let goals = goals(&args, expression, &config)?;
     let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
         "method": "prf", "expression": expression, "reward": kind, "seed": args.run.seed,
@@ -112,35 +93,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     let header = ["episode", "reward", "template_distance"];
     write_csv(&out.path("episodes.csv"), &header, rows)?;
 
-    let points = |values: Vec<f64>| -> Vec<(f64, f64, f64)> {
-        values
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| ((i + 1) as f64, v, 0.0))
-            .collect()
-    };
-    learning_curves(
-        &out.path("rewards.png"),
-        &format!(
-            "{}, {} reward: reward per training episode",
-            expression.name(),
-            kind.name()
-        ),
-        "training episode",
-        "reward per episode",
-        &[Curve {
-            label: kind.name().into(),
-            points: points(run.episodes.iter().map(|e| e.total_reward()).collect()),
-        }],
-        &[],
-    )?;
-    let (greedy_frames, _) = replay(expression, &config, &run.greedy_actions)?;
-    let goal_row = vec![grey_to_rgb(&goals.video[0]), grey_to_rgb(&goals.face)];
-    let greedy_row = greedy_frames.iter().map(grey_to_rgb).collect();
-    write_png(
-        &out.path("greedy_faces.png"),
-        &image_grid(&[goal_row, greedy_row], 2, 4),
-    )?;
+    write_figures(&out, expression, kind, &config, &goals, &run)?;
 
     let last = run.evaluations.last();
     let mut extra = serde_json::Map::new();
@@ -169,5 +122,75 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
         run.goal_state_distance,
         out.dir().display()
     );
+    Ok(())
+}
+
+/// The goal: the rendered human's video, or `--goal-video`'s frames.
+fn goals(
+    args: &PrfArgs,
+    expression: Expression,
+    config: &FaceTaskConfig,
+) -> anyhow::Result<FaceGoals> {
+    Ok(match &args.goal_video {
+        None => FaceGoals::rendered(expression, config)?,
+        Some(dir) => {
+            let frames = read_episode(dir)?
+                .iter()
+                .map(|o| {
+                    let frame = o.as_image().expect("PNG frames are images");
+                    let rgb = image::RgbImage::from_raw(
+                        frame.width as u32,
+                        frame.height as u32,
+                        frame.pixels.clone(),
+                    )
+                    .expect("RGB frames");
+                    image::imageops::grayscale(&rgb)
+                })
+                .collect();
+            FaceGoals::from_video(expression, frames, config)
+                .with_context(|| format!("goal video {}", dir.display()))?
+        }
+    })
+}
+
+/// The reward of every training episode (`rewards.png`) and the greedy policy's faces beside
+/// the goal's (`greedy_faces.png`).
+fn write_figures(
+    out: &RunDir,
+    expression: Expression,
+    kind: RewardKind,
+    config: &FaceTaskConfig,
+    goals: &FaceGoals,
+    run: &FaceRun,
+) -> anyhow::Result<()> {
+    let points = |values: Vec<f64>| -> Vec<(f64, f64, f64)> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| ((i + 1) as f64, v, 0.0))
+            .collect()
+    };
+    learning_curves(
+        &out.path("rewards.png"),
+        &format!(
+            "{}, {} reward: reward per training episode",
+            expression.name(),
+            kind.name()
+        ),
+        "training episode",
+        "reward per episode",
+        &[Curve {
+            label: kind.name().into(),
+            points: points(run.episodes.iter().map(|e| e.total_reward()).collect()),
+        }],
+        &[],
+    )?;
+    let (greedy_frames, _) = replay(expression, config, &run.greedy_actions)?;
+    let goal_row = vec![grey_to_rgb(&goals.video[0]), grey_to_rgb(&goals.face)];
+    let greedy_row = greedy_frames.iter().map(grey_to_rgb).collect();
+    write_png(
+        &out.path("greedy_faces.png"),
+        &image_grid(&[goal_row, greedy_row], 2, 4),
+    )?;
     Ok(())
 }

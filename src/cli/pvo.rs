@@ -14,7 +14,7 @@ use perceptual_goals::experiments::pvo::{
 };
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::run_output::{RunDir, Summary};
-use perceptual_goals::pvo::{PvoRlMethod, load_value_network};
+use perceptual_goals::pvo::{PvoConfig, PvoRlMethod, load_value_network};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -177,43 +177,13 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
 fn train(args: TrainArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.run.device)?;
-    let mut experiment = PvoExperiment::quick();
-    experiment.seed = args.run.seed;
     let source = args.demos.as_str();
-    let maze_family = match source {
-        "maze" => Some(MazeFamily::Empty),
-        "maze-obstacles" => Some(MazeFamily::Obstacles),
-        _ => None,
-    };
-    let generated = maze_family.is_some() || source == "pouring";
-    if args.unseen.is_some() && generated {
-        anyhow::bail!(
-            "--unseen goes with a path in --demos; {source} is scored on its own unseen levels"
-        );
-    }
-    // Obstacle mazes take the planner, empty ones and videos A.3's network.
-    let (base, network) = match maze_family {
-        Some(MazeFamily::Obstacles) => (&experiment.obstacle_planner, MazeNetwork::Planner),
-        Some(MazeFamily::Empty) => (&experiment.maze, MazeNetwork::Convolutional),
-        None => (&experiment.pouring, MazeNetwork::Convolutional),
-    };
-    let mut config = config_file::with_overrides(base, args.run.config.as_deref())?;
-    if let Some(steps) = args.steps {
-        config.steps = steps;
-    }
-    if let Some(rate) = args.learning_rate {
-        config.learning_rate = rate;
-    }
-    config.validate()?;
-    if let Some(episodes) = args.episodes {
-        experiment.maze_episodes = episodes;
-        experiment.pouring_videos = episodes;
-    }
-    (
-        experiment.maze,
-        experiment.obstacle_planner,
-        experiment.pouring,
-    ) = (config.clone(), config.clone(), config.clone());
+    let TrainSettings {
+        experiment,
+        config,
+        maze_family,
+        network,
+    } = train_settings(&args)?;
     let out = RunDir::create(&args.run.out)?;
     out.write_config(&json!({
         "method": "pvo", "demos": source, "unseen": args.unseen, "seed": args.run.seed,
@@ -279,6 +249,61 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         }
     );
     Ok(())
+}
+
+/// What `pgs pvo train` trains: the experiment's settings with `--config` and the flags laid
+/// over the network's, and which maze family (none: videos) with which network.
+struct TrainSettings {
+    experiment: PvoExperiment,
+    config: PvoConfig,
+    maze_family: Option<MazeFamily>,
+    network: MazeNetwork,
+}
+
+fn train_settings(args: &TrainArgs) -> anyhow::Result<TrainSettings> {
+    let mut experiment = PvoExperiment::quick();
+    experiment.seed = args.run.seed;
+    let source = args.demos.as_str();
+    let maze_family = match source {
+        "maze" => Some(MazeFamily::Empty),
+        "maze-obstacles" => Some(MazeFamily::Obstacles),
+        _ => None,
+    };
+    let generated = maze_family.is_some() || source == "pouring";
+    if args.unseen.is_some() && generated {
+        anyhow::bail!(
+            "--unseen goes with a path in --demos; {source} is scored on its own unseen levels"
+        );
+    }
+    // Obstacle mazes take the planner, empty ones and videos A.3's network.
+    let (base, network) = match maze_family {
+        Some(MazeFamily::Obstacles) => (&experiment.obstacle_planner, MazeNetwork::Planner),
+        Some(MazeFamily::Empty) => (&experiment.maze, MazeNetwork::Convolutional),
+        None => (&experiment.pouring, MazeNetwork::Convolutional),
+    };
+    let mut config = config_file::with_overrides(base, args.run.config.as_deref())?;
+    if let Some(steps) = args.steps {
+        config.steps = steps;
+    }
+    if let Some(rate) = args.learning_rate {
+        config.learning_rate = rate;
+    }
+    config.validate()?;
+    if let Some(episodes) = args.episodes {
+        experiment.maze_episodes = episodes;
+        experiment.pouring_videos = episodes;
+    }
+    (
+        experiment.maze,
+        experiment.obstacle_planner,
+        experiment.pouring,
+    ) = (config.clone(), config.clone(), config.clone());
+    Ok(TrainSettings {
+        experiment,
+        config,
+        maze_family,
+        network,
+    })
 }
 
 /// The first nine tenths of `demos` to train on and the last tenth to score.
