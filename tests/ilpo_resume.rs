@@ -60,7 +60,7 @@ fn a_remapping_resumed_after_a_crash_equals_the_run_that_never_stopped() {
         );
         make_env()
     };
-    let crashed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+    let with_checkpoint = |seed: u64, make_eval_env: &dyn Fn() -> Box<dyn Env>| {
         let mut env = make_env();
         let session = RemapSession {
             progress: &mut StepProgress::silent(),
@@ -69,31 +69,20 @@ fn a_remapping_resumed_after_a_crash_equals_the_run_that_never_stopped() {
         remap_actions_in(
             &latent,
             env.as_mut(),
-            &crashing,
+            make_eval_env,
             &config,
-            7,
+            seed,
             &device,
             session,
         )
+    };
+    let crashed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        with_checkpoint(7, &crashing)
     }));
     assert!(crashed.is_err(), "the run crashed at its third evaluation");
     assert!(checkpoint.exists());
 
-    let mut env = make_env();
-    let session = RemapSession {
-        progress: &mut StepProgress::silent(),
-        checkpoint: Some(&checkpoint),
-    };
-    let resumed = remap_actions_in(
-        &latent,
-        env.as_mut(),
-        &make_env,
-        &config,
-        7,
-        &device,
-        session,
-    )
-    .unwrap();
+    let resumed = with_checkpoint(7, &make_env).unwrap();
     assert_eq!(resumed.curve, uninterrupted.curve);
     assert_eq!(
         parameters(&resumed.policy.remap),
@@ -101,22 +90,9 @@ fn a_remapping_resumed_after_a_crash_equals_the_run_that_never_stopped() {
     );
 
     // A checkpoint of another run is refused, not continued.
-    let mut env = make_env();
-    let session = RemapSession {
-        progress: &mut StepProgress::silent(),
-        checkpoint: Some(&checkpoint),
-    };
-    let error = remap_actions_in(
-        &latent,
-        env.as_mut(),
-        &make_env,
-        &config,
-        8,
-        &device,
-        session,
-    )
-    .err()
-    .expect("another seed's checkpoint")
-    .to_string();
+    let error = with_checkpoint(8, &make_env)
+        .err()
+        .expect("another seed's checkpoint")
+        .to_string();
     assert!(error.contains("another remapping"), "{error}");
 }
