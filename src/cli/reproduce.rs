@@ -38,8 +38,8 @@ pub struct ReproduceArgs {
     /// The experiments to run, one or several (`all`: every one).
     #[arg(value_enum, required = true, num_args = 1..)]
     experiments: Vec<Experiment>,
-    /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 10 (PRF)
-    /// to 16 (the platformer) minutes an experiment: docs/benchmarks.md lists each one's time.
+    /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 5 (PRF)
+    /// to 15 (CDPR, the platformer) minutes an experiment: docs/benchmarks.md lists each one's time.
     #[arg(long)]
     quick: bool,
     /// First seed: the runs of each experiment take this seed and the ones after it (without
