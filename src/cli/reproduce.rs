@@ -235,9 +235,11 @@ impl Chosen {
             chapters.run("ilpo", experiment, |e, ctx| {
                 // ILPO is the first experiment, so its partial figures are the whole summary
                 // so far.
-                let mut partial = |so_far: &ilpo::IlpoSummary| match partial_summaries {
-                    true => write_json(summary_path, &json!({ "ilpo": so_far, "complete": false })),
-                    false => Ok(()),
+                let mut partial = |so_far: &ilpo::IlpoSummary| {
+                    if !partial_summaries {
+                        return Ok(());
+                    }
+                    write_json(summary_path, &json!({ "ilpo": so_far, "complete": false }))
                 };
                 ilpo::run(e, ctx, &mut partial)
             })?;
