@@ -603,31 +603,36 @@ epochs = 1
 eval_episodes = 2
 "#;
 
+/// The arguments of `pgs reproduce EXPERIMENTS --no-tui --out OUT --config CONFIG EXTRA...`.
+fn reproduce_args(experiments: &[&str], out: &Path, config: &Path, extra: &[&str]) -> Vec<String> {
+    let mut args = vec!["reproduce".to_string()];
+    args.extend(experiments.iter().map(|e| e.to_string()));
+    args.extend(["--no-tui", "--out"].map(String::from));
+    args.push(out.to_str().unwrap().into());
+    args.push("--config".into());
+    args.push(config.to_str().unwrap().into());
+    args.extend(extra.iter().map(|e| e.to_string()));
+    args
+}
+
+/// That reproduction, run in a process of its own.
+fn reproduce(
+    experiments: &[&str],
+    out: &Path,
+    config: &Path,
+    extra: &[&str],
+) -> std::process::Output {
+    let args = reproduce_args(experiments, out, config, extra);
+    pgs(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
 #[test]
 fn reproduce_resume_keeps_finished_experiments_and_refuses_other_settings() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("tiny.toml");
     std::fs::write(&config, TINY_ILPO).unwrap();
     let out = dir.path().join("reproduce");
-    let args = |extra: &[&'static str]| -> Vec<String> {
-        let mut args: Vec<String> = [
-            "reproduce",
-            "ilpo",
-            "--no-tui",
-            "--out",
-            out.to_str().unwrap(),
-            "--config",
-            config.to_str().unwrap(),
-        ]
-        .map(String::from)
-        .to_vec();
-        args.extend(extra.iter().map(|s| s.to_string()));
-        args
-    };
-    let run = |extra: &[&'static str]| {
-        let owned = args(extra);
-        pgs(&owned.iter().map(String::as_str).collect::<Vec<_>>())
-    };
+    let run = |extra: &[&str]| reproduce(&["ilpo"], &out, &config, extra);
 
     // Resuming a directory that holds no reproduction is refused.
     let fresh = run(&["--resume"]);
@@ -719,16 +724,11 @@ fn a_plan_run_unit_by_unit_in_separate_processes_equals_one_process() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("tiny.toml");
     std::fs::write(&config, format!("{TINY_ILPO}{TINY_PRF}")).unwrap();
-    let config = config.to_str().unwrap();
     let run = |out: &Path, extra: &[&str]| {
-        let out = out.to_str().unwrap();
-        let mut args = vec!["reproduce", "ilpo", "prf", "--no-tui", "--out", out];
-        args.extend(["--config", config]);
-        args.extend(extra);
-        let output = pgs(&args);
+        let output = reproduce(&["ilpo", "prf"], out, &config, extra);
         assert!(
             output.status.success(),
-            "{args:?}: {}",
+            "{extra:?}: {}",
             String::from_utf8_lossy(&output.stderr)
         );
         output
@@ -751,17 +751,7 @@ fn a_plan_run_unit_by_unit_in_separate_processes_equals_one_process() {
         .collect();
     assert_eq!(ids, ["ilpo", "prf"]);
     // Assembling before every unit has run is refused, naming the missing one.
-    let early = pgs(&[
-        "reproduce",
-        "ilpo",
-        "prf",
-        "--no-tui",
-        "--merge",
-        "--config",
-        config,
-        "--out",
-        spread.to_str().unwrap(),
-    ]);
+    let early = reproduce(&["ilpo", "prf"], &spread, &config, &["--merge"]);
     let stderr = String::from_utf8_lossy(&early.stderr);
     assert!(
         !early.status.success() && stderr.contains("unit ilpo is not finished"),
@@ -797,26 +787,9 @@ fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summar
     // PRF long enough (a few seconds) to be killed in.
     let prf = TINY_PRF.replace("total_env_steps = 200", "total_env_steps = 600");
     std::fs::write(&config, format!("{TINY_ILPO}{prf}")).unwrap();
-    let args = |out: &Path| -> Vec<String> {
-        let (out, config) = (out.to_str().unwrap(), config.to_str().unwrap());
-        [
-            "reproduce",
-            "ilpo",
-            "prf",
-            "--no-tui",
-            "--out",
-            out,
-            "--config",
-            config,
-        ]
-        .map(String::from)
-        .to_vec()
-    };
+    let experiments = ["ilpo", "prf"];
     let uninterrupted = dir.path().join("uninterrupted");
-    let output = pgs(&args(&uninterrupted)
-        .iter()
-        .map(String::as_str)
-        .collect::<Vec<_>>());
+    let output = reproduce(&experiments, &uninterrupted, &config, &[]);
     assert!(
         output.status.success(),
         "{}",
@@ -826,7 +799,7 @@ fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summar
     // The process, killed (SIGKILL) once ILPO is recorded finished and PRF has begun.
     let killed = dir.path().join("killed");
     let mut child = Command::new(env!("CARGO_BIN_EXE_pgs"))
-        .args(args(&killed))
+        .args(reproduce_args(&experiments, &killed, &config, &[]))
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
@@ -848,9 +821,7 @@ fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summar
     let partial = json(&killed.join("summary.json"));
     assert_eq!(partial["complete"], serde_json::json!(false), "{partial}");
 
-    let mut resume = args(&killed);
-    resume.push("--resume".into());
-    let output = pgs(&resume.iter().map(String::as_str).collect::<Vec<_>>());
+    let output = reproduce(&experiments, &killed, &config, &["--resume"]);
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
