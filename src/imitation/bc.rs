@@ -14,7 +14,10 @@ use perceptual_goals_envs::{Observation, ObservationSpace};
 use perceptual_goals_models::{BcPolicy, BcPolicyConfig};
 use serde::{Deserialize, Serialize};
 
-/// BC hyperparameters (appendix A.4.1.2: Adam 2e-4, batch 32).
+/// BC hyperparameters (appendix A.4.1.2: Adam 2e-4, batch 32, 1000 epochs). The default
+/// trains 100 epochs: on noisy Acrobot demonstrations the validation loss stops falling between
+/// 100 and 250 epochs and the greedy return is the expert's from 100 on
+/// (`docs/notes/bco-budget.md`, "BC's epochs").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BcConfig {
@@ -29,7 +32,7 @@ pub struct BcConfig {
 impl Default for BcConfig {
     fn default() -> Self {
         Self {
-            epochs: 20,
+            epochs: 100,
             batch_size: 32,
             learning_rate: 2e-4,
             validation_share: 0.1,

@@ -20,7 +20,10 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-/// BCO hyperparameters (appendix A.4.1.3, with fewer gradient steps per iteration).
+/// BCO hyperparameters (appendix A.4.1.3). The default takes 3000 gradient steps per iteration
+/// where the appendix takes 10,000 (the ILPO experiment's full run): the smallest budget
+/// measured whose return is within noise of 10,000's on every setting; on near-optimal Acrobot
+/// 300 steps fall 39.7 [6.9, 76.3] below it (`docs/notes/bco-budget.md`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BcoConfig {
@@ -48,7 +51,7 @@ impl Default for BcoConfig {
         Self {
             env_steps: 1000,
             steps_per_iteration: 50,
-            gradient_steps: 300,
+            gradient_steps: 3000,
             batch_size: 32,
             learning_rate: 2e-4,
             eval_episodes: 10,
