@@ -781,6 +781,73 @@ fn a_plan_run_unit_by_unit_in_separate_processes_equals_one_process() {
 }
 
 #[test]
+fn a_reproduction_killed_inside_an_experiment_resumes_from_its_finished_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    // BCO long enough (a few seconds) to be killed in, after the expert's unit.
+    let ilpo = TINY_ILPO.replace(
+        "env_steps = 100\ngradient_steps = 10",
+        "env_steps = 1500\ngradient_steps = 10",
+    );
+    assert_ne!(ilpo, TINY_ILPO, "BCO's budget was raised");
+    std::fs::write(&config, ilpo).unwrap();
+    let uninterrupted = dir.path().join("uninterrupted");
+    let output = reproduce(&["ilpo"], &uninterrupted, &config, &[]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+
+    // Killed (SIGKILL) once the expert, demonstrations and reference lines are recorded.
+    let killed = dir.path().join("killed");
+    let references = killed.join("ilpo/units/cartpole_references.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pgs"))
+        .args(reproduce_args(&["ilpo"], &killed, &config, &[]))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    while !references.exists() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "pgs ended before the references were recorded"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    assert!(!child.wait().unwrap().success(), "the run was killed");
+    assert!(
+        !killed.join("finished/ilpo.json").exists(),
+        "killed before ILPO ended"
+    );
+
+    let output = reproduce(&["ilpo"], &killed, &config, &["--resume"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        stdout.contains("unit cartpole_references: finished before, kept"),
+        "{stdout}"
+    );
+    assert!(
+        !stdout.contains("expert for cartpole"),
+        "no expert trained again: {stdout}"
+    );
+    assert_eq!(
+        without_timings(&json(&killed.join("summary.json"))),
+        without_timings(&json(&uninterrupted.join("summary.json")))
+    );
+
+    // A run without --resume into the same directory starts from no finished units.
+    let output = reproduce(&["ilpo"], &killed, &config, &[]);
+    assert!(String::from_utf8_lossy(&output.stdout).contains("expert for cartpole"));
+}
+
+#[test]
 fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summary() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("tiny.toml");

@@ -39,7 +39,8 @@ pub struct ReproduceArgs {
     #[arg(value_enum, required = true, num_args = 1..)]
     experiments: Vec<Experiment>,
     /// Fewer seeds and shorter runs; the results still hold. On two cores this takes 5 (PRF)
-    /// to 15 (CDPR, the platformer) minutes an experiment: docs/benchmarks.md lists each one's time.
+    /// to 15 (CDPR, the platformer) minutes an experiment, and about 30 for ILPO (its BCO
+    /// baseline at 3000 gradient steps an iteration): docs/benchmarks.md lists each one's time.
     #[arg(long)]
     quick: bool,
     /// First seed: the runs of each experiment take this seed and the ones after it (without
@@ -314,6 +315,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         // Units that run side by side must not write one summary.json; only a whole run's
         // chapters keep it up to date as each one ends.
         partial_summaries: matches!(mode, Mode::Whole { .. }),
+        resume_units: keep_finished,
     };
     chosen.run(&mut chapters, &runs, &args.out.join("summary.json"))?;
     overall.finish();
@@ -405,6 +407,9 @@ struct Chapters<'a> {
     may_run: bool,
     /// Whether summary.json is rewritten, marked incomplete, as each experiment ends.
     partial_summaries: bool,
+    /// Whether experiments keep the units of work a run before finished in the directory
+    /// (`--resume`, `--unit`), not only whole experiments.
+    resume_units: bool,
 }
 
 impl Chapters<'_> {
@@ -432,6 +437,7 @@ impl Chapters<'_> {
             None => {
                 let began = Instant::now();
                 let mut ctx = RunContext::new(self.out, self.device);
+                ctx.resume = self.resume_units;
                 let result = serde_json::to_value(run(experiment, &mut ctx)?)?;
                 let done = FinishedExperiment {
                     config: json!(experiment),

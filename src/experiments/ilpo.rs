@@ -3,6 +3,7 @@
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
 use super::report::cell;
+use super::units::UnitStore;
 use super::{Report, RunContext, final_mean, final_returns, mean_curve, parallel_map};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
 use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
@@ -10,13 +11,13 @@ use crate::figures::plot::{Curve, Reference, bars, learning_curves};
 use crate::imitation::bc::{BcConfig, train_bc};
 use crate::imitation::bco::{BcoConfig, train_bco};
 use crate::imitation::ilpo::{
-    IlpoConfig, LatentUsage, latent_usage, remap_actions, train_latent_policy,
+    IlpoConfig, LatentUsage, latent_network, latent_usage, remap_actions, train_latent_policy,
 };
 use crate::io::csv_table::write_csv;
 use crate::rl::evaluation::{CurvePoint, evaluate};
 use crate::rl::policy::{Greedy, RandomPolicy};
 use crate::stats::statistics::SeedFigures;
-use crate::train::learner::{Dashboard, StepProgress, TrainingPlan};
+use crate::train::learner::{Dashboard, StepProgress, TrainingPlan, last_checkpoint_epoch};
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, make};
@@ -43,6 +44,9 @@ pub struct IlpoExperiment {
     /// runs, trained `ilpo.epochs`.
     #[serde(default)]
     pub sweep_epochs: Option<usize>,
+    /// Step-1 epochs of an environment's main runs where they differ from `ilpo.epochs`.
+    #[serde(default)]
+    pub env_epochs: BTreeMap<String, usize>,
     /// Demonstration transitions recorded per regime.
     pub demo_transitions: usize,
     /// Episodes behind the BC and random reference lines.
@@ -65,23 +69,29 @@ pub struct IlpoExperiment {
 
 impl IlpoExperiment {
     /// `--quick`: the full run's protocol at a smaller scale: 5 remapping seeds (1 per |Z|)
-    /// sharing one latent policy network per setting, trained 25 epochs. Ten epochs per seed
-    /// cost the same but left near-optimal Acrobot's prior on the zero-torque latent
-    /// (`examples/diagnostics/ilpo_acrobot_diagnosis.rs`).
+    /// sharing one latent policy network per setting, trained 25 epochs; BCO 3000 gradient
+    /// steps per iteration, BC 100 epochs. Ten epochs per seed cost the same but left
+    /// near-optimal Acrobot's prior on the zero-torque latent
+    /// (`examples/diagnostics/ilpo_acrobot_diagnosis.rs`). 100 epochs on Acrobot (`env_epochs`)
+    /// raised noisy Acrobot's mean over t = 100..1000 by 5 and lowered near-optimal Acrobot's
+    /// by 15 (docs/notes/ilpo-reference.md), so both regimes keep the same 25.
     pub fn quick() -> Self {
         Self {
             seeds: 5,
             sweep_seeds: 1,
             ilpo: IlpoConfig {
                 epochs: 25,
-                ..IlpoConfig::default()
+                ..Self::full().ilpo
             },
+            bco: BcoConfig::default(),
+            bc: BcConfig::default(),
             ..Self::full()
         }
     }
 
     /// The dissertation's scale and protocol: one latent policy network per setting trained
-    /// 1000 epochs, 50 remapping seeds (5 per |Z|), 50,000 demonstration transitions.
+    /// 1000 epochs, 50 remapping seeds (5 per |Z|), 50,000 demonstration transitions; BCO
+    /// 10,000 gradient steps per iteration and BC 1000 epochs (A.4.1.2-3).
     pub fn full() -> Self {
         Self {
             envs: vec!["cartpole".into(), "acrobot".into()],
@@ -90,14 +100,25 @@ impl IlpoExperiment {
             sweep_latents: vec![1, 2, 3, 4, 6],
             sweep_seeds: 5,
             sweep_epochs: None,
+            env_epochs: BTreeMap::new(),
             demo_transitions: 50_000,
             reference_episodes: 50,
             ilpo: IlpoConfig {
                 epochs: 1000,
+                // Fresh start states at every evaluation point, as the dissertation's code
+                // evaluated: the same ten starts at every point correlate a run's whole curve
+                // (docs/notes/ilpo-reference.md, row 30).
+                eval_fresh_starts: true,
                 ..IlpoConfig::default()
             },
-            bco: BcoConfig::default(),
-            bc: BcConfig::default(),
+            bco: BcoConfig {
+                gradient_steps: 10_000,
+                ..BcoConfig::default()
+            },
+            bc: BcConfig {
+                epochs: 1000,
+                ..BcConfig::default()
+            },
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
             expert_env_steps: None,
             shared_latent_policy: true,
@@ -176,25 +197,32 @@ struct LatentModel {
 }
 
 /// Trains step 1 on `setting`'s demonstrations without their actions; the actions only score
-/// the latents afterwards.
+/// the latents afterwards. The Learner checkpoints every epoch in `scratch`, and with `resume`
+/// continues from the last checkpoint there (a training a run before left unfinished).
 fn train_latent_model(
     setting: &Setting,
     config: &IlpoConfig,
     seed: u64,
     scratch: &Path,
+    resume: bool,
     device: &Device,
 ) -> Result<LatentModel> {
     let actions = make(&setting.env_name)?.spec().num_actions();
+    // Epochs a run before finished, which this one does not time.
+    let done = if resume {
+        last_checkpoint_epoch(scratch).unwrap_or(0)
+    } else {
+        0
+    };
     let began = std::time::Instant::now();
-    let network = train_latent_policy(
-        &setting.observed,
-        actions,
-        config,
-        &silent_plan(scratch, config.epochs),
-        seed,
-        device,
-    )?;
-    let seconds_per_epoch = began.elapsed().as_secs_f64() / config.epochs.max(1) as f64;
+    let plan = TrainingPlan {
+        checkpoints: true,
+        resume,
+        ..silent_plan(scratch, config.epochs)
+    };
+    let network = train_latent_policy(&setting.observed, actions, config, &plan, seed, device)?;
+    let seconds_per_epoch =
+        began.elapsed().as_secs_f64() / config.epochs.saturating_sub(done).max(1) as f64;
     let usage = latent_usage(&network, &setting.recorded, device);
     Ok(LatentModel {
         network,
@@ -203,14 +231,14 @@ fn train_latent_model(
     })
 }
 
-/// Step 2 of one ILPO run on a trained latent policy network.
+/// Step 2 of one ILPO run on a trained latent policy network: its curve.
 fn remap_run(
     model: &LatentModel,
     env_name: &str,
     config: &IlpoConfig,
     seed: u64,
     device: &Device,
-) -> Result<IlpoRun> {
+) -> Result<Vec<CurvePoint>> {
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let outcome = remap_actions(
@@ -222,11 +250,7 @@ fn remap_run(
         device,
         &mut StepProgress::silent(),
     )?;
-    Ok(IlpoRun {
-        curve: outcome.curve,
-        usage: model.usage.clone(),
-        step1_seconds_per_epoch: model.seconds_per_epoch,
-    })
+    Ok(outcome.curve)
 }
 
 /// Every run's curve as CSV rows `method,seed,env_steps,eval_return_mean,eval_return_std`.
@@ -275,6 +299,61 @@ struct Setting {
     demo: f64,
     bc: f64,
     random: f64,
+}
+
+/// A regime's reference lines, recorded with its demonstrations as one unit.
+#[derive(Serialize, Deserialize)]
+struct References {
+    regime: String,
+    expert: f64,
+    demo: f64,
+    bc: f64,
+    random: f64,
+}
+
+/// [`prepare`], or what it recorded for `env_name` before: the demonstrations on disk and the
+/// reference lines.
+fn prepare_once(
+    experiment: &IlpoExperiment,
+    env_name: &str,
+    root: &Path,
+    units: &UnitStore,
+    device: &Device,
+) -> Result<Vec<Setting>> {
+    let id = format!("{env_name}_references");
+    if let Some(recorded) = units.finished::<Vec<References>>(&id)? {
+        return recorded
+            .into_iter()
+            .map(|r| {
+                let dir = root.join("ilpo").join(env_name).join(&r.regime);
+                let demos = dataset_dir::load_with_actions(&dir.join("demos"))?;
+                Ok(Setting {
+                    env_name: env_name.to_string(),
+                    regime: r.regime,
+                    dir,
+                    observed: demos.without_actions(),
+                    recorded: demos,
+                    expert: r.expert,
+                    demo: r.demo,
+                    bc: r.bc,
+                    random: r.random,
+                })
+            })
+            .collect();
+    }
+    let settings = prepare(experiment, env_name, root, device)?;
+    let references: Vec<References> = settings
+        .iter()
+        .map(|s| References {
+            regime: s.regime.clone(),
+            expert: s.expert,
+            demo: s.demo,
+            bc: s.bc,
+            random: s.random,
+        })
+        .collect();
+    units.record(&id, &references)?;
+    Ok(settings)
 }
 
 /// Trains the environment's expert, records each regime's demonstrations and measures the
@@ -359,6 +438,24 @@ struct IlpoRunKey {
     seed: u64,
 }
 
+impl IlpoRunKey {
+    /// The unit id of this run's step-1 network (`step1`) or its remapping (`ilpo`).
+    fn unit(&self, what: &str, env_name: &str) -> String {
+        let latents = self.latents.map_or("main".to_string(), |z| format!("z{z}"));
+        format!(
+            "{env_name}_{what}_setting{}_{latents}_seed{}",
+            self.setting, self.seed
+        )
+    }
+}
+
+/// What a step-1 unit records beside its network.
+#[derive(Serialize, Deserialize)]
+struct LatentModelRecord {
+    usage: LatentUsage,
+    seconds_per_epoch: f64,
+}
+
 /// A run of the second stage of an environment's pool.
 enum Job {
     /// Step 2 of ILPO with the latent model `model` (an index into the first stage's results).
@@ -415,10 +512,20 @@ fn latent_job_of(experiment: &IlpoExperiment, run: IlpoRunKey) -> IlpoRunKey {
     }
 }
 
-fn ilpo_config(experiment: &IlpoExperiment, latents: Option<usize>) -> IlpoConfig {
+impl IlpoExperiment {
+    /// Step-1 epochs of `env_name`'s main runs.
+    fn main_epochs(&self, env_name: &str) -> usize {
+        self.env_epochs
+            .get(env_name)
+            .copied()
+            .unwrap_or(self.ilpo.epochs)
+    }
+}
+
+fn ilpo_config(experiment: &IlpoExperiment, env_name: &str, latents: Option<usize>) -> IlpoConfig {
     let epochs = match latents {
         Some(_) => experiment.sweep_epochs.unwrap_or(experiment.ilpo.epochs),
-        None => experiment.ilpo.epochs,
+        None => experiment.main_epochs(env_name),
     };
     IlpoConfig {
         num_latents: latents.or(experiment.ilpo.num_latents),
@@ -433,6 +540,7 @@ fn run_pool(
     experiment: &IlpoExperiment,
     settings: &[Setting],
     num_actions: usize,
+    units: &UnitStore,
     device: &Device,
 ) -> Result<(Vec<Job>, Vec<JobResult>)> {
     let runs = ilpo_runs(experiment, num_actions, settings.len());
@@ -450,13 +558,32 @@ fn run_pool(
             None => format!("scratch/ilpo_{}", job.seed),
             Some(z) => format!("scratch/sweep_{z}_{}", job.seed),
         };
-        train_latent_model(
+        let config = ilpo_config(experiment, &s.env_name, job.latents);
+        let id = job.unit("step1", &s.env_name);
+        let fresh = latent_network(s.observed.space, num_actions, &config)?.init(device);
+        if let Some((record, network)) =
+            units.finished_with_network::<LatentModelRecord, _>(&id, fresh)?
+        {
+            return Ok(LatentModel {
+                network,
+                usage: record.usage,
+                seconds_per_epoch: record.seconds_per_epoch,
+            });
+        }
+        let model = train_latent_model(
             s,
-            &ilpo_config(experiment, job.latents),
+            &config,
             job.seed,
             &s.dir.join(scratch),
+            units.reuses(),
             device,
-        )
+        )?;
+        let record = LatentModelRecord {
+            usage: model.usage.clone(),
+            seconds_per_epoch: model.seconds_per_epoch,
+        };
+        units.record_with_network(&id, &record, &model.network)?;
+        Ok(model)
     })?;
     let mut jobs: Vec<Job> = runs
         .iter()
@@ -479,29 +606,34 @@ fn run_pool(
     let results = parallel_map(&jobs, experiment.workers, |job| match *job {
         Job::Ilpo { run, model } => {
             let s = &settings[run.setting];
-            remap_run(
-                &models[model],
-                &s.env_name,
-                &ilpo_config(experiment, run.latents),
-                run.seed,
-                device,
-            )
-            .map(JobResult::Ilpo)
+            let curve = units.once(&run.unit("ilpo", &s.env_name), || {
+                let config = ilpo_config(experiment, &s.env_name, run.latents);
+                remap_run(&models[model], &s.env_name, &config, run.seed, device)
+            })?;
+            Ok(JobResult::Ilpo(IlpoRun {
+                curve,
+                usage: models[model].usage.clone(),
+                step1_seconds_per_epoch: models[model].seconds_per_epoch,
+            }))
         }
         Job::Bco { setting, seed } => {
             let s = &settings[setting];
-            let make_env = env_factory(&s.env_name);
-            let mut env = make_env();
-            let outcome = train_bco(
-                &s.observed,
-                env.as_mut(),
-                &make_env,
-                &experiment.bco,
-                seed,
-                device,
-                &mut StepProgress::silent(),
-            )?;
-            Ok(JobResult::Bco(outcome.curve))
+            let id = format!("{}_bco_setting{setting}_seed{seed}", s.env_name);
+            let curve = units.once(&id, || {
+                let make_env = env_factory(&s.env_name);
+                let mut env = make_env();
+                let outcome = train_bco(
+                    &s.observed,
+                    env.as_mut(),
+                    &make_env,
+                    &experiment.bco,
+                    seed,
+                    device,
+                    &mut StepProgress::silent(),
+                )?;
+                Ok(outcome.curve)
+            })?;
+            Ok(JobResult::Bco(curve))
         }
     })?;
     Ok((jobs, results))
@@ -658,7 +790,7 @@ fn write_setting(
         steps_to_demo,
         remap_env_steps: experiment.ilpo.remap_env_steps,
         bco_gradient_steps_per_iteration: experiment.bco.gradient_steps,
-        step1_epochs: experiment.ilpo.epochs,
+        step1_epochs: experiment.main_epochs(&setting.env_name),
         step1_seconds_per_epoch,
         latent_usage: ilpo_runs.iter().map(|r| r.usage.clone()).collect(),
         seeds: SeedFigures::default()
@@ -735,6 +867,7 @@ pub fn run(
     ctx: &mut RunContext,
     finished: &mut dyn FnMut(&IlpoSummary) -> Result<()>,
 ) -> Result<IlpoSummary> {
+    let units = UnitStore::open(ctx.out.join("ilpo").join("units"), ctx.resume)?;
     let (root, device, report) = ctx.parts();
     let mut summary = IlpoSummary::new();
     report.heading(
@@ -744,7 +877,7 @@ pub fn run(
     report.paragraph(&format!(
         "ILPO and BCO over {} seeds, {} env steps of interaction each; demonstrations of {} transitions per regime; \
          BC, demonstration and random lines over {} episodes. Bands are 95% confidence intervals of the mean. \
-         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps. ILPO's step 1: {}, {} epochs ({} for the |Z| sweep).",
+         \"ILPO best\" is the highest point of ILPO's mean curve within the {} steps. ILPO's step 1: {}, {} epochs{} ({} for the |Z| sweep).",
         experiment.seeds, experiment.ilpo.remap_env_steps, experiment.demo_transitions, experiment.reference_episodes,
         experiment.ilpo.remap_env_steps,
         if experiment.shared_latent_policy {
@@ -753,17 +886,22 @@ pub fn run(
             "each seed trains its own latent policy network"
         },
         experiment.ilpo.epochs,
+        experiment
+            .env_epochs
+            .iter()
+            .map(|(env, epochs)| format!(", {epochs} on {env}"))
+            .collect::<String>(),
         experiment.sweep_epochs.unwrap_or(experiment.ilpo.epochs),
     ));
     // The experts train side by side, one environment per thread.
     let prepared = parallel_map(&experiment.envs, experiment.workers, |env_name| {
         println!("ILPO experiment on {env_name}: expert, demonstrations, BC");
-        prepare(experiment, env_name, root, device)
+        prepare_once(experiment, env_name, root, &units, device)
     })?;
     for (env_name, settings) in experiment.envs.iter().zip(prepared) {
         println!("ILPO experiment on {env_name}: ILPO and BCO runs");
         let num_actions = make(env_name)?.spec().num_actions();
-        let (jobs, results) = run_pool(experiment, &settings, num_actions, device)?;
+        let (jobs, results) = run_pool(experiment, &settings, num_actions, &units, device)?;
         let mut env_summary = EnvFigures {
             regimes: BTreeMap::new(),
             latent_sweep: None,
@@ -843,6 +981,11 @@ mod tests {
         let full = IlpoExperiment::full();
         assert!(full.shared_latent_policy);
         assert_eq!(full.ilpo.epochs, 1000, "the dissertation's step-1 epochs");
+        assert_eq!(
+            full.bco.gradient_steps, 10_000,
+            "A.4.1.3's steps per iteration"
+        );
+        assert_eq!(full.bc.epochs, 1000, "A.4.1.2's epochs");
         assert_eq!(ilpo_runs(&full, 3, 2).len(), 2 * 50 + 4 * 5);
     }
 
@@ -856,6 +999,7 @@ mod tests {
             sweep_latents: vec![1, 2],
             sweep_seeds: 1,
             sweep_epochs: Some(1),
+            env_epochs: BTreeMap::from([("cartpole".into(), 2)]),
             demo_transitions: 1_000,
             reference_episodes: 2,
             ilpo: IlpoConfig {
@@ -936,6 +1080,10 @@ mod tests {
             "one usage per seed"
         );
         assert!(summary["cartpole"]["latent_sweep"]["1"].is_number());
+        assert_eq!(
+            summary["cartpole"]["noisy"]["step1_epochs"], 2,
+            "the environment's own step-1 epochs"
+        );
         for file in [
             "noisy/returns.png",
             "noisy/curves.csv",

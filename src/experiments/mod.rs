@@ -9,6 +9,7 @@ pub mod platformer;
 pub mod prf;
 pub mod pvo;
 mod report;
+pub mod units;
 
 pub use claims::{Claim, check_claims, write_claims};
 pub use parallel::parallel_map;
@@ -29,6 +30,9 @@ pub struct RunContext<'a> {
     pub out: &'a Path,
     pub device: &'a Device,
     pub report: Report,
+    /// Whether the experiment continues a run in `out`, keeping the units of work it finished
+    /// ([`units::UnitStore`]).
+    pub resume: bool,
 }
 
 impl<'a> RunContext<'a> {
@@ -38,6 +42,7 @@ impl<'a> RunContext<'a> {
             out,
             device,
             report: Report::default(),
+            resume: false,
         }
     }
 

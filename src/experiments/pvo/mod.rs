@@ -10,13 +10,15 @@ pub mod pouring;
 pub mod rl;
 
 use self::rl::{PvoRlExperiment, RlValues, Robustness};
+use super::units::UnitStore;
 use super::{Report, RunContext, one_epoch_plan, parallel_map};
 use crate::Result;
 use crate::data::Demonstrations;
 use crate::figures::plot::{Curve, learning_curves};
 use crate::io::atomic::write_png;
 use crate::pvo::{
-    PvoConfig, mean_spearman, save_value_network, train_value_network, videos_values,
+    PvoConfig, load_value_network, mean_spearman, save_value_network, train_value_network,
+    videos_values,
 };
 use crate::stats::rank_correlation::mean_rho;
 use heat_map::heat_map;
@@ -30,7 +32,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One maze value network's figures (`summary.json`'s `pvo.mazes.<setting>`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MazeValueFigures {
     /// The mean Spearman correlation of the values with the true distances over unseen mazes.
     pub value_spearman: f64,
@@ -42,7 +44,7 @@ pub struct MazeValueFigures {
 }
 
 /// A video value network's figures (`summary.json`'s `pvo.pouring`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VideoValueFigures {
     /// The mean Spearman correlation of the values with time over the unseen videos.
     pub value_spearman: f64,
@@ -213,6 +215,19 @@ pub enum MazeExpert {
     Suboptimal,
 }
 
+/// The folder under `out/pvo` of a maze training: the family, `_suboptimal` for the
+/// sub-optimal expert, `_planner` for the planner.
+fn maze_dir_name(family: MazeFamily, expert: MazeExpert, network: MazeNetwork) -> String {
+    let mut name = family_name(family).to_string();
+    if expert == MazeExpert::Suboptimal {
+        name += "_suboptimal";
+    }
+    if let MazeNetwork::Planner = network {
+        name += "_planner";
+    }
+    name
+}
+
 /// Trains `network` on one maze family's demonstrations, saves it and four heat maps under
 /// `out/pvo/<family>` (`_suboptimal` added for the sub-optimal expert, `_planner` for the
 /// planner), and returns the family's figures with the network.
@@ -224,19 +239,13 @@ pub fn maze_values(
     ctx: &mut RunContext,
 ) -> Result<(MazeValueFigures, ValueNetwork)> {
     let (out, device, report) = ctx.parts();
-    let mut name = family_name(family).to_string();
+    let name = maze_dir_name(family, expert, network);
     let options = match expert {
         MazeExpert::Optimal => ExpertOptions::OPTIMAL,
-        MazeExpert::Suboptimal => {
-            name += "_suboptimal";
-            ExpertOptions::TWO_THIRDS_SUCCESS
-        }
+        MazeExpert::Suboptimal => ExpertOptions::TWO_THIRDS_SUCCESS,
     };
     let config = match network {
-        MazeNetwork::Planner => {
-            name += "_planner";
-            &experiment.obstacle_planner
-        }
+        MazeNetwork::Planner => &experiment.obstacle_planner,
         MazeNetwork::Convolutional => &experiment.maze,
     };
     let dir = out.join("pvo").join(&name);
@@ -399,8 +408,17 @@ fn write_value_table(
     );
 }
 
+/// A finished training's figures and report section: what a resumed run keeps of it (its
+/// network stays where the training saved it).
+#[derive(Serialize, Deserialize)]
+struct SectionOf<F> {
+    figures: F,
+    report: String,
+}
+
 /// Runs the value experiments and returns the `pvo` summary.
 pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummary> {
+    let units = UnitStore::open(ctx.out.join("pvo").join("units"), ctx.resume)?;
     let (out, device, report) = ctx.parts();
     report.heading(2, "PVO: values from observation (chapter 6)");
     let rl_family = experiment.rl.maze.family;
@@ -415,9 +433,19 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         &trainings,
         experiment.workers,
         |&(family, expert, network)| {
-            let mut worker = RunContext::new(out, device);
-            let (summary, value) = maze_values(experiment, family, expert, network, &mut worker)?;
-            Ok((summary, value, worker.report))
+            let id = format!("{family:?}_{expert:?}_{network:?}").to_lowercase();
+            let done = units.once(&id, || {
+                let mut worker = RunContext::new(out, device);
+                let (figures, _) = maze_values(experiment, family, expert, network, &mut worker)?;
+                Ok(SectionOf {
+                    figures,
+                    report: worker.report.text().to_string(),
+                })
+            })?;
+            // The network as the training saved it, whether it trained now or before.
+            let dir = out.join("pvo").join(maze_dir_name(family, expert, network));
+            let value = load_value_network(&dir, device)?;
+            Ok((done.figures, value, Report::from_text(done.report)))
         },
     )?
     .into_iter();
@@ -430,7 +458,16 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
     let (obstacles, obstacles_value) = next();
     let (obstacles_convolutional, _) = next();
     let (suboptimal, suboptimal_value) = next();
-    let pouring = pouring_values(experiment, ctx)?;
+    let pouring = units.once("pouring", || {
+        let mut worker = RunContext::new(out, device);
+        let figures = pouring_values(experiment, &mut worker)?;
+        Ok(SectionOf {
+            figures,
+            report: worker.report.text().to_string(),
+        })
+    })?;
+    report.append(Report::from_text(pouring.report));
+    let pouring = pouring.figures;
     let values = RlValues {
         optimal: match rl_family {
             MazeFamily::Empty => &empty_value,
@@ -443,6 +480,7 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         &values,
         experiment.seed,
         experiment.workers,
+        &units,
         ctx,
     )?;
     write_value_table(
@@ -473,4 +511,83 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         pouring,
         config: experiment.clone(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dqn::DqnConfig;
+
+    /// The quick run's protocol at a size that trains in seconds on NdArray.
+    fn tiny() -> PvoExperiment {
+        let quick = PvoExperiment::quick();
+        let tiny = |config: &PvoConfig| PvoConfig {
+            steps: 3,
+            filters: [2, 2, 2, 2, 2],
+            batch_size: 4,
+            ..config.clone()
+        };
+        PvoExperiment {
+            maze_episodes: 4,
+            unseen_mazes: 1,
+            maze: tiny(&quick.maze),
+            obstacle_planner: tiny(&quick.obstacle_planner),
+            pouring_videos: 2,
+            unseen_videos: 1,
+            pouring: tiny(&quick.pouring),
+            rl: PvoRlExperiment {
+                maze: MazeRlConfig {
+                    dqn: DqnConfig {
+                        learning_starts: 20,
+                        eval_every: 50,
+                        ..maze_dqn(100)
+                    },
+                    ..quick.rl.maze.clone()
+                },
+                seeds: 1,
+            },
+            ..quick
+        }
+    }
+
+    #[test]
+    fn a_resumed_run_keeps_its_finished_trainings_and_gives_the_same_figures() {
+        let device = crate::device::ndarray();
+        let out = tempfile::tempdir().unwrap();
+        let experiment = tiny();
+        let mut first = RunContext::new(out.path(), &device);
+        let summary = serde_json::to_value(run(&experiment, &mut first).unwrap()).unwrap();
+        let units = out.path().join("pvo/units");
+        let recorded = std::fs::read_dir(&units).unwrap().count();
+        assert_eq!(recorded, 4 + 1 + 4, "4 maze trainings, pouring, 4 RL runs");
+
+        let written = |name: &std::ffi::OsStr| {
+            std::fs::metadata(units.join(name))
+                .unwrap()
+                .modified()
+                .unwrap()
+        };
+        let kept: Vec<_> = std::fs::read_dir(&units)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .filter(|name| name != "rl_value_level0_seed0.json")
+            .map(|name| (written(&name), name))
+            .collect();
+
+        // Drop one RL run's record: the resumed run computes only that one again.
+        let dropped = units.join("rl_value_level0_seed0.json");
+        std::fs::remove_file(&dropped).unwrap();
+        let mut resumed = RunContext::new(out.path(), &device);
+        resumed.resume = true;
+        let again = serde_json::to_value(run(&experiment, &mut resumed).unwrap()).unwrap();
+        assert!(
+            dropped.exists(),
+            "the dropped run ran again and was recorded"
+        );
+        for (when, name) in &kept {
+            assert_eq!(written(name), *when, "{name:?} was kept, not written again");
+        }
+        assert_eq!(again, summary);
+        assert_eq!(resumed.report.text(), first.report.text());
+    }
 }

@@ -4,6 +4,7 @@
 
 use super::maze_rl::{MazeRlConfig, maze_rl_run};
 use crate::Result;
+use crate::experiments::units::UnitStore;
 use crate::experiments::{
     ReturnFigures, RunContext, final_returns, mean_curve, parallel_map, success_curve,
 };
@@ -73,9 +74,10 @@ pub fn run(
     values: &RlValues,
     first_seed: u64,
     workers: usize,
+    units: &UnitStore,
     ctx: &mut RunContext,
 ) -> Result<RlFigures> {
-    let runs = train_runs(experiment, values, first_seed, workers, ctx.device)?;
+    let runs = train_runs(experiment, values, first_seed, workers, units, ctx.device)?;
     let maze = &experiment.maze;
     let reached = |r: f64| f64::from(u8::from(maze.reached_goal(r)));
     let mut rl = BTreeMap::new();
@@ -127,6 +129,7 @@ fn train_runs(
     values: &RlValues,
     first_seed: u64,
     workers: usize,
+    units: &UnitStore,
     device: &Device,
 ) -> Result<BTreeMap<&'static str, Vec<Run>>> {
     let mut methods: Vec<(&'static str, PvoRlMethod, Option<&ValueNetwork>)> = vec![
@@ -141,18 +144,20 @@ fn train_runs(
         .flat_map(|method| (0..experiment.seeds as u64).map(move |level| (method, level)))
         .collect();
     let finished = parallel_map(&jobs, workers, |&(method, level)| {
-        let (_, method, value) = methods[method];
+        let (name, method, value) = methods[method];
         let seed = first_seed + level;
-        let outcome = maze_rl_run(
-            &experiment.maze,
-            method,
-            value,
-            level,
-            seed,
-            device,
-            &mut (),
-        )?;
-        Ok(outcome.curve())
+        units.once(&format!("rl_{name}_level{level}_seed{seed}"), || {
+            let outcome = maze_rl_run(
+                &experiment.maze,
+                method,
+                value,
+                level,
+                seed,
+                device,
+                &mut (),
+            )?;
+            Ok(outcome.curve())
+        })
     })?;
     let mut runs: BTreeMap<&'static str, Vec<Run>> = BTreeMap::new();
     for (&(method, _), run) in jobs.iter().zip(finished) {
