@@ -78,6 +78,269 @@ struct Args {
     /// Compute device.
     #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
     device: DeviceChoice,
+    /// Step-1 networks trained by TensorFlow instead of ours: directories that
+    /// `benches/peers/ilpo_step1_tf.py --demos D --export DIR` wrote, one network each (its
+    /// position in the list is its seed).
+    #[arg(long, value_delimiter = ',', value_name = "DIR")]
+    tf_step1: Vec<PathBuf>,
+    /// Take the steps `ilpo_step1_tf.py --demos D --export DIR --steps K` took, from its
+    /// initial parameters (`DIR/init`) on its batches (`DIR/rows.npy`), with step 1's gradients
+    /// and optimizer, and compare the losses and parameters reached with TensorFlow's; then exit.
+    #[arg(long, value_name = "DIR")]
+    replay_tf: Option<PathBuf>,
+}
+
+/// The path of the parameter a module visitor or mapper is at, as `ilpo_step1_tf.py --export`
+/// names files: the field names without enum variants (`embedding.fc1.weight`).
+#[derive(Default)]
+struct ParameterPath(Vec<String>);
+
+impl ParameterPath {
+    /// An enum's variant is entered with the enum as its container: its name is left out.
+    fn enter(&mut self, name: &str, container_type: &str) {
+        self.0.push(if container_type.starts_with("Enum:") {
+            String::new()
+        } else {
+            name.to_string()
+        });
+    }
+
+    fn exit(&mut self) {
+        self.0.pop();
+    }
+
+    /// The file the parameter at this path is exported to, under `dir`.
+    fn file(&self, dir: &Path) -> (String, PathBuf) {
+        let names: Vec<&str> = self
+            .0
+            .iter()
+            .filter(|n| !n.is_empty())
+            .map(String::as_str)
+            .collect();
+        let key = names.join(".");
+        let file = dir.join(format!("{key}.npy"));
+        (key, file)
+    }
+}
+
+/// Replaces every float parameter by its file under `dir` ([`ParameterPath`]).
+struct LoadExported {
+    dir: PathBuf,
+    path: ParameterPath,
+    device: burn::prelude::Device,
+    missing: Vec<String>,
+}
+
+impl burn::module::ModuleMapper for LoadExported {
+    fn enter_module(&mut self, name: &str, container_type: &str) {
+        self.path.enter(name, container_type);
+    }
+
+    fn exit_module(&mut self, _name: &str, _container_type: &str) {
+        self.path.exit();
+    }
+
+    fn map_float<const D: usize>(
+        &mut self,
+        param: burn::module::Param<burn::prelude::Tensor<D>>,
+    ) -> burn::module::Param<burn::prelude::Tensor<D>> {
+        let (key, file) = self.path.file(&self.dir);
+        let Ok(bytes) = std::fs::read(&file) else {
+            self.missing.push(key);
+            return param;
+        };
+        let npy = npyz::NpyFile::new(&bytes[..]).expect("a .npy file");
+        let shape: Vec<usize> = npy.shape().iter().map(|&d| d as usize).collect();
+        let values = npy.into_vec::<f32>().expect("f32 values");
+        let wanted = param.val().dims().to_vec();
+        let count: usize = shape.iter().product();
+        assert_eq!(
+            count,
+            wanted.iter().product::<usize>(),
+            "{key}: exported {shape:?}, the network has {wanted:?}"
+        );
+        let tensor = burn::prelude::Tensor::<D>::from_data(
+            burn::prelude::TensorData::new(values, wanted),
+            &self.device,
+        );
+        let tracked = param.val().is_require_grad();
+        burn::module::Param::initialized(param.id, tensor).set_require_grad(tracked)
+    }
+}
+
+/// `L_min` and `L_exp` of `network` on the demonstrations' first 1,000 transitions (what
+/// `ilpo_step1_tf.py` prints after each epoch).
+fn first_losses(
+    network: &LatentPolicyNetwork,
+    demos: &Demonstrations,
+    device: &burn::prelude::Device,
+) -> [f32; 2] {
+    let (mut states, mut next) = (Vec::new(), Vec::new());
+    'episodes: for episode in &demos.episodes {
+        for pair in episode.observations.windows(2) {
+            if states.len() == 1000 {
+                break 'episodes;
+            }
+            states.push(&pair[0]);
+            next.push(&pair[1]);
+        }
+    }
+    let flat = |o: &[&perceptual_goals::envs::Observation]| {
+        stack(o.iter().copied(), demos.space, device)
+            .map(ObservationBatch::flatten)
+            .expect("one space")
+    };
+    let losses = network.valid().losses(flat(&states), flat(&next));
+    [
+        losses.min.into_scalar::<f32>(),
+        losses.expectation.into_scalar::<f32>(),
+    ]
+}
+
+/// The largest difference between a parameter of `network` and the one exported to `dir`.
+fn largest_difference(network: &LatentPolicyNetwork, dir: &Path) -> f32 {
+    struct Compare<'a> {
+        dir: &'a Path,
+        path: ParameterPath,
+        largest: f32,
+    }
+    impl burn::module::ModuleVisitor for Compare<'_> {
+        fn enter_module(&mut self, name: &str, container_type: &str) {
+            self.path.enter(name, container_type);
+        }
+        fn exit_module(&mut self, _name: &str, _container_type: &str) {
+            self.path.exit();
+        }
+        fn visit_float<const D: usize>(
+            &mut self,
+            param: &burn::module::Param<burn::prelude::Tensor<D>>,
+        ) {
+            let bytes = std::fs::read(self.path.file(self.dir).1).expect("an exported parameter");
+            let theirs = npyz::NpyFile::new(&bytes[..])
+                .expect("a .npy file")
+                .into_vec::<f32>()
+                .expect("f32 values");
+            let ours = param
+                .val()
+                .inner()
+                .try_into_vec_as::<f32>()
+                .expect("floats");
+            for (a, b) in ours.iter().zip(&theirs) {
+                self.largest = self.largest.max((a - b).abs());
+            }
+        }
+    }
+    let mut compare = Compare {
+        dir,
+        path: ParameterPath::default(),
+        largest: 0.0,
+    };
+    network.visit(&mut compare);
+    compare.largest
+}
+
+/// [`Args::replay_tf`]: TensorFlow's steps taken again here, with the hand-written gradients and
+/// [`HostAdam`] as step 1 takes them, and with autodiff and burn's Adam.
+fn replay_tf(dir: &Path, demos: &Demonstrations, actions: usize) -> anyhow::Result<()> {
+    use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+    use perceptual_goals::imitation::ilpo::HostAdam;
+    let device = burn::prelude::Device::flex().autodiff();
+    let config = IlpoConfig::default();
+    let bytes = std::fs::read(dir.join("rows.npy"))?;
+    let rows: Vec<i64> = npyz::NpyFile::new(&bytes[..])?.into_vec()?;
+    let (mut states, mut next) = (Vec::new(), Vec::new());
+    for episode in &demos.episodes {
+        for pair in episode.observations.windows(2) {
+            states.push(&pair[0]);
+            next.push(&pair[1]);
+        }
+    }
+    let batch = |k: usize| {
+        let picked = &rows[k * 32..(k + 1) * 32];
+        let flat = |o: &[&perceptual_goals::envs::Observation]| {
+            stack(picked.iter().map(|&r| o[r as usize]), demos.space, &device)
+                .map(ObservationBatch::flatten)
+                .expect("one space")
+        };
+        (flat(&states), flat(&next))
+    };
+    let expected: Vec<f32> = std::fs::read_to_string(dir.join("check.txt"))?
+        .split_whitespace()
+        .map(str::parse)
+        .collect::<Result<_, _>>()?;
+    let start = exported_step1(&dir.join("init"), demos, actions, &config, &device)?;
+    let steps = rows.len() / 32;
+    let mut hand = start.clone();
+    let mut host = ModuleOptimizer::from(HostAdam::new(0.5, 0.999, 1e-8));
+    let mut auto = start;
+    let mut burns = AdamConfig::new().with_beta_1(0.5).with_epsilon(1e-8).init();
+    for k in 0..steps {
+        let (s, s_next) = batch(k);
+        let (_, grads) = hand
+            .losses_and_gradients(s.clone(), s_next.clone())
+            .expect("a vector network");
+        hand = host.step(config.learning_rate, hand, grads);
+        let losses = auto.losses(s, s_next);
+        let grads =
+            GradientsParams::from_grads((losses.min + losses.expectation).backward(), &auto);
+        auto = burns.step(config.learning_rate, auto, grads);
+    }
+    println!("after {steps} steps from TensorFlow's start, on its batches:");
+    println!(
+        "  TensorFlow: L_min {:.6}, L_exp {:.6}",
+        expected[0], expected[1]
+    );
+    for (name, network) in [
+        ("hand-written + HostAdam", &hand),
+        ("autodiff + burn's Adam", &auto),
+    ] {
+        let [min, exp] = first_losses(network, demos, &device);
+        println!(
+            "  {name}: L_min {min:.6}, L_exp {exp:.6}, largest parameter difference {:.2e}",
+            largest_difference(network, dir)
+        );
+    }
+    Ok(())
+}
+
+/// The network `ilpo_step1_tf.py --export` wrote to `dir`, checked against the losses it
+/// recorded there on the demonstrations' first 1,000 transitions.
+fn exported_step1(
+    dir: &Path,
+    demos: &Demonstrations,
+    actions: usize,
+    config: &IlpoConfig,
+    device: &burn::prelude::Device,
+) -> anyhow::Result<LatentPolicyNetwork> {
+    let fresh = perceptual_goals::imitation::ilpo::latent_network(demos.space, actions, config)?
+        .init(device);
+    let mut loader = LoadExported {
+        dir: dir.to_path_buf(),
+        path: ParameterPath::default(),
+        device: device.clone(),
+        missing: Vec::new(),
+    };
+    let network = fresh.map(&mut loader);
+    anyhow::ensure!(
+        loader.missing.is_empty(),
+        "{}: no file for {:?}",
+        dir.display(),
+        loader.missing
+    );
+    let check = std::fs::read_to_string(dir.join("check.txt"))?;
+    let expected: Vec<f32> = check
+        .split_whitespace()
+        .map(str::parse)
+        .collect::<Result<_, _>>()?;
+    let ours = first_losses(&network, demos, device);
+    for (name, (a, b)) in ["L_min", "L_exp"].iter().zip(ours.iter().zip(&expected)) {
+        anyhow::ensure!(
+            (a - b).abs() <= 1e-4 * b.abs().max(1.0),
+            "{}: {name} {a} here against TensorFlow's {b}: the parameters did not map",
+            dir.display()
+        );
+    }
+    Ok(network)
 }
 
 /// A step-1 network, how it uses its latents, and what its training cost.
@@ -89,6 +352,8 @@ struct Step1 {
     majority_remap_return: f64,
     /// `None` when it was loaded rather than trained.
     seconds_per_epoch: Option<f64>,
+    /// [`first_losses`].
+    losses: [f32; 2],
 }
 
 /// The file a step-1 network of these settings and seed is kept in.
@@ -99,19 +364,33 @@ fn step1_file(dir: &Path, config: &IlpoConfig, seed: u64) -> PathBuf {
     ))
 }
 
+/// Where a step-1 network comes from.
+enum Source<'a> {
+    /// Trained here, kept in (and loaded from) the cache directory when there is one.
+    Trained { cache: Option<&'a Path> },
+    /// Exported by `ilpo_step1_tf.py` into this directory.
+    TensorFlow(&'a Path),
+}
+
 fn step1(
     demos: &Demonstrations,
     env: &str,
     actions: usize,
     config: &IlpoConfig,
     seed: u64,
-    cache: Option<&Path>,
+    source: Source,
     device: &burn::prelude::Device,
 ) -> anyhow::Result<Step1> {
-    let file = cache.map(|dir| step1_file(dir, config, seed));
+    let file = match source {
+        Source::Trained { cache } => cache.map(|dir| step1_file(dir, config, seed)),
+        Source::TensorFlow(_) => None,
+    };
     let fresh = perceptual_goals::imitation::ilpo::latent_network(demos.space, actions, config)?;
-    let (network, seconds_per_epoch) = match &file {
-        Some(file) if file.is_file() => (load_module(fresh.init(device), file)?, None),
+    let (network, seconds_per_epoch) = match (&source, &file) {
+        (Source::TensorFlow(dir), _) => {
+            (exported_step1(dir, demos, actions, config, device)?, None)
+        }
+        (_, Some(file)) if file.is_file() => (load_module(fresh.init(device), file)?, None),
         _ => {
             let scratch =
                 std::env::temp_dir().join(format!("ilpo-fidelity-{}-{seed}", std::process::id()));
@@ -150,6 +429,7 @@ fn step1(
     let make_env = || make(env).expect("made once already");
     let majority_remap_return = evaluate(&make_env, &mut majority, 100, seed).mean();
     Ok(Step1 {
+        losses: first_losses(&network, demos, device),
         seed,
         network,
         usage,
@@ -212,6 +492,42 @@ impl Policy for MajorityRemap {
     }
 }
 
+/// How often, on the demonstrations' states, the learned remapping plays the action the
+/// majority map gives the prior's latent, for each latent the prior picks.
+fn remap_agreement(
+    step1: &Step1,
+    mut policy: perceptual_goals::imitation::ilpo::IlpoPolicy,
+    demos: &Demonstrations,
+    actions: usize,
+    device: &burn::prelude::Device,
+) -> Vec<(usize, f64)> {
+    let mut majority = MajorityRemap {
+        map: majority_actions(&step1.network, demos, actions, device),
+        latent: step1.network.valid(),
+        space: demos.space,
+        device: device.clone(),
+    };
+    let latents = step1.network.num_latents();
+    let (mut seen, mut agreed) = (vec![0usize; latents], vec![0usize; latents]);
+    for episode in &demos.episodes {
+        let observations: Vec<_> = episode.observations.iter().collect();
+        let states = stack(observations.iter().copied(), demos.space, device)
+            .map(ObservationBatch::flatten)
+            .expect("one space");
+        let greedy = majority.latent.greedy_latent(states).into_data();
+        let wanted = majority.act(&observations);
+        let played = policy.act(&observations);
+        for ((z, w), p) in greedy.iter::<i64>().zip(wanted).zip(played) {
+            seen[z as usize] += 1;
+            agreed[z as usize] += usize::from(w == p);
+        }
+    }
+    seen.iter()
+        .zip(&agreed)
+        .map(|(&n, &a)| (n, a as f64 / n.max(1) as f64))
+        .collect()
+}
+
 /// The mean of the curve's points at t = 100..1000.
 fn mean_100_1000(curve: &[CurvePoint]) -> f64 {
     let late: Vec<f64> = curve
@@ -262,14 +578,27 @@ fn main() -> anyhow::Result<()> {
         config.eval_episodes,
     );
     let actions = spec.num_actions();
-    let networks = parallel_map(&args.step1_seeds, args.workers, |&seed| {
+    if let Some(dir) = &args.replay_tf {
+        return replay_tf(dir, &demos, actions);
+    }
+    let seeds: Vec<u64> = if args.tf_step1.is_empty() {
+        args.step1_seeds.clone()
+    } else {
+        (0..args.tf_step1.len() as u64).collect()
+    };
+    let networks = parallel_map(&seeds, args.workers, |&seed| {
         step1(
             &demos,
             &args.env,
             actions,
             &config,
             seed,
-            args.step1_dir.as_deref(),
+            match args.tf_step1.get(seed as usize) {
+                Some(dir) => Source::TensorFlow(dir),
+                None => Source::Trained {
+                    cache: args.step1_dir.as_deref(),
+                },
+            },
             &device,
         )
         .map_err(|e| perceptual_goals::Error::Model(e.to_string()))
@@ -294,7 +623,10 @@ fn main() -> anyhow::Result<()> {
             &device,
             &mut StepProgress::silent(),
         )
-        .map(|outcome| outcome.curve)
+        .map(|outcome| {
+            let agreement = remap_agreement(&networks[i], outcome.policy, &demos, actions, &device);
+            (outcome.curve, agreement)
+        })
     })?;
 
     println!(
@@ -310,7 +642,7 @@ fn main() -> anyhow::Result<()> {
         "s/epoch"
     );
     let (mut means, mut lasts) = (Vec::new(), Vec::new());
-    for (&(i, seed), curve) in runs.iter().zip(&curves) {
+    for (&(i, seed), (curve, agreement)) in runs.iter().zip(&curves) {
         let network = &networks[i];
         let (mean, last) = (
             mean_100_1000(curve),
@@ -337,6 +669,16 @@ fn main() -> anyhow::Result<()> {
             network
                 .seconds_per_epoch
                 .map_or("loaded".into(), |s| format!("{s:.2}")),
+        );
+        let per_latent: Vec<String> = agreement
+            .iter()
+            .map(|(n, share)| format!("{share:.3} of {n}"))
+            .collect();
+        println!(
+            "       remap plays the majority action: {}; on the first 1000 transitions L_min {:.5}, L_exp {:.5}",
+            per_latent.join(", "),
+            network.losses[0],
+            network.losses[1],
         );
     }
     let (mean, interval) = mean_and_interval(&means);
