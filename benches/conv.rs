@@ -1,8 +1,7 @@
 //! Convolution training steps on Flex: forward pass, backward pass and Adam step of the image
-//! networks, each with burn's own convolutions (`burn`, what `PGS_CONV=burn` picks) and with
-//! the default (`fastest`: convolutions as matrix products, transposed ones burn's); ILPO's
-//! network, the one with transposed convolutions, also with both as matrix products (`matmul`,
-//! `PGS_CONV=matmul`). The networks: the Nature CNN on 84x84x3
+//! networks, each with burn's own convolutions (`burn`, what `PGS_CONV=burn` picks), with the
+//! default (`fastest`: the backend extension of `models/src/conv_gemm.rs`) and with the
+//! differentiable `select` and `matmul` route (`matmul`, `PGS_CONV=matmul`). The networks: the Nature CNN on 84x84x3
 //! pictures, the platformer's image ILPO step-1 network (64x64, |Z| = 5), appendix A.3's value
 //! network at full width on 25x25 mazes and appendix A.2's twin towers on 45x45 rooms pictures,
 //! every one at batch 32. `benches/peers/torch_steps.py` times the same steps in PyTorch.
@@ -22,11 +21,7 @@ use std::time::Duration;
 
 const BATCH: usize = 32;
 
-const BURN_AND_FASTEST: &[(&str, ConvImplementation)] = &[
-    ("burn", ConvImplementation::Burn),
-    ("fastest", ConvImplementation::Fastest),
-];
-
+/// Every implementation, each timed on every network.
 const ALL: &[(&str, ConvImplementation)] = &[
     ("burn", ConvImplementation::Burn),
     ("fastest", ConvImplementation::Fastest),
@@ -80,7 +75,7 @@ fn nature_cnn(c: &mut Criterion) {
     let targets = Tensor::<2>::random([BATCH, 6], Distribution::Default, &device);
     train_steps(
         &mut group,
-        BURN_AND_FASTEST,
+        ALL,
         || NatureCnnConfig::new(6).init(&device),
         |net| {
             (net.forward(images.clone()) - targets.clone())
@@ -117,7 +112,7 @@ fn value_network(c: &mut Criterion) {
     let targets = Tensor::<1>::ones([BATCH], &device);
     train_steps(
         &mut group,
-        BURN_AND_FASTEST,
+        ALL,
         || {
             ValueNetworkConfig::new(3, 25, 25)
                 .try_init(&device)
@@ -144,7 +139,7 @@ fn twin_towers(c: &mut Criterion) {
     };
     train_steps(
         &mut group,
-        BURN_AND_FASTEST,
+        ALL,
         || {
             TwinTowersConfig::new(EmbeddingTowerConfig::new(3, 45, 45))
                 .try_init(&device)

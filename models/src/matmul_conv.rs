@@ -1,39 +1,28 @@
-//! Convolutions whose whole training step is matrix products, on the CPU devices.
+//! Which code runs the convolutions: burn's layers, or matrix products over the batch on the
+//! CPU devices.
 //!
 //! burn-flex runs a convolution's forward pass natively but has no backward pass of its own:
 //! burn derives the input gradient as a transposed convolution and the kernel gradient as a
 //! convolution of the input by the output gradient (for an 8x8 stride-4 kernel, a 20x20 kernel
-//! at dilation 4), slow for large kernels: the Nature CNN's first layer trained in 12.4 ms a
-//! step that way against 5.2 ms here (`docs/notes/conv-gemm.md`). Here, with `P` the batch's
-//! patch matrix
-//! (`[batch * out_h * out_w, channels * k_h * k_w]`, one row per output pixel, gathered by one
-//! `select` through a precomputed index, see [`crate::patch_index`]) and `K` the kernel as
-//! `[filters, channels * k_h * k_w]`:
+//! at dilation 4), slow for large kernels. Two routes here replace it with matrix products:
 //!
-//! - forward: `Y = P Kᵀ + b`, one product over the whole batch;
-//! - kernel gradient: `dK = dYᵀ P`, one product; bias gradient: `db = Σ_rows dY`;
-//! - input gradient: `dP = dY K`, folded back onto the picture by the `select`'s backward pass,
-//!   a scatter-add (col2im).
+//! - [`crate::conv_gemm`], a burn backend extension with its own backward pass: a convolution
+//!   is one product over the batch forward, one for the kernel gradient and one, folded back
+//!   (col2im), for the input gradient; a transposed convolution keeps flex's forward pass and
+//!   input gradient and takes its kernel gradient as one product. The default on the CPU
+//!   devices: A.3's full-width value network trains in 93 ms a step against 150 ms with
+//!   burn's layers, the A.2 towers in 115 against 158 (`docs/benchmarks.md`);
+//! - differentiable tensor operations (`PGS_CONV=matmul`): the patches gathered by one
+//!   `select` through a precomputed index ([`crate::patch_index`]) and one `matmul`, whose
+//!   backward passes autodiff derives (the `select`'s is a scatter-add).
 //!
-//! A transposed convolution is the same map read backwards: with `X` the input as
-//! `[batch * h * w, channels_in]` and `K` as `[channels_in, channels_out * k_h * k_w]`, the
-//! output is `X K` scattered-added onto the output picture (`select_assign` with `Add`), and
-//! the backward pass is a gather and two products.
+//! The device decides: on Flex and NdArray the extension runs; on other devices (wgpu, whose
+//! CubeCL kernels have implicit-GEMM gradients of their own) burn's `Conv2d::forward` and
+//! `ConvTranspose2d::forward` do, as they do for grouped layers. The environment variable
+//! `PGS_CONV` overrides the choice for the whole process:
 //!
-//! burn's autodiff derives all of these from `select`, `select_assign` and `matmul`, whose
-//! backward passes burn-flex runs as a scatter-add, a gather and strided GEMMs.
-//!
-//! The device decides: on Flex and NdArray these run where they are the faster (see below); on
-//! other devices (wgpu, whose CubeCL kernels have implicit-GEMM gradients of their own) burn's
-//! `Conv2d::forward` and `ConvTranspose2d::forward` do, as they do for grouped layers. The
-//! environment variable `PGS_CONV` overrides the choice for the whole process:
-//!
-//! - unset (or any other value): [`ConvImplementation::Fastest`], convolutions as matrix
-//!   products and transposed convolutions burn's own. On Flex burn's transposed convolution
-//!   (a native GEMM and col2im per picture) with its derived gradients beat the scatter-add
-//!   and gather through `select`: ILPO's image step took 1.02 s with it against 1.11 s
-//!   (`docs/notes/conv-gemm.md`);
-//! - `PGS_CONV=matmul`: [`ConvImplementation::MatrixProducts`], both as matrix products;
+//! - unset (or any other value): [`ConvImplementation::Fastest`], the extension;
+//! - `PGS_CONV=matmul`: [`ConvImplementation::MatrixProducts`], the differentiable operations;
 //! - `PGS_CONV=burn`: [`ConvImplementation::Burn`], burn's own everywhere.
 //!
 //! So every timing can be taken each way on one build; benchmarks that time them in one
@@ -56,18 +45,10 @@ pub trait MatmulConv {
 pub enum ConvImplementation {
     /// burn's own `Conv2d::forward` and `ConvTranspose2d::forward` (`PGS_CONV=burn`).
     Burn,
-    /// The faster on Flex for each kind of layer: convolutions as matrix products, transposed
-    /// convolutions burn's own (the default).
+    /// The backend extension of [`crate::conv_gemm`] (the default).
     Fastest,
-    /// Both kinds as matrix products (`PGS_CONV=matmul`).
+    /// Differentiable tensor operations: `select` and `matmul` (`PGS_CONV=matmul`).
     MatrixProducts,
-}
-
-/// The two kinds of layer [`MatmulConv`] covers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Layer {
-    Conv,
-    TransposedConv,
 }
 
 /// The environment variable that overrides the implementation: `burn` or `matmul`.
@@ -119,17 +100,28 @@ pub fn set_conv_implementation(choice: ConvImplementation) {
     CHOICE.store(encode(choice), Ordering::Relaxed);
 }
 
-/// Whether `layer` on `device` runs as matrix products: on the CPU devices (Flex, NdArray), as
-/// the implementation in force says.
-pub(crate) fn runs_as_matrix_products(layer: Layer, device: &Device) -> bool {
+/// The code that runs a layer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Route {
+    /// burn's own `forward`.
+    Burn,
+    /// Differentiable tensor operations: patches gathered by `select`, one `matmul`.
+    Gather,
+    /// The backend extension of [`crate::conv_gemm`], with its own backward pass.
+    Gemm,
+}
+
+/// The route of `layer` on `device`: on the CPU devices (Flex, NdArray), as the implementation
+/// in force says; burn's own elsewhere.
+pub(crate) fn route(device: &Device) -> Route {
     if !is_cpu(device) {
-        return false;
+        return Route::Burn;
     }
     keep_freed_memory();
     match conv_implementation() {
-        ConvImplementation::Burn => false,
-        ConvImplementation::Fastest => layer == Layer::Conv,
-        ConvImplementation::MatrixProducts => true,
+        ConvImplementation::Burn => Route::Burn,
+        ConvImplementation::Fastest => Route::Gemm,
+        ConvImplementation::MatrixProducts => Route::Gather,
     }
 }
 
@@ -201,24 +193,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_cpu_devices_pick_by_layer_with_or_without_autodiff() {
+    fn the_cpu_devices_take_the_implementation_in_force_with_or_without_autodiff() {
         #[allow(deprecated)]
         let ndarray = Device::ndarray();
         let choice = conv_implementation();
         for device in [Device::flex(), ndarray] {
             assert!(is_cpu(&device.clone().autodiff()), "{device:?}");
-            for layer in [Layer::Conv, Layer::TransposedConv] {
-                let expected = match choice {
-                    ConvImplementation::Burn => false,
-                    ConvImplementation::Fastest => layer == Layer::Conv,
-                    ConvImplementation::MatrixProducts => true,
-                };
-                assert_eq!(runs_as_matrix_products(layer, &device), expected);
-                assert_eq!(
-                    runs_as_matrix_products(layer, &device.clone().autodiff()),
-                    expected
-                );
-            }
+            let expected = match choice {
+                ConvImplementation::Burn => Route::Burn,
+                ConvImplementation::Fastest => Route::Gemm,
+                ConvImplementation::MatrixProducts => Route::Gather,
+            };
+            assert_eq!(route(&device), expected);
+            assert_eq!(route(&device.clone().autodiff()), expected);
         }
     }
 }

@@ -1,8 +1,10 @@
-//! burn's `Conv2d` as the batch's patches times the kernel: `Y = P Kᵀ + b` (see
-//! [`crate::matmul_conv`]), whose backward pass autodiff derives as `dK = dYᵀ P`, `db = Σ dY`
-//! and the input gradient `dY K` scattered back onto the picture.
+//! burn's `Conv2d` as the batch's patches times the kernel, by either route of
+//! [`crate::matmul_conv`]: the backend extension of [`crate::conv_gemm`], or `Y = P Kᵀ + b`
+//! with `P` gathered by `select`, whose backward pass autodiff derives as `dK = dYᵀ P`,
+//! `db = Σ dY` and the input gradient `dY K` scattered back onto the picture.
 
-use crate::matmul_conv::{Layer, MatmulConv, runs_as_matrix_products};
+use crate::conv_gemm;
+use crate::matmul_conv::{MatmulConv, Route, route};
 use crate::patch_index::PatchGeometry;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
@@ -11,10 +13,14 @@ use burn::prelude::*;
 impl MatmulConv for Conv2d {
     /// Grouped convolutions, and devices other than the CPU ones, run `Conv2d::forward`.
     fn matmul_forward(&self, input: Tensor<4>) -> Tensor<4> {
-        if self.groups != 1 || !runs_as_matrix_products(Layer::Conv, &input.device()) {
+        if self.groups != 1 {
             return self.forward(input);
         }
-        matmul_conv2d(self, input)
+        match route(&input.device()) {
+            Route::Burn => self.forward(input),
+            Route::Gather => matmul_conv2d(self, input),
+            Route::Gemm => gemm_conv2d(self, input),
+        }
     }
 }
 
@@ -72,6 +78,18 @@ fn geometry(conv: &Conv2d, channels: usize, height: usize, width: usize) -> Patc
     }
 }
 
+/// `conv.forward(input)` through [`crate::conv_gemm`]'s extension (the CPU devices, groups of
+/// one only).
+pub(crate) fn gemm_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
+    let [_, channels, height, width] = input.dims();
+    let geometry = geometry(conv, channels, height, width);
+    let output = conv_gemm::conv2d(input, conv.weight.val(), geometry);
+    match &conv.bias {
+        Some(bias) => output + bias.val().reshape([1, -1, 1, 1]),
+        None => output,
+    }
+}
+
 /// `conv.forward(input)` as patches times kernel, whatever the device (groups of one only).
 pub(crate) fn matmul_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
     let [batch, channels, height, width] = input.dims();
@@ -106,6 +124,12 @@ mod tests {
     use burn::nn::conv::Conv2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
+
+    /// One way of running a layer's `forward`.
+    type ConvRoute = fn(&Conv2d, Tensor<4>) -> Tensor<4>;
+
+    /// The two routes of this crate, each compared with burn's `Conv2d::forward`.
+    const ROUTES: [(&str, ConvRoute); 2] = [("gather", matmul_conv2d), ("gemm", gemm_conv2d)];
 
     /// A layer and a batch of pictures; `case` is
     /// `(batch, channels, filters, [height, width], kernel, stride, dilation, padding)`.
@@ -161,10 +185,13 @@ mod tests {
                 &device,
             )
             .require_grad();
-            let expected = conv.forward(pictures.clone());
-            let got = matmul_conv2d(&conv, pictures.clone());
             let bias = conv.bias.as_ref().expect("the layer has a bias");
-            assert_same_training_step(&pictures, &conv.weight, bias, expected, got, &case);
+            for (route, ours) in ROUTES {
+                let expected = conv.forward(pictures.clone());
+                let got = ours(&conv, pictures.clone());
+                let case = (route, &case);
+                assert_same_training_step(&pictures, &conv.weight, bias, expected, got, &case);
+            }
         }
     }
 
@@ -178,9 +205,15 @@ mod tests {
                 .init(&device);
             let pictures = Tensor::<4>::random([1, 1, side, side], Distribution::Default, &device);
             let expected = conv.forward(pictures.clone());
-            let got = matmul_conv2d(&conv, pictures);
-            assert_eq!(got.dims(), expected.dims(), "{kernel} {stride} {side}");
-            assert!(max_difference(got, expected) < 1e-4);
+            for (route, ours) in ROUTES {
+                let got = ours(&conv, pictures.clone());
+                assert_eq!(
+                    got.dims(),
+                    expected.dims(),
+                    "{route} {kernel} {stride} {side}"
+                );
+                assert!(max_difference(got, expected.clone()) < 1e-4, "{route}");
+            }
         }
     }
 
@@ -189,7 +222,7 @@ mod tests {
     fn a_kernel_larger_than_the_picture_is_refused_with_the_shapes() {
         let device = device();
         let conv = Conv2dConfig::new([1, 1], [5, 5]).init(&device);
-        matmul_conv2d(&conv, Tensor::zeros([1, 1, 3, 3], &device));
+        gemm_conv2d(&conv, Tensor::zeros([1, 1, 3, 3], &device));
     }
 
     /// Conv 5x5/2 (padded) -> lrelu -> Conv 3x3/2 -> linear, as the tests' small network.
@@ -201,14 +234,7 @@ mod tests {
     }
 
     impl SmallNet {
-        fn forward(&self, pictures: Tensor<4>, matrix_products: bool) -> Tensor<2> {
-            let conv = |layer: &Conv2d, x: Tensor<4>| {
-                if matrix_products {
-                    matmul_conv2d(layer, x)
-                } else {
-                    layer.forward(x)
-                }
-            };
+        fn forward(&self, pictures: Tensor<4>, conv: ConvRoute) -> Tensor<2> {
             let x = burn::tensor::activation::leaky_relu(conv(&self.first, pictures), 0.2);
             let x = burn::tensor::activation::leaky_relu(conv(&self.second, x), 0.2);
             self.output.forward(x.flatten(1, 3))
@@ -231,12 +257,12 @@ mod tests {
         };
         let pictures = Tensor::<4>::random([4, 3, 15, 15], Distribution::Default, &device);
         let targets = Tensor::<2>::random([4, 2], Distribution::Default, &device);
-        let curve = |matrix_products: bool| {
+        let curve = |conv: ConvRoute| {
             let mut net = net.clone();
             let mut optim = AdamConfig::new().init();
             (0..8)
                 .map(|_| {
-                    let loss = (net.forward(pictures.clone(), matrix_products) - targets.clone())
+                    let loss = (net.forward(pictures.clone(), conv) - targets.clone())
                         .powf_scalar(2.0)
                         .mean();
                     let value = loss.clone().into_scalar::<f32>();
@@ -246,13 +272,16 @@ mod tests {
                 })
                 .collect::<Vec<f32>>()
         };
-        let (burn, ours) = (curve(false), curve(true));
+        let burn = curve(|layer, x| layer.forward(x));
         assert!(burn[7] < 0.5 * burn[0], "the network learns: {burn:?}");
-        for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
-            assert!(
-                (b - o).abs() < 1e-3,
-                "step {step}: {burn:?} against {ours:?}"
-            );
+        for (route, conv) in ROUTES {
+            let ours = curve(conv);
+            for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
+                assert!(
+                    (b - o).abs() < 1e-3,
+                    "{route}, step {step}: {burn:?} against {ours:?}"
+                );
+            }
         }
     }
 }

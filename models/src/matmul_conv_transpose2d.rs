@@ -1,22 +1,28 @@
-//! burn's `ConvTranspose2d` as the input times the kernel folded onto the output: with `X` the
+//! burn's `ConvTranspose2d` with its kernel gradient as one product over the batch
+//! ([`crate::conv_gemm`]), or wholly as the input times the kernel folded onto the output: with `X` the
 //! input as `[batch * h * w, channels_in]` and `K` as `[channels_in, channels_out * k_h * k_w]`,
 //! `Y = col2im(X K) + b`, the scatter-add of [`crate::patch_index`]'s map (see
 //! [`crate::matmul_conv`]). Autodiff derives `dX = gather(dY) Kᵀ` and `dK = Xᵀ gather(dY)`.
 
-use crate::matmul_conv::{Layer, MatmulConv, runs_as_matrix_products};
+use crate::conv_gemm;
+use crate::matmul_conv::{MatmulConv, Route, route};
 use crate::patch_index::PatchGeometry;
+use burn::backend::ops::ConvTransposeOptions;
 use burn::nn::conv::ConvTranspose2d;
 use burn::prelude::*;
 use burn::tensor::IndexingUpdateOp;
 
 impl MatmulConv for ConvTranspose2d {
-    /// Grouped layers, devices other than the CPU ones, and unless `PGS_CONV=matmul` every
-    /// transposed convolution (burn's is the faster on Flex) run `ConvTranspose2d::forward`.
+    /// Grouped layers and devices other than the CPU ones run `ConvTranspose2d::forward`.
     fn matmul_forward(&self, input: Tensor<4>) -> Tensor<4> {
-        if self.groups != 1 || !runs_as_matrix_products(Layer::TransposedConv, &input.device()) {
+        if self.groups != 1 {
             return self.forward(input);
         }
-        matmul_conv_transpose2d(self, input)
+        match route(&input.device()) {
+            Route::Burn => self.forward(input),
+            Route::Gather => matmul_conv_transpose2d(self, input),
+            Route::Gemm => gemm_conv_transpose2d(self, input),
+        }
     }
 }
 
@@ -55,6 +61,29 @@ fn geometry(
         stride: layer.stride,
         dilation: layer.dilation,
         padding_begin: layer.padding,
+    }
+}
+
+/// `layer.forward(input)` through [`crate::conv_gemm`]'s extension: the backend's forward pass
+/// and input gradient, the kernel gradient as one product (the CPU devices, groups of one only).
+pub(crate) fn gemm_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -> Tensor<4> {
+    let [_, channels_in, height, width] = input.dims();
+    assert!(
+        height > 0 && width > 0,
+        "a transposed convolution got an empty {height}x{width} input"
+    );
+    let geometry = geometry(layer, channels_in, height, width);
+    let options = ConvTransposeOptions::new(
+        layer.stride,
+        layer.padding,
+        layer.padding_out,
+        layer.dilation,
+        layer.groups,
+    );
+    let output = conv_gemm::conv_transpose2d(input, layer.weight.val(), options, geometry);
+    match &layer.bias {
+        Some(bias) => output + bias.val().reshape([1, -1, 1, 1]),
+        None => output,
     }
 }
 
@@ -105,6 +134,15 @@ mod tests {
     use burn::nn::conv::ConvTranspose2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
+
+    /// One way of running a layer's `forward`.
+    type LayerRoute = fn(&ConvTranspose2d, Tensor<4>) -> Tensor<4>;
+
+    /// The two routes of this crate, each compared with burn's `ConvTranspose2d::forward`.
+    const ROUTES: [(&str, LayerRoute); 2] = [
+        ("gather", matmul_conv_transpose2d),
+        ("gemm", gemm_conv_transpose2d),
+    ];
 
     /// `(batch, channels_in, channels_out, [height, width], kernel, stride, padding,
     /// padding_out, dilation)`.
@@ -159,10 +197,13 @@ mod tests {
                 &device,
             )
             .require_grad();
-            let expected = layer.forward(input.clone());
-            let got = matmul_conv_transpose2d(&layer, input.clone());
             let bias = layer.bias.as_ref().expect("the layer has a bias");
-            assert_same_training_step(&input, &layer.weight, bias, expected, got, &case);
+            for (route, ours) in ROUTES {
+                let expected = layer.forward(input.clone());
+                let got = ours(&layer, input.clone());
+                let case = (route, &case);
+                assert_same_training_step(&input, &layer.weight, bias, expected, got, &case);
+            }
         }
     }
 
@@ -173,7 +214,7 @@ mod tests {
         let layer = ConvTranspose2dConfig::new([1, 1], [2, 2])
             .with_padding([1, 1])
             .init(&device);
-        matmul_conv_transpose2d(&layer, Tensor::zeros([1, 1, 1, 1], &device));
+        gemm_conv_transpose2d(&layer, Tensor::zeros([1, 1, 1, 1], &device));
     }
 
     #[test]
@@ -191,7 +232,7 @@ mod tests {
             .collect();
         let codes = Tensor::<4>::random([3, 6, 2, 2], Distribution::Default, &device);
         let targets = Tensor::<4>::random([3, 2, 8, 8], Distribution::Default, &device);
-        let curve = |matrix_products: bool| {
+        let curve = |route: LayerRoute| {
             let mut layers = layers.clone();
             let mut optim = AdamConfig::new().init();
             (0..8)
@@ -201,11 +242,7 @@ mod tests {
                         if i > 0 {
                             x = burn::tensor::activation::leaky_relu(x, 0.2);
                         }
-                        x = if matrix_products {
-                            matmul_conv_transpose2d(layer, x)
-                        } else {
-                            layer.forward(x)
-                        };
+                        x = route(layer, x);
                     }
                     let loss = (x - targets.clone()).powf_scalar(2.0).mean();
                     let value = loss.clone().into_scalar::<f32>();
@@ -215,13 +252,16 @@ mod tests {
                 })
                 .collect::<Vec<f32>>()
         };
-        let (burn, ours) = (curve(false), curve(true));
+        let burn = curve(|layer, x| layer.forward(x));
         assert!(burn[7] < 0.8 * burn[0], "the layers learn: {burn:?}");
-        for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
-            assert!(
-                (b - o).abs() < 1e-3,
-                "step {step}: {burn:?} against {ours:?}"
-            );
+        for (name, route) in ROUTES {
+            let ours = curve(route);
+            for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
+                assert!(
+                    (b - o).abs() < 1e-3,
+                    "{name}, step {step}: {burn:?} against {ours:?}"
+                );
+            }
         }
     }
 }
