@@ -149,6 +149,17 @@ pub(crate) mod parity {
         (a - b).abs().max().into_scalar::<f32>()
     }
 
+    /// Asserts that `ours` (a training's losses through `route`) follows `burn`'s step for step
+    /// within 1e-3.
+    pub fn assert_follows_loss_curve(route: &str, burn: &[f32], ours: &[f32]) {
+        for (step, (b, o)) in burn.iter().zip(ours).enumerate() {
+            assert!(
+                (b - o).abs() < 1e-3,
+                "{route}, step {step}: {burn:?} against {ours:?}"
+            );
+        }
+    }
+
     /// Asserts that `got` (this crate's layer on `input`) equals `expected` (burn's), and so
     /// do the gradients of `input`, `weight` and `bias`, to 1e-4.
     pub fn assert_same_training_step(

@@ -120,7 +120,9 @@ pub(crate) fn matmul_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::matmul_conv::parity::{assert_same_training_step, device, max_difference};
+    use crate::matmul_conv::parity::{
+        assert_follows_loss_curve, assert_same_training_step, device, max_difference,
+    };
     use burn::nn::conv::Conv2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
@@ -275,13 +277,7 @@ mod tests {
         let burn = curve(|layer, x| layer.forward(x));
         assert!(burn[7] < 0.5 * burn[0], "the network learns: {burn:?}");
         for (route, conv) in ROUTES {
-            let ours = curve(conv);
-            for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
-                assert!(
-                    (b - o).abs() < 1e-3,
-                    "{route}, step {step}: {burn:?} against {ours:?}"
-                );
-            }
+            assert_follows_loss_curve(route, &burn, &curve(conv));
         }
     }
 }

@@ -130,7 +130,9 @@ pub(crate) fn matmul_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::matmul_conv::parity::{assert_same_training_step, device};
+    use crate::matmul_conv::parity::{
+        assert_follows_loss_curve, assert_same_training_step, device,
+    };
     use burn::nn::conv::ConvTranspose2dConfig;
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
@@ -255,13 +257,7 @@ mod tests {
         let burn = curve(|layer, x| layer.forward(x));
         assert!(burn[7] < 0.8 * burn[0], "the layers learn: {burn:?}");
         for (name, route) in ROUTES {
-            let ours = curve(route);
-            for (step, (b, o)) in burn.iter().zip(&ours).enumerate() {
-                assert!(
-                    (b - o).abs() < 1e-3,
-                    "{name}, step {step}: {burn:?} against {ours:?}"
-                );
-            }
+            assert_follows_loss_curve(name, &burn, &curve(route));
         }
     }
 }
