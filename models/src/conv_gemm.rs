@@ -11,10 +11,11 @@
 //! - kernel gradient: `dK = dY Pᵀ`, one product;
 //! - input gradient: `Kᵀ dY`, one product, folded back onto the pictures (col2im).
 //!
-//! A transposed convolution keeps the backend's forward pass and input gradient (flex's native
-//! transposed convolution and convolution), and takes its kernel gradient as one product too:
-//! `dK = X Q(dY)ᵀ`, with `X` the input as `[channels_in, batch * h * w]` and `Q(dY)` the output
-//! gradient's patch matrix on the input's grid.
+//! A transposed convolution keeps the backend's forward pass (flex's native transposed
+//! convolution) and takes both gradients as one product each from `Q(dY)`, the output
+//! gradient's patch matrix on the input's grid: `dX = K Q(dY)` and `dK = X Q(dY)ᵀ`, with `X`
+//! the input as `[channels_in, batch * h * w]` and `K` as `[channels_in, channels_out * k_h *
+//! k_w]`.
 //!
 //! Without autodiff the same forward passes run. Biases are added by the callers, as ordinary
 //! differentiable tensor operations.
@@ -174,27 +175,32 @@ impl<B: Backend> Backward<B, 2> for Conv2dBackward {
 struct ConvTranspose2dBackward;
 
 impl<B: Backend> Backward<B, 2> for ConvTranspose2dBackward {
-    /// The input, the kernel, the layer's options and its geometry.
-    type State = (
-        FloatTensor<B>,
-        FloatTensor<B>,
-        ConvTransposeOptions<2>,
-        PatchGeometry,
-    );
+    /// The input, the kernel and the layer's geometry.
+    type State = (FloatTensor<B>, FloatTensor<B>, PatchGeometry);
 
     fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
         let [input_node, kernel_node] = ops.parents;
         let output_grad = grads.consume::<B>(&ops.node);
-        let (x, weight, options, geometry) = ops.state;
-        if let Some(node) = kernel_node {
-            let [batch, _, _, _] = dims::<B>(&x);
-            let [channels_in, channels_out, k_h, k_w] = dims::<B>(&weight);
-            let width = x.shape().num_elements() / channels_in;
-            let output_columns = matrix::<B>(
-                geometry.columns(&host_values::<B>(output_grad.clone()), batch),
-                [geometry.patch_len(), width],
-                &x,
+        let (x, weight, geometry) = ops.state;
+        let [batch, _, height, width] = dims::<B>(&x);
+        let [channels_in, channels_out, k_h, k_w] = dims::<B>(&weight);
+        // The output gradient's patches on the input's grid serve both gradients.
+        let output_columns = matrix::<B>(
+            geometry.columns(&host_values::<B>(output_grad), batch),
+            [geometry.patch_len(), batch * height * width],
+            &x,
+        );
+        if let Some(node) = input_node {
+            let kernel = B::float_reshape(
+                weight.clone(),
+                Shape::new([channels_in, geometry.patch_len()]),
             );
+            let input_grad = B::float_matmul(kernel, output_columns.clone());
+            let input_grad =
+                B::float_reshape(input_grad, Shape::new([channels_in, batch, height, width]));
+            grads.register::<B>(node.id, B::float_swap_dims(input_grad, 0, 1));
+        }
+        if let Some(node) = kernel_node {
             let kernel_grad =
                 B::float_matmul(channels_first::<B>(x), B::float_transpose(output_columns));
             let kernel_grad = B::float_reshape(
@@ -202,10 +208,6 @@ impl<B: Backend> Backward<B, 2> for ConvTranspose2dBackward {
                 Shape::new([channels_in, channels_out, k_h, k_w]),
             );
             grads.register::<B>(node.id, kernel_grad);
-        }
-        if let Some(node) = input_node {
-            let input_grad = B::conv_transpose2d_x_backward(weight, output_grad, options);
-            grads.register::<B>(node.id, input_grad);
         }
     }
 }
@@ -245,12 +247,7 @@ impl<B: Backend, C: CheckpointStrategy> ConvGemmBackend for Autodiff<B, C> {
             .stateful()
         {
             OpsKind::Tracked(prep) => {
-                let state = (
-                    x.primitive().clone(),
-                    weight.primitive().clone(),
-                    options.clone(),
-                    geometry,
-                );
+                let state = (x.primitive().clone(), weight.primitive().clone(), geometry);
                 let output =
                     B::conv_transpose2d(x.into_primitive(), weight.into_primitive(), None, options);
                 prep.finish(state, output)
