@@ -9,7 +9,8 @@
 //!
 //! - forward: `Y = K P`, one product; `P` is kept for the backward pass;
 //! - kernel gradient: `dK = dY Pᵀ`, one product;
-//! - input gradient: `Kᵀ dY`, one product, folded back onto the pictures (col2im).
+//! - input gradient: `Kᵀ dY`, one product, folded back onto the pictures (col2im); for
+//!   outputs of 64 pixels or more a picture, flex's transposed convolution is the faster.
 //!
 //! A transposed convolution keeps the backend's forward pass (flex's native transposed
 //! convolution) and takes both gradients as one product each from `Q(dY)`, the output
@@ -140,13 +141,34 @@ fn channels_first<B: Backend>(tensor: FloatTensor<B>) -> FloatTensor<B> {
 struct Conv2dBackward;
 
 impl<B: Backend> Backward<B, 2> for Conv2dBackward {
-    /// The patch matrix, the kernel and the geometry.
-    type State = (FloatTensor<B>, FloatTensor<B>, PatchGeometry);
+    /// The input, its patch matrix, the kernel and the geometry.
+    type State = (
+        FloatTensor<B>,
+        FloatTensor<B>,
+        FloatTensor<B>,
+        PatchGeometry,
+    );
 
     fn backward(self, ops: Ops<Self::State, 2>, grads: &mut Gradients, _: &mut Checkpointer) {
         let [input_node, kernel_node] = ops.parents;
         let output_grad = grads.consume::<B>(&ops.node);
-        let (columns, weight, geometry) = ops.state;
+        let (x, columns, weight, geometry) = ops.state;
+        // Large outputs take flex's input gradient (a product and col2im per picture), small
+        // ones one product over the batch and a fold: ILPO's second layer (16x16 outputs)
+        // trained in 33 ms against 41, the towers' second (3x3) in 5.6 against 9.5.
+        let (native_input_grad, input_node) = match input_node {
+            Some(node) if geometry.small_pixels() >= 64 => (Some(node), None),
+            other => (None, other),
+        };
+        if let Some(node) = native_input_grad {
+            let input_grad = B::conv2d_x_backward(
+                x,
+                weight.clone(),
+                output_grad.clone(),
+                geometry.conv_options(),
+            );
+            grads.register::<B>(node.id, input_grad);
+        }
         let [filters, channels, k_h, k_w] = dims::<B>(&weight);
         let [batch, _, _, _] = dims::<B>(&output_grad);
         let output_grad = channels_first::<B>(output_grad);
@@ -224,10 +246,11 @@ impl<B: Backend, C: CheckpointStrategy> ConvGemmBackend for Autodiff<B, C> {
             .stateful()
         {
             OpsKind::Tracked(prep) => {
+                let input = x.primitive().clone();
                 let kernel = weight.primitive().clone();
                 let (columns, output) =
                     conv2d_forward::<B>(x.into_primitive(), weight.into_primitive(), &geometry);
-                prep.finish((columns, kernel, geometry), output)
+                prep.finish((input, columns, kernel, geometry), output)
             }
             OpsKind::UnTracked(prep) => prep.finish(
                 conv2d_forward::<B>(x.into_primitive(), weight.into_primitive(), &geometry).1,

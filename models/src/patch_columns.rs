@@ -30,6 +30,19 @@ impl PatchGeometry {
         (first..end, (first * stride + offset).saturating_sub(pad))
     }
 
+    /// burn's options for the convolution from the large grid to the small one: the padding
+    /// after each axis is what the last output's taps reach past the grid.
+    pub fn conv_options(&self) -> burn::backend::ops::ConvOptions<2> {
+        let padding = [0, 1].map(|axis| {
+            let reach = (self.small[axis] - 1) * self.stride[axis]
+                + self.dilation[axis] * (self.kernel[axis] - 1)
+                + 1;
+            let begin = self.padding_begin[axis];
+            (begin, reach.saturating_sub(self.large[axis] + begin))
+        });
+        burn::backend::ops::ConvOptions::new_with_padding(self.stride, padding, self.dilation, 1)
+    }
+
     /// The patch matrix of `pictures` (`[batch, channels, large_h, large_w]`, flat) as
     /// `[channels * k_h * k_w, batch * small_h * small_w]`, flat; taps on the padding read 0.
     pub fn columns(&self, pictures: &[f32], batch: usize) -> Vec<f32> {
