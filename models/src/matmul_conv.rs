@@ -9,9 +9,9 @@
 //! - [`crate::conv_gemm`], a burn backend extension with its own backward pass: a convolution
 //!   is one product over the batch forward, one for the kernel gradient and one, folded back
 //!   (col2im), for the input gradient; a transposed convolution keeps flex's forward pass and
-//!   input gradient and takes its kernel gradient as one product. The default on the CPU
-//!   devices: A.3's full-width value network trains in 93 ms a step against 150 ms with
-//!   burn's layers, the A.2 towers in 115 against 158 (`docs/benchmarks.md`);
+//!   takes both gradients as one product each. The default on the CPU
+//!   devices: A.3's full-width value network trains 1.5x as fast as with burn's layers, ILPO's
+//!   image step 1.26x (`docs/benchmarks.md`);
 //! - differentiable tensor operations (`PGS_CONV=matmul`): the patches gathered by one
 //!   `select` through a precomputed index ([`crate::patch_index`]) and one `matmul`, whose
 //!   backward passes autodiff derives (the `select`'s is a scatter-add).
