@@ -1,4 +1,5 @@
-//! Convolution training steps on Flex: forward pass, backward pass and Adam step of the image
+//! Convolution training steps on Flex: forward pass, backward pass and Adam step (the crate's
+//! one-pass `HostAdam` with burn's settings, as DQN trains) of the image
 //! networks, each with burn's own convolutions (`burn`, what `PGS_CONV=burn` picks), with the
 //! default (`fastest`: the backend extension of `models/src/conv_gemm.rs`) and with the
 //! differentiable `select` and `matmul` route (`matmul`, `PGS_CONV=matmul`). The networks: the Nature CNN on 84x84x3
@@ -7,11 +8,12 @@
 //! every one at batch 32. `benches/peers/torch_steps.py` times the same steps in PyTorch.
 
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use burn::tensor::Distribution;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use perceptual_goals::train::HostAdam;
 use perceptual_goals_models::{
     ConvEncoderConfig, ConvImplementation, EmbeddingTowerConfig, GoalPairs,
     LatentPolicyNetworkConfig, NatureCnnConfig, TwinTowersConfig, ValueNetworkConfig,
@@ -57,7 +59,8 @@ fn train_steps<M: Module>(
     for &(name, implementation) in implementations {
         set_conv_implementation(implementation);
         let mut net = build();
-        let mut optim = AdamConfig::new().init();
+        // burn's Adam settings in one pass over host memory, as the DQN trainer takes them.
+        let mut optim = ModuleOptimizer::from(HostAdam::new(0.9, 0.999, 1e-5));
         group.bench_function(name, |b| {
             b.iter(|| {
                 let grads = GradientsParams::from_grads(loss(&net).backward(), &net);

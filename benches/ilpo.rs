@@ -11,8 +11,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use perceptual_goals::data::record_demonstrations;
 use perceptual_goals::envs::make;
 use perceptual_goals::experiments::ilpo::IlpoExperiment;
-use perceptual_goals::imitation::ilpo::{HostAdam, train_latent_policy};
+use perceptual_goals::imitation::ilpo::train_latent_policy;
 use perceptual_goals::rl::policy::RandomPolicy;
+use perceptual_goals::train::HostAdam;
 use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use perceptual_goals_models::{
     ActionRemapNetworkConfig, ConvEncoderConfig, LatentDistance, LatentPolicyNetworkConfig,

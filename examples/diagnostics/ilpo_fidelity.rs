@@ -243,7 +243,7 @@ fn largest_difference(network: &LatentPolicyNetwork, dir: &Path) -> f32 {
 /// [`HostAdam`] as step 1 takes them, and with autodiff and burn's Adam.
 fn replay_tf(dir: &Path, demos: &Demonstrations, actions: usize) -> anyhow::Result<()> {
     use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-    use perceptual_goals::imitation::ilpo::HostAdam;
+    use perceptual_goals::train::HostAdam;
     let device = burn::prelude::Device::flex().autodiff();
     let config = IlpoConfig::default();
     let bytes = std::fs::read(dir.join("rows.npy"))?;

@@ -5,12 +5,13 @@ use crate::rl::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
 use crate::rl::interaction::Interaction;
 use crate::rl::policy::{Greedy, Policy, epsilon_greedy_action};
 use crate::rl::replay::{NStepBatch, ReplayBuffer, Transition};
+use crate::train::HostAdam;
 use crate::train::learner::StepProgress;
 use crate::train::seeding::{RunRng, initialise_seeded, run_rng};
 use crate::{Error, Result};
-use burn::grad_clipping::GradientClippingConfig;
+use burn::grad_clipping::GradientClipping;
 use burn::nn::loss::{HuberLossConfig, Reduction};
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
 use perceptual_goals_models::{
@@ -401,13 +402,14 @@ impl DqnTrainer {
     }
 }
 
-/// Adam with the configured gradient clipping.
+/// burn's Adam (its default betas and epsilon) with the configured gradient clipping, each
+/// parameter updated in one pass over host memory on Flex ([`HostAdam`]): the Nature CNN's
+/// 1.7 M parameters took about 7 ms a step in burn's dozen tensor passes.
 pub(super) fn adam(config: &DqnConfig) -> ModuleOptimizer {
-    AdamConfig::new()
-        .with_grad_clipping(
-            config
-                .max_grad_norm
-                .map(|n| GradientClippingConfig::Norm(n as f32)),
-        )
-        .init()
+    // burn's `AdamConfig` defaults.
+    let optimizer = ModuleOptimizer::from(HostAdam::new(0.9, 0.999, 1e-5));
+    match config.max_grad_norm {
+        Some(norm) => optimizer.with_grad_clipping(GradientClipping::Norm(norm as f32)),
+        None => optimizer,
+    }
 }

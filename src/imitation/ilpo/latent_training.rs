@@ -1,10 +1,10 @@
 //! ILPO step 1 through burn's Learner: the latent policy network trained on `(s, s')` pairs
 //! with `L_min + L_exp` (eq. 42), Adam with beta1 = 0.5.
 
-use super::host_adam::HostAdam;
 use super::{IlpoConfig, latent_network};
 use crate::data::Demonstrations;
 use crate::rl::observations::stack;
+use crate::train::HostAdam;
 use crate::train::learner::{LossOutput, TrainingPlan, loaders, supervised_training};
 use crate::train::seeding::initialise_seeded;
 use crate::{Error, Result};

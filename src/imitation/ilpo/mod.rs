@@ -5,13 +5,11 @@
 //! action causes each latent transition ([`remap_actions`]). The agent then acts with
 //! `a = argmax_a pi_xi(a | z*, s)`, `z* = argmax_z pi(z|s)`.
 
-mod host_adam;
 mod latent_training;
 mod latent_usage;
 mod remap_checkpoint;
 mod remapping;
 
-pub use host_adam::HostAdam;
 pub use latent_training::train_latent_policy;
 pub use latent_usage::{LatentUsage, latent_usage};
 pub use perceptual_goals_models::LatentDistance;
