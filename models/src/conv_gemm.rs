@@ -1,5 +1,5 @@
-//! Convolutions whose forward and backward passes are one matrix product each over the batch,
-//! as a burn backend extension with its own backward pass, on the CPU devices.
+//! Convolutions trained as matrix products over the whole batch, as a burn backend extension
+//! with its own backward pass, on the CPU devices.
 //!
 //! burn-flex runs `conv2d` forward natively (im2col and GEMM, picture by picture) but has no
 //! backward pass of its own: burn derives the kernel gradient as a convolution over swapped
@@ -56,7 +56,7 @@ pub(crate) trait ConvGemmBackend: Backend {
         options: ConvTransposeOptions<2>,
         geometry: PatchGeometry,
     ) -> FloatTensor<Self> {
-        let _ = geometry;
+        let _ = geometry; // only the backward pass needs it
         Self::conv_transpose2d(x, weight, None, options)
     }
 }
@@ -73,7 +73,7 @@ pub(crate) fn conv2d(x: Tensor<4>, weight: Tensor<4>, geometry: PatchGeometry) -
     ))
 }
 
-/// `conv_transpose2d(x, weight)` with its kernel gradient as one product.
+/// `conv_transpose2d(x, weight)` with both gradients as one product each.
 pub(crate) fn conv_transpose2d(
     x: Tensor<4>,
     weight: Tensor<4>,
@@ -153,42 +153,34 @@ impl<B: Backend> Backward<B, 2> for Conv2dBackward {
         let [input_node, kernel_node] = ops.parents;
         let output_grad = grads.consume::<B>(&ops.node);
         let (x, columns, weight, geometry) = ops.state;
-        // Large outputs take flex's input gradient (a product and col2im per picture), small
-        // ones one product over the batch and a fold: ILPO's second layer (16x16 outputs)
-        // trained in 33 ms against 41, the towers' second (3x3) in 5.6 against 9.5.
-        let (native_input_grad, input_node) = match input_node {
-            Some(node) if geometry.small_pixels() >= 64 => (Some(node), None),
-            other => (None, other),
-        };
-        if let Some(node) = native_input_grad {
-            let input_grad = B::conv2d_x_backward(
-                x,
-                weight.clone(),
-                output_grad.clone(),
-                geometry.conv_options(),
-            );
-            grads.register::<B>(node.id, input_grad);
-        }
         let [filters, channels, k_h, k_w] = dims::<B>(&weight);
         let [batch, _, _, _] = dims::<B>(&output_grad);
-        let output_grad = channels_first::<B>(output_grad);
+        let flat_grad = channels_first::<B>(output_grad.clone());
         if let Some(node) = kernel_node {
             let kernel_grad =
-                B::float_matmul(output_grad.clone(), B::float_transpose(columns.clone()));
+                B::float_matmul(flat_grad.clone(), B::float_transpose(columns.clone()));
             let kernel_grad =
                 B::float_reshape(kernel_grad, Shape::new([filters, channels, k_h, k_w]));
             grads.register::<B>(node.id, kernel_grad);
         }
         if let Some(node) = input_node {
-            let kernel = B::float_reshape(weight, Shape::new([filters, geometry.patch_len()]));
-            let columns_grad = B::float_matmul(B::float_transpose(kernel), output_grad);
-            let [height, width] = geometry.large;
-            let folded = geometry.fold_columns(&host_values::<B>(columns_grad), batch);
-            let folded = B::float_from_data(
-                TensorData::new(folded, [channels, batch, height, width]),
-                &columns.device(),
-            );
-            grads.register::<B>(node.id, B::float_swap_dims(folded, 0, 1));
+            // Large outputs take flex's input gradient (a product and col2im per picture),
+            // small ones one product over the batch and a fold: ILPO's second layer (16x16
+            // outputs) trained in 33 ms against 41, the towers' second (3x3) in 5.6 against 9.5.
+            let input_grad = if geometry.small_pixels() >= 64 {
+                B::conv2d_x_backward(x, weight, output_grad, geometry.conv_options())
+            } else {
+                let kernel = B::float_reshape(weight, Shape::new([filters, geometry.patch_len()]));
+                let columns_grad = B::float_matmul(B::float_transpose(kernel), flat_grad);
+                let [height, width] = geometry.large;
+                let folded = geometry.fold_columns(&host_values::<B>(columns_grad), batch);
+                let folded = B::float_from_data(
+                    TensorData::new(folded, [channels, batch, height, width]),
+                    &columns.device(),
+                );
+                B::float_swap_dims(folded, 0, 1)
+            };
+            grads.register::<B>(node.id, input_grad);
         }
     }
 }
