@@ -9,19 +9,22 @@
 //! - [`crate::conv_gemm`], a burn backend extension with its own backward pass: a convolution
 //!   is one product over the batch forward, one for the kernel gradient and one, folded back
 //!   (col2im), for the input gradient; a transposed convolution keeps flex's forward pass and
-//!   takes both gradients as one product each. The default on the CPU
-//!   devices: A.3's full-width value network trains 1.5x as fast as with burn's layers, ILPO's
-//!   image step 1.26x (`docs/benchmarks.md`);
+//!   takes both gradients as one product each;
 //! - differentiable tensor operations (`PGS_CONV=matmul`): the patches gathered by one
 //!   `select` through a precomputed index ([`crate::patch_index`]) and one `matmul`, whose
 //!   backward passes autodiff derives (the `select`'s is a scatter-add).
+//!
+//! The default on the CPU devices is the extension, except for first layers with short patches,
+//! which gather faster: the Nature CNN, A.3's full-width value network and the A.2 towers train
+//! 1.4-1.8x as fast as with burn's layers, ILPO's image step 1.2x (`docs/benchmarks.md`).
 //!
 //! The device decides: on Flex and NdArray the extension runs; on other devices (wgpu, whose
 //! CubeCL kernels have implicit-GEMM gradients of their own) burn's `Conv2d::forward` and
 //! `ConvTranspose2d::forward` do, as they do for grouped layers. The environment variable
 //! `PGS_CONV` overrides the choice for the whole process:
 //!
-//! - unset (or any other value): [`ConvImplementation::Fastest`], the extension;
+//! - unset (or any other value): [`ConvImplementation::Fastest`], the extension (and `select`
+//!   for first layers with short patches);
 //! - `PGS_CONV=matmul`: [`ConvImplementation::MatrixProducts`], the differentiable operations;
 //! - `PGS_CONV=burn`: [`ConvImplementation::Burn`], burn's own everywhere.
 //!
@@ -45,7 +48,8 @@ pub trait MatmulConv {
 pub enum ConvImplementation {
     /// burn's own `Conv2d::forward` and `ConvTranspose2d::forward` (`PGS_CONV=burn`).
     Burn,
-    /// The backend extension of [`crate::conv_gemm`] (the default).
+    /// The backend extension of [`crate::conv_gemm`], `select` for first layers with short
+    /// patches (the default).
     Fastest,
     /// Differentiable tensor operations: `select` and `matmul` (`PGS_CONV=matmul`).
     MatrixProducts,

@@ -19,9 +19,20 @@ impl MatmulConv for Conv2d {
         match route(&input.device()) {
             Route::Burn => self.forward(input),
             Route::Gather => matmul_conv2d(self, input),
+            Route::Gemm if gathers_faster(self, &input) => matmul_conv2d(self, input),
             Route::Gemm => gemm_conv2d(self, input),
         }
     }
+}
+
+/// Whether the `select` route trains `conv` on `input` faster than the extension: for a first
+/// layer (an input outside the graph) with short patches. The Nature CNN's first layer (patches
+/// of 192 values) trained in 7-12 ms that way against 11-20 ms, ILPO's (48) in 14 against 15-17;
+/// with longer patches the extension was as fast (the towers', 363) or faster (A.3's, 768: 12-15
+/// ms against 14-19).
+fn gathers_faster(conv: &Conv2d, input: &Tensor<4>) -> bool {
+    let [_, channels, kernel_h, kernel_w] = conv.weight.dims();
+    !input.is_tracked() && channels * kernel_h * kernel_w < 256
 }
 
 /// `(before, after)` padding of each side, as burn's `Conv2d` computes it (`Same` included).
