@@ -1,4 +1,4 @@
-//! burn's `ConvTranspose2d` with its kernel gradient as one product over the batch
+//! burn's `ConvTranspose2d` with both gradients as one product each over the batch
 //! ([`crate::conv_gemm`]), or wholly as the input times the kernel folded onto the output: with `X` the
 //! input as `[batch * h * w, channels_in]` and `K` as `[channels_in, channels_out * k_h * k_w]`,
 //! `Y = col2im(X K) + b`, the scatter-add of [`crate::patch_index`]'s map (see
@@ -64,8 +64,8 @@ fn geometry(
     }
 }
 
-/// `layer.forward(input)` through [`crate::conv_gemm`]'s extension: the backend's forward pass
-/// and input gradient, the kernel gradient as one product (the CPU devices, groups of one only).
+/// `layer.forward(input)` through [`crate::conv_gemm`]'s extension: the backend's forward pass,
+/// both gradients as one product each (the CPU devices, groups of one only).
 pub(crate) fn gemm_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -> Tensor<4> {
     let [_, channels_in, height, width] = input.dims();
     assert!(
