@@ -60,7 +60,7 @@ fn train_steps<M: Module>(
         set_conv_implementation(implementation);
         let mut net = build();
         // burn's Adam settings in one pass over host memory, as the DQN trainer takes them.
-        let mut optim = ModuleOptimizer::from(HostAdam::new(0.9, 0.999, 1e-5));
+        let mut optim = ModuleOptimizer::from(HostAdam::burn_defaults());
         group.bench_function(name, |b| {
             b.iter(|| {
                 let grads = GradientsParams::from_grads(loss(&net).backward(), &net);

@@ -27,13 +27,18 @@ impl MatmulConv for ConvTranspose2d {
 }
 
 /// The patch geometry of `layer` on `[channels_in, height, width]` inputs, its output the
-/// large grid; panics naming the shapes when the padding crops the whole output.
+/// large grid; panics naming the shapes when the input is empty or the padding crops the whole
+/// output.
 fn geometry(
     layer: &ConvTranspose2d,
     channels_in: usize,
     height: usize,
     width: usize,
 ) -> PatchGeometry {
+    assert!(
+        height > 0 && width > 0,
+        "a transposed convolution got an empty {height}x{width} input"
+    );
     let [kernel_channels, channels_out, _, _] = layer.weight.dims();
     assert_eq!(
         channels_in, kernel_channels,
@@ -68,10 +73,6 @@ fn geometry(
 /// both gradients as one product each (the CPU devices, groups of one only).
 pub(crate) fn gemm_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -> Tensor<4> {
     let [_, channels_in, height, width] = input.dims();
-    assert!(
-        height > 0 && width > 0,
-        "a transposed convolution got an empty {height}x{width} input"
-    );
     let geometry = geometry(layer, channels_in, height, width);
     let options = ConvTransposeOptions::new(
         layer.stride,
@@ -91,10 +92,6 @@ pub(crate) fn gemm_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -
 /// only).
 pub(crate) fn matmul_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -> Tensor<4> {
     let [batch, channels_in, height, width] = input.dims();
-    assert!(
-        height > 0 && width > 0,
-        "a transposed convolution got an empty {height}x{width} input"
-    );
     let geometry = geometry(layer, channels_in, height, width);
     let device = input.device();
     let channels_out = geometry.channels;

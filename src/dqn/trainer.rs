@@ -406,8 +406,7 @@ impl DqnTrainer {
 /// parameter updated in one pass over host memory on Flex ([`HostAdam`]): the Nature CNN's
 /// 1.7 M parameters took about 7 ms a step in burn's dozen tensor passes.
 pub(super) fn adam(config: &DqnConfig) -> ModuleOptimizer {
-    // burn's `AdamConfig` defaults.
-    let optimizer = ModuleOptimizer::from(HostAdam::new(0.9, 0.999, 1e-5));
+    let optimizer = ModuleOptimizer::from(HostAdam::burn_defaults());
     match config.max_grad_norm {
         Some(norm) => optimizer.with_grad_clipping(GradientClipping::Norm(norm as f32)),
         None => optimizer,

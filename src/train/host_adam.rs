@@ -21,6 +21,11 @@ pub struct HostAdam {
 }
 
 impl HostAdam {
+    /// burn's `AdamConfig::new()` settings: betas 0.9 and 0.999, epsilon 1e-5.
+    pub fn burn_defaults() -> Self {
+        Self::new(0.9, 0.999, 1e-5)
+    }
+
     pub fn new(beta_1: f32, beta_2: f32, epsilon: f32) -> Self {
         Self {
             beta_1,
