@@ -133,7 +133,9 @@ fn a_short_dqn_run_reports_a_complete_result() {
     config.dqn.batch_size = 4;
     config.dqn.eval_every = 20;
     let goals = FaceGoals::rendered(Expression::Happiness, &config).unwrap();
-    let run = train_face(RewardKind::Face, &goals, &config, 3, &device(), &mut ()).unwrap();
+    let run = train_face(RewardKind::Face, &goals, &config, 3, &device(), &mut ())
+        .unwrap()
+        .run;
     assert_eq!(run.episodes.len(), 4);
     assert!(
         run.episodes

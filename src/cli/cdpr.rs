@@ -8,6 +8,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
 use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
+use perceptual_goals::experiments::units::UnitStore;
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::module_file::load_module;
 use perceptual_goals::io::run_output::{RunDir, Summary};
@@ -106,7 +107,8 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     }))?;
     let mut ctx = RunContext::new(out.dir(), &device);
     ctx.report.heading(1, &format!("CDPR for {domain} goals"));
-    let result = domain_reward(&experiment, domain, &mut ctx)?;
+    let units = UnitStore::open(out.path("units"), false)?;
+    let result = domain_reward(&experiment, domain, &units, &mut ctx)?;
     ctx.report.write(&out.path("report.md"))?;
     out.write_summary(&Summary {
         method: "cdpr".into(),

@@ -8,7 +8,8 @@ use clap::{Args, ValueEnum};
 use perceptual_goals::data::frames::read_episode;
 use perceptual_goals::envs::face::Expression;
 use perceptual_goals::experiments::prf::face_task::{
-    FaceGoals, FaceRun, FaceTaskConfig, RewardKind, replay, template_distances, train_face,
+    FaceGoals, FaceRun, FaceTaskConfig, RewardKind, TrainedFace, replay, template_distances,
+    train_face,
 };
 use perceptual_goals::figures::image_grid::{grey_to_rgb, image_grid};
 use perceptual_goals::figures::plot::{Curve, learning_curves};
@@ -77,7 +78,8 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
     }))?;
 
     let mut progress = args.run.progress("prf", config.dqn.total_env_steps);
-    let run = train_face(kind, &goals, &config, args.run.seed, &device, &mut progress)?;
+    let TrainedFace { run, network } =
+        train_face(kind, &goals, &config, args.run.seed, &device, &mut progress)?;
     progress.finish();
     let distances = template_distances(&run.episodes, &goals, &config, &device)?;
     let rows: Vec<_> = run.evaluations.iter().map(metrics_row).collect();
@@ -114,7 +116,7 @@ pub fn run(args: PrfArgs) -> anyhow::Result<()> {
         eval_episodes: config.dqn.eval_episodes,
         extra,
     })?;
-    perceptual_goals::io::module_file::save_module(&run.network, &out.path("q_network.bpk"))?;
+    perceptual_goals::io::module_file::save_module(&network, &out.path("q_network.bpk"))?;
     println!(
         "{} with the {} reward: final face {:.3} from the standard goal; wrote {}",
         expression.name(),

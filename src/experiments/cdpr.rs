@@ -2,11 +2,15 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::{RunContext, final_mean, mean_curve, one_epoch_plan, parallel_map, success_curve};
+use super::units::UnitStore;
+use super::{
+    RunContext, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map, success_curve,
+};
 use crate::Result;
 use crate::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
-    level_mazes, random_walk_pictures, reward_map, room_accuracy, train_cdpr, train_ifo,
+    cdpr_towers, ifo_translator, level_mazes, random_walk_pictures, reward_map, room_accuracy,
+    train_cdpr, train_ifo,
 };
 use crate::dqn::{
     DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource,
@@ -18,6 +22,7 @@ use crate::io::atomic::write_png;
 use crate::io::module_file::save_module;
 use crate::rl::evaluation::CurvePoint;
 use crate::rl::schedule::LinearSchedule;
+use crate::stats::statistics::{SeedFigures, mean};
 use burn::prelude::*;
 use image::Rgb;
 use perceptual_goals_envs::Env;
@@ -27,11 +32,14 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One reward's DQN figures (`summary.json`'s `cdpr.rl.<reward>`): the final greedy success
-/// rate over seeds and goals, and per goal.
+/// rate over seeds and goals, per goal, and per seed over the goals (`success_per_seed`,
+/// `success_ci`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RlSuccess {
     pub success: f64,
     pub success_per_goal: Vec<f64>,
+    #[serde(flatten)]
+    pub seeds: SeedFigures,
 }
 
 /// The chapter's figures: `summary.json`'s `cdpr` object.
@@ -114,7 +122,8 @@ impl CdprExperiment {
     }
 
     /// Fewer unseen mazes, half the CDPR steps (1500 reached a `room_accuracy` of 1.000 in both
-    /// domains; handshapes scored 0.654 at 1000), one RL seed per goal and reward.
+    /// domains; handshapes scored 0.654 at 1000), 5 RL seeds per goal and reward (the fewest
+    /// an interval over seeds can decide a claim on).
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
@@ -124,7 +133,7 @@ impl CdprExperiment {
             },
             accuracy_mazes: 20,
             accuracy_samples: 5,
-            seeds: 1,
+            seeds: 5,
             ..full
         }
     }
@@ -181,31 +190,44 @@ pub struct DomainResult {
     pub ifo_room_accuracy: f64,
 }
 
-/// Trains the CDPR and the IFO translator of `domain`, saves them under `out/cdpr/<domain>`,
-/// measures each one's `room_accuracy`, and draws their heat maps of the evaluation goals
-/// (Fig. 16) into the report.
+/// Trains the CDPR and the IFO translator of `domain` (each a unit of `units`: kept when a
+/// run before finished it), saves them under `out/cdpr/<domain>`, measures each one's
+/// `room_accuracy`, and draws their heat maps of the evaluation goals (Fig. 16) into the report.
 pub fn domain_reward(
     experiment: &CdprExperiment,
     domain: GoalDomain,
+    units: &UnitStore,
     ctx: &mut RunContext,
 ) -> Result<DomainResult> {
     let (out, device, report) = ctx.parts();
     let dir = out.join("cdpr").join(domain.name());
     let config = &experiment.cdpr;
-    let towers = train_cdpr(
-        domain,
-        config,
-        &one_epoch_plan(&dir.join("learner")),
-        experiment.seed,
-        device,
+    let towers = units.network_once(
+        &format!("towers_{domain}"),
+        || cdpr_towers(config, device),
+        || {
+            train_cdpr(
+                domain,
+                config,
+                &one_epoch_plan(&dir.join("learner")),
+                experiment.seed,
+                device,
+            )
+        },
     )?;
     save_module(&towers, &dir.join("towers.bpk"))?;
-    let translator = train_ifo(
-        domain,
-        config,
-        &one_epoch_plan(&dir.join("ifo_learner")),
-        experiment.seed,
-        device,
+    let translator = units.network_once(
+        &format!("ifo_translator_{domain}"),
+        || ifo_translator(config, device),
+        || {
+            train_ifo(
+                domain,
+                config,
+                &one_epoch_plan(&dir.join("ifo_learner")),
+                experiment.seed,
+                device,
+            )
+        },
     )?;
     save_module(&translator, &dir.join("ifo_translator.bpk"))?;
     let (cdpr, ifo) = (Cdpr::new(&towers), Ifo::new(&translator));
@@ -410,17 +432,18 @@ pub fn success(eval_return: f64) -> f64 {
 pub fn rl_experiment(
     experiment: &CdprExperiment,
     rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
+    units: &UnitStore,
     ctx: &mut RunContext,
 ) -> Result<BTreeMap<String, RlSuccess>> {
     let (out, device, report) = ctx.parts();
     let choices: Vec<RewardChoice> = std::iter::once(RewardChoice::Standard)
         .chain((0..rewards.len()).map(RewardChoice::Learned))
         .collect();
-    let (jobs, runs) = rl_runs(experiment, rewards, &choices, device)?;
     let name = |choice: RewardChoice| match choice {
         RewardChoice::Standard => "standard".to_string(),
         RewardChoice::Learned(i) => rewards[i].0.clone(),
     };
+    let (jobs, runs) = rl_runs(experiment, rewards, &choices, &name, units, device)?;
     let mut summary = BTreeMap::new();
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &choice in &choices {
@@ -437,11 +460,24 @@ pub fn rl_experiment(
             .map(|goal| final_success(&runs_of(Some(goal))))
             .collect();
         let overall = final_success(&successes);
+        // Seed `i` of every goal together: its share of the goals whose room it ends in.
+        let per_seed: Vec<f64> = (0..experiment.seeds as u64)
+            .map(|i| {
+                let seed_runs: Vec<Vec<CurvePoint>> = jobs
+                    .iter()
+                    .zip(&runs)
+                    .filter(|(job, _)| job.reward == choice && job.seed == experiment.seed + i)
+                    .map(|(_, run)| success_curve(run, success))
+                    .collect();
+                mean(&final_returns(&seed_runs))
+            })
+            .collect();
         summary.insert(
             name(choice),
             RlSuccess {
                 success: overall,
                 success_per_goal: per_goal.clone(),
+                seeds: SeedFigures::default().with("success", per_seed),
             },
         );
         rows.push(
@@ -481,6 +517,8 @@ fn rl_runs(
     experiment: &CdprExperiment,
     rewards: &[(String, &(dyn GoalReward + Sync), GoalDomain)],
     choices: &[RewardChoice],
+    name: &(dyn Fn(RewardChoice) -> String + Sync),
+    units: &UnitStore,
     device: &Device,
 ) -> Result<(Vec<RlJob>, Vec<Vec<CurvePoint>>)> {
     let jobs: Vec<RlJob> = (0..experiment.goals.len())
@@ -499,30 +537,41 @@ fn rl_runs(
             RewardChoice::Standard => None,
             RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
         };
-        let outcome = rl_run(
-            experiment,
-            &experiment.goals[job.goal],
-            reward,
-            job.seed,
-            device,
-            &mut (),
-        )?;
-        Ok(outcome.curve())
+        let id = format!(
+            "rl_{}_goal{}_seed{}",
+            name(job.reward),
+            job.goal + 1,
+            job.seed
+        );
+        units.once(&id, || {
+            let outcome = rl_run(
+                experiment,
+                &experiment.goals[job.goal],
+                reward,
+                job.seed,
+                device,
+                &mut (),
+            )?;
+            Ok(outcome.curve())
+        })
     })?;
     Ok((jobs, runs))
 }
 
 /// The whole chapter: both domains' rewards, then RL with them; `summary.json`'s `cdpr` object.
 pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSummary> {
+    let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
     let mut accuracy = BTreeMap::new();
     let mut ifo_accuracy = BTreeMap::new();
     // The domains share nothing, so their trainings run side by side: one CDPR's steps keep
     // only about 1.2 of the two cores busy.
+    // Each training and each DQN run is a unit: a resumed reproduction keeps those that finished.
+    let units = UnitStore::open(out.join("cdpr").join("units"), resume)?;
     let domains = parallel_map(&GoalDomain::ALL, experiment.workers, |&domain| {
         let mut worker = RunContext::new(out, device);
-        let result = domain_reward(experiment, domain, &mut worker)?;
+        let result = domain_reward(experiment, domain, &units, &mut worker)?;
         Ok((result, worker.report))
     })?;
     let mut trained = Vec::new();
@@ -539,10 +588,55 @@ pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSumm
         rewards.push((name.to_string(), &result.cdpr, result.domain));
         rewards.push((format!("ifo_{name}"), &result.ifo, result.domain));
     }
-    let rl = rl_experiment(experiment, &rewards, ctx)?;
+    let rl = rl_experiment(experiment, &rewards, &units, ctx)?;
     Ok(CdprSummary {
         room_accuracy: accuracy,
         ifo_room_accuracy: ifo_accuracy,
         rl,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::units::assert_a_resume_redoes_only_a_dropped_unit;
+
+    /// The quick run's protocol at a size that trains in seconds on NdArray.
+    fn tiny() -> CdprExperiment {
+        let quick = CdprExperiment::quick();
+        CdprExperiment {
+            cdpr: CdprConfig {
+                steps: 3,
+                batch_size: 4,
+                training_mazes: 4,
+                goal_samples: 3,
+                validation_mazes: 2,
+                validation_goal_samples: 2,
+                validation_pairs: 8,
+                ..quick.cdpr.clone()
+            },
+            accuracy_mazes: 2,
+            accuracy_samples: 1,
+            dqn: DqnConfig {
+                learning_starts: 20,
+                eval_every: 30,
+                ..rooms_dqn(60)
+            },
+            seeds: 1,
+            ..quick
+        }
+    }
+
+    #[test]
+    fn a_resumed_run_keeps_its_finished_units_and_gives_the_same_figures() {
+        let experiment = tiny();
+        // A trained reward is recomputed alone; the DQN runs that used it are kept.
+        let recorded =
+            assert_a_resume_redoes_only_a_dropped_unit("cdpr/units", "towers_speech", |ctx| {
+                run(&experiment, ctx)
+            });
+        // Per domain the towers and IFO's translator (a record and a network each); a DQN run
+        // per goal and reward (standard, 2 CDPRs, 2 IFOs).
+        assert_eq!(recorded, 2 * 2 * 2 + 2 * 5);
+    }
 }

@@ -274,22 +274,31 @@ fn cdpr_claims(summary: &Value, claims: &mut Vec<Claim>) {
             holds: None,
         });
         let success = |reward: &str| figure(summary, &format!("cdpr.rl.{reward}.success"));
+        let per_seed = |reward: &str| seeds(summary, &format!("cdpr.rl.{reward}.success_per_seed"));
+        let difference = per_seed(domain)
+            .zip(per_seed("standard"))
+            .and_then(|(cdpr, standard)| difference_interval(&cdpr, &standard));
         claims.push(Claim {
             experiment: "cdpr",
             claim: format!(
-                "DQN with the {domain} CDPR solves the goals the standard reward does (one seed \
-                 per goal)"
+                "DQN with the {domain} CDPR solves the goals the standard reward does (success \
+                 within {CDPR_SUCCESS_MARGIN} of it)"
             ),
             dissertation: "CDPRs learn as well as the standard reward (Fig. 17)",
             measured: format!(
-                "success {} against {}",
+                "success {} against {}; difference {}",
                 shown(success(domain), 2),
-                shown(success("standard"), 2)
+                shown(success("standard"), 2),
+                shown_interval(difference, 2)
             ),
-            holds: None,
+            holds: difference.and_then(|d| d.at_least(-CDPR_SUCCESS_MARGIN)),
         });
     }
 }
+
+/// How far below the standard reward's success rate (over both goals) a CDPR's may end and
+/// still count as learning "as well": one goal missed in five seeds' ten runs is 0.1.
+const CDPR_SUCCESS_MARGIN: f64 = 0.2;
 
 fn platformer_claims(summary: &Value, claims: &mut Vec<Claim>) {
     for level in ["easy", "hard"] {
@@ -428,5 +437,26 @@ mod tests {
         assert_eq!(prf(json!([0.0, 0.0]), json!([0.0, 0.0])), Some(true));
         assert_eq!(prf(json!([1.0, 1.1]), json!([0.0, 0.0])), Some(false));
         assert_eq!(prf(json!([0.0, 1.0]), json!([0.0, 0.0])), None);
+    }
+
+    #[test]
+    fn a_cdpr_learns_as_well_only_when_its_seeds_end_near_the_standard_rewards() {
+        let cdpr = |handshape: Value| {
+            let summary = json!({ "cdpr": { "rl": {
+                "handshape": { "success_per_seed": handshape },
+                "standard": { "success_per_seed": [1.0, 1.0, 1.0, 1.0, 1.0] } } } });
+            let claims = check_claims(&summary);
+            let rl = claims
+                .iter()
+                .find(|c| c.claim.contains("DQN with the handshape"))
+                .unwrap()
+                .clone();
+            rl.holds
+        };
+        assert_eq!(cdpr(json!([1.0, 1.0, 1.0, 1.0, 1.0])), Some(true));
+        assert_eq!(cdpr(json!([0.5, 0.0, 0.5, 0.5, 0.0])), Some(false));
+        assert_eq!(cdpr(json!([1.0, 0.5, 1.0, 0.0, 1.0])), None);
+        // One seed a goal decides nothing.
+        assert_eq!(cdpr(json!([1.0])), None);
     }
 }

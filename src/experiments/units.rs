@@ -79,6 +79,22 @@ impl UnitStore {
         }
     }
 
+    /// Unit `id`'s network: the one a run before left, loaded into `fresh()`, or else
+    /// `train`'s, recorded.
+    pub fn network_once<M: Module>(
+        &self,
+        id: &str,
+        fresh: impl FnOnce() -> Result<M>,
+        train: impl FnOnce() -> Result<M>,
+    ) -> Result<M> {
+        if let Some(((), network)) = self.finished_with_network(id, fresh()?)? {
+            return Ok(network);
+        }
+        let network = train()?;
+        self.record_with_network(id, &(), &network)?;
+        Ok(network)
+    }
+
     /// Records unit `id` as finished with `record`.
     pub fn record<T: Serialize>(&self, id: &str, record: &T) -> Result<()> {
         write_json(&self.record_path(id), record)?;
@@ -106,6 +122,56 @@ impl UnitStore {
     pub fn dir(&self) -> &Path {
         &self.dir
     }
+}
+
+/// Runs an experiment into a fresh directory, drops unit `dropped`'s record and resumes: the
+/// resumed run must compute that unit again, leave every other unit's files as they were, and
+/// give the same summary and report. Returns how many files the first run recorded.
+#[cfg(test)]
+pub(crate) fn assert_a_resume_redoes_only_a_dropped_unit<S: Serialize>(
+    units_under: &str,
+    dropped: &str,
+    run: impl Fn(&mut super::RunContext) -> Result<S>,
+) -> usize {
+    let device = crate::device::ndarray();
+    let out = tempfile::tempdir().unwrap();
+    let mut first = super::RunContext::new(out.path(), &device);
+    let summary = serde_json::to_value(run(&mut first).unwrap()).unwrap();
+    let units = out.path().join(units_under);
+    let written = |name: &std::ffi::OsStr| {
+        std::fs::metadata(units.join(name))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let names: Vec<_> = std::fs::read_dir(&units)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    let record = units.join(format!("{dropped}.json"));
+    assert!(record.exists(), "{dropped} is a unit: {names:?}");
+    // The dropped unit's files (its record, and its network if it has one) are written again.
+    let of_dropped = |name: &std::ffi::OsStr| Path::new(name).file_stem() == Some(dropped.as_ref());
+    let kept: Vec<_> = names
+        .iter()
+        .filter(|name| !of_dropped(name))
+        .map(|name| (written(name), name.clone()))
+        .collect();
+
+    std::fs::remove_file(&record).unwrap();
+    let mut resumed = super::RunContext::new(out.path(), &device);
+    resumed.resume = true;
+    let again = serde_json::to_value(run(&mut resumed).unwrap()).unwrap();
+    assert!(
+        record.exists(),
+        "the dropped unit ran again and was recorded"
+    );
+    for (when, name) in &kept {
+        assert_eq!(written(name), *when, "{name:?} was kept, not written again");
+    }
+    assert_eq!(again, summary);
+    assert_eq!(resumed.report.text(), first.report.text());
+    names.len()
 }
 
 #[cfg(test)]

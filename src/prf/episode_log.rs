@@ -2,9 +2,10 @@
 //! episode figures (the DQN trainer itself only reports greedy evaluations).
 
 use perceptual_goals_envs::{Env, EnvSpec, Observation, RgbImage, Step};
+use serde::{Deserialize, Serialize};
 
 /// The actions an episode took and the rewards it got.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     pub actions: Vec<usize>,
     pub rewards: Vec<f64>,

@@ -4,11 +4,14 @@
 
 pub mod pvo_runs;
 
+use super::units::UnitStore;
 use super::{Report, RunContext, final_returns, mean_curve, parallel_map, success_curve};
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::figures::plot::{Curve, Reference, learning_curves};
 use crate::imitation::bco::{BcoConfig, train_bco};
-use crate::imitation::ilpo::{IlpoConfig, LatentDistance, remap_actions, train_latent_policy};
+use crate::imitation::ilpo::{
+    IlpoConfig, LatentDistance, latent_network, remap_actions, train_latent_policy,
+};
 use crate::pvo::PvoRlMethod;
 use crate::rl::evaluation::{CurvePoint, evaluate};
 use crate::rl::observations::stack;
@@ -130,14 +133,14 @@ impl PlatformerExperiment {
         }
     }
 
-    /// `--quick`: 32x32 pictures (a quarter of the convolutions' work), 2 seeds, 30
+    /// `--quick`: 32x32 pictures (a quarter of the convolutions' work), 5 seeds, 30
     /// demonstrations, 3 step-1 epochs, batches of 32, BCO's gradient steps 200 a network and
     /// iteration, and evaluations every 1000-1100 steps; the same 2200 environment steps.
     pub fn quick() -> Self {
         let full = Self::full();
         Self {
             image_side: 32,
-            seeds: 2,
+            seeds: 5,
             demo_episodes: 30,
             expert_levels: 50,
             speed_steps: 50_000,
@@ -221,6 +224,24 @@ enum Training {
     Pvo(PvoRlMethod, u64),
 }
 
+impl Training {
+    /// The run's unit id: `ilpo_easy_seed0`, `pvo_shaping_level1`.
+    fn unit(&self, settings: &[LevelSetting]) -> String {
+        match *self {
+            Training::Imitation {
+                level,
+                is_ilpo,
+                seed,
+            } => format!(
+                "{}_{}_seed{seed}",
+                if is_ilpo { "ilpo" } else { "bco" },
+                settings[level].difficulty.name()
+            ),
+            Training::Pvo(method, level) => format!("pvo_{}_level{level}", method.name()),
+        }
+    }
+}
+
 /// One method's success on one level (`summary.json`'s `platformer.<method>.<level>`): the
 /// mean curve's last point, and each seed's with their interval.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -245,11 +266,19 @@ pub struct PlatformerSummary {
 
 /// Runs everything, writes figures under `out/platformer/` and returns the figures.
 pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<PlatformerSummary> {
+    let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
     let dir = out.join("platformer");
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    let steps_per_second = environment_speed(experiment.speed_steps)?;
-    let expert_success_easy = expert_success(experiment)?;
+    // Each step-1 network, the PVO value network and each run of stage 2 is a unit: a resumed
+    // reproduction keeps those that finished.
+    let units = UnitStore::open(dir.join("units"), resume)?;
+    let (steps_per_second, expert_success_easy) = units.once("environment", || {
+        Ok((
+            environment_speed(experiment.speed_steps)?,
+            expert_success(experiment)?,
+        ))
+    })?;
     report.heading(2, "Platformer: ILPO and BCO from observation (ch. 7.3.5)");
     report.paragraph(&format!(
         "Environment speed with rendering (64x64, random actions, one core): {steps_per_second:.0} \
@@ -262,7 +291,7 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
         settings,
         references,
         pvo,
-    } = stage1(experiment, out, device)?;
+    } = stage1(experiment, out, &units, device)?;
 
     // Stage 2: every remapping, BCO and DQN run, side by side.
     let trainings: Vec<Training> = (0..settings.len())
@@ -281,20 +310,22 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
                 .map(|(method, level)| Training::Pvo(method, level)),
         )
         .collect();
-    let curves = parallel_map(&trainings, experiment.workers, |&training| match training {
-        Training::Imitation {
-            level,
-            is_ilpo,
-            seed,
-        } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
-        Training::Pvo(method, level) => pvo_runs::dqn_run(
-            &experiment.pvo,
-            &pvo,
-            method,
-            level,
-            experiment.seed + level,
-            device,
-        ),
+    let curves = parallel_map(&trainings, experiment.workers, |&training| {
+        units.once(&training.unit(&settings), || match training {
+            Training::Imitation {
+                level,
+                is_ilpo,
+                seed,
+            } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
+            Training::Pvo(method, level) => pvo_runs::dqn_run(
+                &experiment.pvo,
+                &pvo,
+                method,
+                level,
+                experiment.seed + level,
+                device,
+            ),
+        })
     })?;
 
     let (mut ilpo, mut bco, mut rows) = (BTreeMap::new(), BTreeMap::new(), Vec::new());
@@ -467,7 +498,12 @@ struct Stage1 {
 /// Stage 1: demonstrations and one step-1 latent network per level, shared by its seeds (as
 /// the dissertation's code loads one step-1 checkpoint for every remapping run), PVO's value
 /// network and the reference lines, side by side, the longest first.
-fn stage1(experiment: &PlatformerExperiment, out: &Path, device: &Device) -> Result<Stage1> {
+fn stage1(
+    experiment: &PlatformerExperiment,
+    out: &Path,
+    units: &UnitStore,
+    device: &Device,
+) -> Result<Stage1> {
     let preparations = [
         Preparation::Level(Difficulty::Hard),
         Preparation::Level(Difficulty::Easy),
@@ -476,7 +512,7 @@ fn stage1(experiment: &PlatformerExperiment, out: &Path, device: &Device) -> Res
         Preparation::References(Difficulty::Hard),
     ];
     let prepared = parallel_map(&preparations, experiment.workers, |preparation| {
-        prepare(experiment, preparation, out, device)
+        prepare(experiment, preparation, out, units, device)
     })?;
     let (mut settings, mut references, mut pvo) = (Vec::new(), Vec::new(), None);
     for outcome in prepared {
@@ -500,16 +536,18 @@ fn prepare(
     experiment: &PlatformerExperiment,
     preparation: &Preparation,
     out: &Path,
+    units: &UnitStore,
     device: &Device,
 ) -> Result<Prepared> {
     Ok(match *preparation {
         Preparation::Level(difficulty) => Prepared::Level(Box::new(level_setting(
-            experiment, difficulty, out, device,
+            experiment, difficulty, out, units, device,
         )?)),
         Preparation::Pvo => Prepared::Pvo(Box::new(pvo_runs::prepare(
             &experiment.pvo,
             &experiment.game(),
             out,
+            units,
             device,
         )?)),
         Preparation::References(difficulty) => Prepared::References(
@@ -524,6 +562,7 @@ fn level_setting(
     experiment: &PlatformerExperiment,
     difficulty: Difficulty,
     out: &Path,
+    units: &UnitStore,
     device: &Device,
 ) -> Result<LevelSetting> {
     let started = Instant::now();
@@ -545,7 +584,11 @@ fn level_setting(
         resume: false,
     };
     let actions = env.spec().num_actions();
-    let latent = train_latent_policy(&demos, actions, &experiment.ilpo, &plan, 0, device)?;
+    let latent = units.network_once(
+        &format!("step1_{}", difficulty.name()),
+        || Ok(latent_network(demos.space, actions, &experiment.ilpo)?.init(device)),
+        || train_latent_policy(&demos, actions, &experiment.ilpo, &plan, 0, device),
+    )?;
     println!(
         "  platformer, {} level: {} demonstrated transitions, ILPO step 1 in {:.0} s",
         difficulty.name(),
@@ -747,12 +790,12 @@ fn frame_in_yellow(picture: &mut RgbImage) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiments::units::assert_a_resume_redoes_only_a_dropped_unit;
 
-    #[test]
-    fn a_tiny_run_writes_every_summary_key_and_figure() {
-        let device = crate::device::ndarray();
+    /// The protocol at a size that runs in seconds on NdArray.
+    fn tiny() -> PlatformerExperiment {
         let full = PlatformerExperiment::full();
-        let experiment = PlatformerExperiment {
+        PlatformerExperiment {
             image_side: 16,
             // Long enough for the expert to reach the coin (the value network learns from those).
             max_steps: 200,
@@ -805,7 +848,13 @@ mod tests {
             },
             workers: 2,
             seed: 0,
-        };
+        }
+    }
+
+    #[test]
+    fn a_tiny_run_writes_every_summary_key_and_figure() {
+        let device = crate::device::ndarray();
+        let experiment = tiny();
         let root = tempfile::tempdir().unwrap();
         let mut ctx = RunContext::new(root.path(), &device);
         // The figures as summary.json holds them.
@@ -843,5 +892,18 @@ mod tests {
                 "missing {file}"
             );
         }
+    }
+
+    #[test]
+    fn a_resumed_run_keeps_its_finished_units_and_gives_the_same_figures() {
+        let experiment = tiny();
+        // A step-1 network is recomputed alone; the runs of stage 2 that used it are kept.
+        let recorded =
+            assert_a_resume_redoes_only_a_dropped_unit("platformer/units", "step1_hard", |ctx| {
+                run(&experiment, ctx)
+            });
+        // The environment's figures, two step-1 networks (a record and a network each), the
+        // value network, 2 levels x (ILPO, BCO) and 2 DQN runs.
+        assert_eq!(recorded, 1 + 2 * 2 + 1 + 4 + 2);
     }
 }

@@ -6,12 +6,14 @@ use crate::Result;
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::dqn::{DqnConfig, NetworkConfig};
 use crate::experiments::pvo::maze_rl::maze_dqn;
+use crate::experiments::units::UnitStore;
 use crate::experiments::{
     Report, ReturnFigures, RunContext, mean_curve, one_epoch_plan, parallel_map,
 };
 use crate::figures::plot::{Curve, learning_curves};
 use crate::pvo::{
-    PvoConfig, PvoRlMethod, PvoRlSetup, pvo_dqn_run, train_value_network, videos_values,
+    PvoConfig, PvoRlMethod, PvoRlSetup, load_value_network, pvo_dqn_run, save_value_network,
+    train_value_network, videos_values,
 };
 use crate::rl::evaluation::CurvePoint;
 use crate::stats::rank_correlation::mean_rho;
@@ -53,7 +55,7 @@ impl PlatformerPvoExperiment {
     }
 
     /// 100 expert levels, the narrowed value network of the quick maze runs for 4,000 steps,
-    /// and a fully connected Q-network on the 32x32 pictures: sparse against shaping, 3 seeds
+    /// and a fully connected Q-network on the 32x32 pictures: sparse against shaping, 5 seeds
     /// of 30,000 environment steps.
     pub fn quick() -> Self {
         Self {
@@ -66,7 +68,7 @@ impl PlatformerPvoExperiment {
                 ..PvoConfig::default()
             },
             methods: vec![PvoRlMethod::Sparse, PvoRlMethod::Shaping],
-            seeds: 3,
+            seeds: 5,
             dqn: platformer_dqn(30_000, NetworkConfig::Mlp { hidden: vec![256] }),
         }
     }
@@ -110,16 +112,23 @@ pub fn prepare(
     experiment: &PlatformerPvoExperiment,
     game: &PlatformerConfig,
     out: &Path,
+    units: &UnitStore,
     device: &Device,
 ) -> Result<PvoPreparation> {
     let demos = successful_demonstrations(experiment.demo_levels, game)?;
-    let value = train_value_network(
-        &demos,
-        &experiment.value,
-        &one_epoch_plan(&out.join("platformer/pvo_value")),
-        0,
-        device,
-    )?;
+    let value_dir = out.join("platformer/pvo_value");
+    units.once("pvo_value", || {
+        let value = train_value_network(
+            &demos,
+            &experiment.value,
+            &one_epoch_plan(&value_dir),
+            0,
+            device,
+        )?;
+        save_value_network(&value, &value_dir)
+    })?;
+    // The network as the training saved it, whether it trained now or before.
+    let value = load_value_network(&value_dir, device)?;
     // Seed i plays unseen level i: `FixedReset` replays reset seed i, level i of the set.
     let unseen = PlatformerConfig {
         split: LevelSplit::Test,
@@ -209,8 +218,10 @@ pub fn run(
     workers: usize,
     ctx: &mut RunContext,
 ) -> Result<PlatformerPvoFigures> {
+    let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
-    let prepared = prepare(experiment, game, out, device)?;
+    let units = UnitStore::open(out.join("platformer/units"), resume)?;
+    let prepared = prepare(experiment, game, out, &units, device)?;
     let finished = parallel_map(&runs(experiment), workers, |&(method, level)| {
         dqn_run(experiment, &prepared, method, level, level, device)
     })?;

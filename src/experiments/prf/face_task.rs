@@ -299,8 +299,9 @@ pub fn face_env(
     }
 }
 
-/// What one training run produced.
-#[derive(Debug, Clone)]
+/// What one training run produced, its network aside: enough to draw every figure again, so a
+/// reproduction keeps it as a finished unit.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FaceRun {
     pub kind: RewardKind,
     pub expression: Expression,
@@ -315,7 +316,13 @@ pub struct FaceRun {
     pub final_state: FaceState,
     pub goal_state_distance: f64,
     pub env_steps: usize,
-    /// The online network at the end of training (the greedy policy above).
+}
+
+/// A training run and its online network at the end of training (the greedy policy whose
+/// actions the run records).
+#[derive(Debug, Clone)]
+pub struct TrainedFace {
+    pub run: FaceRun,
     pub network: QNetwork,
 }
 
@@ -327,7 +334,7 @@ pub fn train_face(
     seed: u64,
     device: &Device,
     monitor: &mut dyn DqnMonitor,
-) -> Result<FaceRun> {
+) -> Result<TrainedFace> {
     let mut env = EpisodeLog::new(face_env(kind, goals, config, true, device)?);
     let spec = env.spec();
     // Built once here so that errors surface before training; the trainer's callback cannot fail.
@@ -370,7 +377,7 @@ pub fn train_face(
         }
     }
     let final_state = replay(goals.expression, config, &greedy_actions)?.1;
-    Ok(FaceRun {
+    let run = FaceRun {
         kind,
         expression: goals.expression,
         seed,
@@ -380,6 +387,9 @@ pub fn train_face(
         greedy_actions,
         final_state,
         env_steps: outcome.env_steps,
+    };
+    Ok(TrainedFace {
+        run,
         network: outcome.last,
     })
 }

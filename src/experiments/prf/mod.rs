@@ -3,6 +3,7 @@
 
 pub mod face_task;
 
+use super::units::UnitStore;
 use super::{Report, RunContext, mean_curve, parallel_map};
 use crate::Result;
 use crate::figures::image_grid::{grey_to_rgb, image_grid};
@@ -55,11 +56,12 @@ impl PrfExperiment {
         }
     }
 
-    /// Fewer episodes and runs, the same settings otherwise.
+    /// Fewer episodes, the same settings otherwise; 5 runs, the fewest an interval over seeds
+    /// can decide a claim on.
     pub fn quick() -> Self {
         Self {
             task: FaceTaskConfig::appendix(600),
-            seeds: 2,
+            seeds: 5,
             smoothing: 20,
             ..Self::full()
         }
@@ -73,6 +75,18 @@ struct Job {
     label: &'static str,
     task: FaceTaskConfig,
     seed: u64,
+}
+
+impl Job {
+    /// The training's unit id: `happiness_motion_seed0`.
+    fn unit(&self) -> String {
+        format!(
+            "{}_{}_seed{}",
+            self.expression.name(),
+            self.label,
+            self.seed
+        )
+    }
 }
 
 /// The runs of the experiment: every reward for both expressions, and the faster-decaying
@@ -155,9 +169,13 @@ pub fn run(experiment: &PrfExperiment, ctx: &mut RunContext) -> Result<PrfSummar
 
     let jobs = jobs(experiment);
     let device = ctx.device;
+    // Each training is a unit: a resumed reproduction keeps the runs that finished.
+    let units = UnitStore::open(ctx.out.join("prf").join("units"), ctx.resume)?;
     let runs = parallel_map(&jobs, experiment.workers, |job| {
         let goal = &goals[expression_index(job.expression)];
-        train_face(job.kind, goal, &job.task, job.seed, device, &mut ())
+        units.once(&job.unit(), || {
+            Ok(train_face(job.kind, goal, &job.task, job.seed, device, &mut ())?.run)
+        })
     })?;
 
     let (mut goal_state_distance, mut goal_state_distance_seeds) =
@@ -405,4 +423,45 @@ fn goal_figure(
         "prf_goals.png",
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dqn::DqnConfig;
+    use crate::experiments::units::assert_a_resume_redoes_only_a_dropped_unit;
+
+    /// The quick run's protocol at a size that trains in seconds: one seed, 200 env steps a run.
+    fn tiny() -> PrfExperiment {
+        let quick = PrfExperiment::quick();
+        PrfExperiment {
+            task: FaceTaskConfig {
+                reward_standardisation_steps: 20,
+                dqn: DqnConfig {
+                    total_env_steps: 200,
+                    learning_starts: 50,
+                    buffer_capacity: 1000,
+                    eval_every: 100,
+                    eval_episodes: 1,
+                    ..quick.task.dqn.clone()
+                },
+                ..quick.task.clone()
+            },
+            seeds: 1,
+            smoothing: 2,
+            ..quick
+        }
+    }
+
+    #[test]
+    fn a_resumed_run_keeps_its_finished_trainings_and_gives_the_same_figures() {
+        let experiment = tiny();
+        let recorded = assert_a_resume_redoes_only_a_dropped_unit(
+            "prf/units",
+            "surprise_motion_fast_decay_seed0",
+            |ctx| run(&experiment, ctx),
+        );
+        // Both expressions x 3 rewards, and the faster-decaying motion template.
+        assert_eq!(recorded, 2 * 3 + 1);
+    }
 }

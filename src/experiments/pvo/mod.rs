@@ -154,7 +154,7 @@ impl PvoExperiment {
     /// The obstacle planner for 2,000 steps; A.3's network narrowed (filters 16-32-32-32-32)
     /// with fewer steps, for two CPU cores; on the 25x25 maze pictures also smaller kernels
     /// (5-3-3-2-1), four times faster a step, and Adam 1e-3 (at 3e-4 the maze values had not
-    /// left their plateau by 8,000 steps); RL with 3 seeds of 6,000 env steps.
+    /// left their plateau by 8,000 steps); RL with 5 seeds of 6,000 env steps.
     pub fn quick() -> Self {
         let full = Self::full();
         let narrow = PvoConfig {
@@ -183,7 +183,7 @@ impl PvoExperiment {
                     dqn: maze_dqn(6_000),
                     ..full.rl.maze.clone()
                 },
-                seeds: 3,
+                seeds: 5,
             },
             ..full
         }
@@ -517,6 +517,7 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
 mod tests {
     use super::*;
     use crate::dqn::DqnConfig;
+    use crate::experiments::units::assert_a_resume_redoes_only_a_dropped_unit;
 
     /// The quick run's protocol at a size that trains in seconds on NdArray.
     fn tiny() -> PvoExperiment {
@@ -552,42 +553,13 @@ mod tests {
 
     #[test]
     fn a_resumed_run_keeps_its_finished_trainings_and_gives_the_same_figures() {
-        let device = crate::device::ndarray();
-        let out = tempfile::tempdir().unwrap();
         let experiment = tiny();
-        let mut first = RunContext::new(out.path(), &device);
-        let summary = serde_json::to_value(run(&experiment, &mut first).unwrap()).unwrap();
-        let units = out.path().join("pvo/units");
-        let recorded = std::fs::read_dir(&units).unwrap().count();
-        assert_eq!(recorded, 4 + 1 + 4, "4 maze trainings, pouring, 4 RL runs");
-
-        let written = |name: &std::ffi::OsStr| {
-            std::fs::metadata(units.join(name))
-                .unwrap()
-                .modified()
-                .unwrap()
-        };
-        let kept: Vec<_> = std::fs::read_dir(&units)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .filter(|name| name != "rl_value_level0_seed0.json")
-            .map(|name| (written(&name), name))
-            .collect();
-
         // Drop one RL run's record: the resumed run computes only that one again.
-        let dropped = units.join("rl_value_level0_seed0.json");
-        std::fs::remove_file(&dropped).unwrap();
-        let mut resumed = RunContext::new(out.path(), &device);
-        resumed.resume = true;
-        let again = serde_json::to_value(run(&experiment, &mut resumed).unwrap()).unwrap();
-        assert!(
-            dropped.exists(),
-            "the dropped run ran again and was recorded"
+        let recorded = assert_a_resume_redoes_only_a_dropped_unit(
+            "pvo/units",
+            "rl_value_level0_seed0",
+            |ctx| run(&experiment, ctx),
         );
-        for (when, name) in &kept {
-            assert_eq!(written(name), *when, "{name:?} was kept, not written again");
-        }
-        assert_eq!(again, summary);
-        assert_eq!(resumed.report.text(), first.report.text());
+        assert_eq!(recorded, 4 + 1 + 4, "4 maze trainings, pouring, 4 RL runs");
     }
 }
