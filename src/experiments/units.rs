@@ -87,8 +87,8 @@ impl UnitStore {
         fresh: impl FnOnce() -> Result<M>,
         train: impl FnOnce() -> Result<M>,
     ) -> Result<M> {
-        if let Some(((), network)) = self.finished_with_network(id, fresh()?)? {
-            return Ok(network);
+        if self.finished::<()>(id)?.is_some() {
+            return load_module(fresh()?, &self.network_path(id));
         }
         let network = train()?;
         self.record_with_network(id, &(), &network)?;
