@@ -447,29 +447,26 @@ pub fn rl_experiment(
     let mut summary = BTreeMap::new();
     let (mut curves, mut rows) = (Vec::new(), Vec::new());
     for &choice in &choices {
-        let runs_of = |goal: Option<usize>| -> Vec<Vec<CurvePoint>> {
+        // This reward's success curves, of the runs `keep` picks.
+        let runs_where = |keep: &dyn Fn(&RlJob) -> bool| -> Vec<Vec<CurvePoint>> {
             jobs.iter()
                 .zip(&runs)
-                .filter(|(job, _)| job.reward == choice && goal.is_none_or(|g| g == job.goal))
+                .filter(|(job, _)| job.reward == choice && keep(job))
                 .map(|(_, run)| success_curve(run, success))
                 .collect()
         };
         let final_success = |runs: &[Vec<CurvePoint>]| final_mean(runs).unwrap_or(0.0);
-        let successes = runs_of(None);
+        let successes = runs_where(&|_| true);
         let per_goal: Vec<f64> = (0..experiment.goals.len())
-            .map(|goal| final_success(&runs_of(Some(goal))))
+            .map(|goal| final_success(&runs_where(&|job| job.goal == goal)))
             .collect();
         let overall = final_success(&successes);
         // Seed `i` of every goal together: its share of the goals whose room it ends in.
         let per_seed: Vec<f64> = (0..experiment.seeds as u64)
             .map(|i| {
-                let seed_runs: Vec<Vec<CurvePoint>> = jobs
-                    .iter()
-                    .zip(&runs)
-                    .filter(|(job, _)| job.reward == choice && job.seed == experiment.seed + i)
-                    .map(|(_, run)| success_curve(run, success))
-                    .collect();
-                mean(&final_returns(&seed_runs))
+                mean(&final_returns(&runs_where(&|job| {
+                    job.seed == experiment.seed + i
+                })))
             })
             .collect();
         summary.insert(

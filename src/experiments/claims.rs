@@ -445,13 +445,11 @@ mod tests {
             let summary = json!({ "cdpr": { "rl": {
                 "handshape": { "success_per_seed": handshape },
                 "standard": { "success_per_seed": [1.0, 1.0, 1.0, 1.0, 1.0] } } } });
-            let claims = check_claims(&summary);
-            let rl = claims
+            check_claims(&summary)
                 .iter()
                 .find(|c| c.claim.contains("DQN with the handshape"))
                 .unwrap()
-                .clone();
-            rl.holds
+                .holds
         };
         assert_eq!(cdpr(json!([1.0, 1.0, 1.0, 1.0, 1.0])), Some(true));
         assert_eq!(cdpr(json!([0.5, 0.0, 0.5, 0.5, 0.0])), Some(false));
