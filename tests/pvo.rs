@@ -391,3 +391,73 @@ fn maze_demonstrations_cover_every_training_size_on_one_canvas() {
         assert_eq!(goal_pixels, 0);
     }
 }
+
+#[test]
+fn a_value_training_resumed_after_its_first_epoch_ends_with_the_uninterrupted_network() {
+    let device = perceptual_goals::device::ndarray();
+    let demos = maze_demos(8, 5);
+    let config = PvoConfig {
+        gamma: 0.8,
+        learning_rate: 1e-3,
+        batch_size: 4,
+        steps: 6,
+        steps_per_epoch: 3,
+        filters: [4, 4, 4, 4, 4],
+        kernels: [3, 3, 2, 2, 1],
+        ..PvoConfig::default()
+    };
+    let checkpointed = |dir: &std::path::Path, resume| TrainingPlan {
+        checkpoints: true,
+        resume,
+        ..plan(dir)
+    };
+    let whole_dir = tempfile::tempdir().unwrap();
+    let whole = train_value_network(
+        &demos,
+        &config,
+        &checkpointed(whole_dir.path(), false),
+        0,
+        &device,
+    )
+    .unwrap();
+    // A run stopped after its first epoch has that epoch's checkpoint and nothing after it.
+    let stopped = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(stopped.path().join("checkpoint")).unwrap();
+    for part in ["model", "optim", "scheduler"] {
+        let file = format!("checkpoint/{part}-1.bpk");
+        if whole_dir.path().join(&file).exists() {
+            std::fs::copy(whole_dir.path().join(&file), stopped.path().join(&file)).unwrap();
+        }
+    }
+    let resumed = train_value_network(
+        &demos,
+        &config,
+        &checkpointed(stopped.path(), true),
+        0,
+        &device,
+    )
+    .unwrap();
+    let first_epoch_only = train_value_network(
+        &demos,
+        &PvoConfig {
+            steps: 3,
+            ..config.clone()
+        },
+        &plan(tempfile::tempdir().unwrap().path()),
+        0,
+        &device,
+    )
+    .unwrap();
+    let observations: Vec<&Observation> = demos.episodes[0].observations.iter().collect();
+    let values = |network: &perceptual_goals_models::ValueNetwork| -> Vec<f32> {
+        let Some(ObservationBatch::Image(images)) =
+            stack(observations.iter().copied(), demos.space, &device)
+        else {
+            panic!("maze observations are images")
+        };
+        network.forward(images).into_data().iter::<f32>().collect()
+    };
+    assert_eq!(values(&resumed), values(&whole));
+    // The resumed run trained its second epoch on the second chunk of samples.
+    assert_ne!(values(&resumed), values(&first_epoch_only));
+}

@@ -194,8 +194,14 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         .heading(1, &format!("PVO values learned from {source}"));
     let (spearman, transitions, details) = match (maze_family, source) {
         (Some(family), _) => {
-            let (figures, _) =
-                maze_values(&experiment, family, MazeExpert::Optimal, network, &mut ctx)?;
+            let (figures, _) = maze_values(
+                &experiment,
+                family,
+                MazeExpert::Optimal,
+                network,
+                experiment.seed,
+                &mut ctx,
+            )?;
             (
                 figures.value_spearman,
                 figures.demo_transitions,
@@ -204,7 +210,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
         }
         (None, "pouring") => {
             let transitions = experiment.pouring_videos * (experiment.pouring_video.frames - 1);
-            let figures = pouring_values(&experiment, &mut ctx)?;
+            let figures = pouring_values(&experiment, experiment.seed, &mut ctx)?;
             (figures.value_spearman, transitions, json!(figures))
         }
         (None, path) => {

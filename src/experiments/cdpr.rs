@@ -6,7 +6,6 @@ use super::units::UnitStore;
 use super::{
     RunContext, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map, success_curve,
 };
-use crate::Result;
 use crate::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
     cdpr_towers, ifo_translator, level_mazes, random_walk_pictures, reward_map, room_accuracy,
@@ -22,7 +21,8 @@ use crate::io::atomic::write_png;
 use crate::io::module_file::save_module;
 use crate::rl::evaluation::CurvePoint;
 use crate::rl::schedule::LinearSchedule;
-use crate::stats::statistics::{SeedFigures, mean};
+use crate::stats::statistics::{SeedFigures, mean, mean_interval};
+use crate::{Error, Result};
 use burn::prelude::*;
 use image::Rgb;
 use perceptual_goals_envs::Env;
@@ -45,10 +45,14 @@ pub struct RlSuccess {
 /// The chapter's figures: `summary.json`'s `cdpr` object.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CdprSummary {
-    /// Per goal domain, the learned reward's `room_accuracy` on unseen mazes and goals.
+    /// Per goal domain, the learned reward's `room_accuracy` on unseen mazes and goals: the
+    /// mean over [`CdprExperiment::reward_seeds`] trainings.
     pub room_accuracy: BTreeMap<String, f64>,
     /// The same for the IFO translator's reward.
     pub ifo_room_accuracy: BTreeMap<String, f64>,
+    /// Per goal domain, each training's `room_accuracy` and their mean with its 95% interval:
+    /// `cdpr_per_seed`, `cdpr_ci`, `ifo_per_seed`, `ifo_ci`.
+    pub room_accuracy_seeds: BTreeMap<String, SeedFigures>,
     /// Per reward (`standard`, each domain's, each domain's IFO).
     pub rl: BTreeMap<String, RlSuccess>,
 }
@@ -76,11 +80,20 @@ pub struct CdprExperiment {
     pub dqn: DqnConfig,
     /// DQN runs per (goal, reward).
     pub seeds: usize,
+    /// Trainings of each domain's CDPR and IFO translator, with seeds `seed, seed + 1, ...`:
+    /// `room_accuracy` is their mean, and its claim rests on their spread. The DQN runs use the
+    /// first seed's rewards.
+    #[serde(default = "one_training")]
+    pub reward_seeds: usize,
     /// Runs trained side by side.
     pub workers: usize,
     /// Seed of the towers and translators, and the first seed of the RL runs (run `i`:
     /// `seed + i`).
     pub seed: u64,
+}
+
+fn one_training() -> usize {
+    1
 }
 
 impl CdprExperiment {
@@ -116,6 +129,7 @@ impl CdprExperiment {
             ],
             dqn: rooms_dqn(RL_STEPS),
             seeds: 5,
+            reward_seeds: 5,
             workers: 2,
             seed: 0,
         }
@@ -190,41 +204,51 @@ pub struct DomainResult {
     pub ifo_room_accuracy: f64,
 }
 
-/// Trains the CDPR and the IFO translator of `domain` (each a unit of `units`: kept when a
-/// run before finished it), saves them under `out/cdpr/<domain>`, measures each one's
-/// `room_accuracy`, and draws their heat maps of the evaluation goals (Fig. 16) into the report.
+/// Trains the CDPR and the IFO translator of `domain` with `seed` (each a unit of `units`:
+/// kept when a run before finished it), saves them under `out/cdpr/<domain>` (`_seed<N>` added
+/// for a seed other than the experiment's), and measures each one's `room_accuracy`; for the
+/// experiment's own seed also draws their heat maps of the evaluation goals (Fig. 16) into the
+/// report.
 pub fn domain_reward(
     experiment: &CdprExperiment,
     domain: GoalDomain,
+    seed: u64,
     units: &UnitStore,
     ctx: &mut RunContext,
 ) -> Result<DomainResult> {
     let (out, device, report) = ctx.parts();
-    let dir = out.join("cdpr").join(domain.name());
+    let seeded = |name: String| {
+        if seed == experiment.seed {
+            name
+        } else {
+            format!("{name}_seed{seed}")
+        }
+    };
+    let dir = out.join("cdpr").join(seeded(domain.name().to_string()));
     let config = &experiment.cdpr;
     let towers = units.network_once(
-        &format!("towers_{domain}"),
+        &seeded(format!("towers_{domain}")),
         || cdpr_towers(config, device),
         || {
             train_cdpr(
                 domain,
                 config,
                 &one_epoch_plan(&dir.join("learner")),
-                experiment.seed,
+                seed,
                 device,
             )
         },
     )?;
     save_module(&towers, &dir.join("towers.bpk"))?;
     let translator = units.network_once(
-        &format!("ifo_translator_{domain}"),
+        &seeded(format!("ifo_translator_{domain}")),
         || ifo_translator(config, device),
         || {
             train_ifo(
                 domain,
                 config,
                 &one_epoch_plan(&dir.join("ifo_learner")),
-                experiment.seed,
+                seed,
                 device,
             )
         },
@@ -241,8 +265,9 @@ pub fn domain_reward(
         ),
         mazes: level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?,
     };
-    let room_accuracy = score_reward("CDPR", &cdpr, &unseen, experiment, domain, ctx)?;
-    let ifo_room_accuracy = score_reward("IFO", &ifo, &unseen, experiment, domain, ctx)?;
+    let heat_maps = seed == experiment.seed;
+    let room_accuracy = score_reward("CDPR", &cdpr, &unseen, experiment, domain, heat_maps, ctx)?;
+    let ifo_room_accuracy = score_reward("IFO", &ifo, &unseen, experiment, domain, heat_maps, ctx)?;
     Ok(DomainResult {
         domain,
         cdpr,
@@ -258,13 +283,15 @@ struct Unseen {
     mazes: Vec<RoomsMaze>,
 }
 
-/// `room_accuracy` of `reward` and its heat maps of the evaluation goals, into the report.
+/// `room_accuracy` of `reward`, and with `heat_maps` its heat maps of the evaluation goals,
+/// into the report.
 fn score_reward(
     name: &str,
     reward: &dyn GoalReward,
     unseen: &Unseen,
     experiment: &CdprExperiment,
     domain: GoalDomain,
+    heat_maps: bool,
     ctx: &mut RunContext,
 ) -> Result<f64> {
     let (out, device, report) = ctx.parts();
@@ -281,6 +308,9 @@ fn score_reward(
         "{name}: `room_accuracy` {accuracy:.3}, the share of (unseen maze with two or more \
          rooms, goal colour, unseen goal sample) whose room of highest mean reward is the goal's."
     ));
+    if !heat_maps {
+        return Ok(accuracy);
+    }
     for (i, goal) in experiment.goals.iter().enumerate() {
         let picture = goal_heat_map(reward, domain, goal, config, device)?;
         let file = format!(
@@ -557,28 +587,49 @@ fn rl_runs(
 
 /// The whole chapter: both domains' rewards, then RL with them; `summary.json`'s `cdpr` object.
 pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSummary> {
+    if experiment.reward_seeds == 0 {
+        return Err(Error::Config("CDPR needs reward_seeds >= 1".into()));
+    }
     let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
-    let mut accuracy = BTreeMap::new();
-    let mut ifo_accuracy = BTreeMap::new();
-    // The domains share nothing, so their trainings run side by side: one CDPR's steps keep
-    // only about 1.2 of the two cores busy.
+    // The trainings share nothing, so they run side by side: one CDPR's steps keep only about
+    // 1.2 of the two cores busy. The first seed's come first: the report shows them.
     // Each training and each DQN run is a unit: a resumed reproduction keeps those that finished.
     let units = UnitStore::open(out.join("cdpr").join("units"), resume)?;
-    let domains = parallel_map(&GoalDomain::ALL, experiment.workers, |&domain| {
+    let first = experiment.seed;
+    let jobs: Vec<(GoalDomain, u64)> = (first..first + experiment.reward_seeds as u64)
+        .flat_map(|seed| GoalDomain::ALL.map(|domain| (domain, seed)))
+        .collect();
+    let domains = parallel_map(&jobs, experiment.workers, |&(domain, seed)| {
         let mut worker = RunContext::new(out, device);
-        let result = domain_reward(experiment, domain, &units, &mut worker)?;
+        let result = domain_reward(experiment, domain, seed, &units, &mut worker)?;
         Ok((result, worker.report))
     })?;
+    let mut per_seed: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut trained = Vec::new();
-    for (result, section) in domains {
-        report.append(section);
-        let name = result.domain.name();
-        accuracy.insert(name.to_string(), result.room_accuracy);
-        ifo_accuracy.insert(name.to_string(), result.ifo_room_accuracy);
-        trained.push(result);
+    for ((_, seed), (result, section)) in jobs.iter().zip(domains) {
+        let (cdpr, ifo) = per_seed
+            .entry(result.domain.name().to_string())
+            .or_default();
+        cdpr.push(result.room_accuracy);
+        ifo.push(result.ifo_room_accuracy);
+        if *seed == first {
+            report.append(section);
+            trained.push(result);
+        }
     }
+    report.paragraph(&format!(
+        "`room_accuracy` over {} trainings of each reward (seeds {first} to {}):",
+        experiment.reward_seeds,
+        first + experiment.reward_seeds as u64 - 1
+    ));
+    let shown = |values: &[f64]| mean_interval(values).map_or("none".into(), |i| i.shown(3));
+    let rows: Vec<Vec<String>> = per_seed
+        .iter()
+        .map(|(domain, (cdpr, ifo))| vec![domain.clone(), shown(cdpr), shown(ifo)])
+        .collect();
+    report.table(&["goal domain", "CDPR", "IFO"], &rows);
     let mut rewards: Vec<(String, &(dyn GoalReward + Sync), GoalDomain)> = Vec::new();
     for result in &trained {
         let name = result.domain.name();
@@ -587,8 +638,21 @@ pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSumm
     }
     let rl = rl_experiment(experiment, &rewards, &units, ctx)?;
     Ok(CdprSummary {
-        room_accuracy: accuracy,
-        ifo_room_accuracy: ifo_accuracy,
+        room_accuracy: per_seed
+            .iter()
+            .map(|(domain, (cdpr, _))| (domain.clone(), mean(cdpr)))
+            .collect(),
+        ifo_room_accuracy: per_seed
+            .iter()
+            .map(|(domain, (_, ifo))| (domain.clone(), mean(ifo)))
+            .collect(),
+        room_accuracy_seeds: per_seed
+            .into_iter()
+            .map(|(domain, (cdpr, ifo))| {
+                let figures = SeedFigures::default().with("cdpr", cdpr).with("ifo", ifo);
+                (domain, figures)
+            })
+            .collect(),
         rl,
     })
 }
@@ -620,6 +684,7 @@ mod tests {
                 ..rooms_dqn(60)
             },
             seeds: 1,
+            reward_seeds: 2,
             ..quick
         }
     }
@@ -632,8 +697,8 @@ mod tests {
             assert_a_resume_redoes_only_a_dropped_unit("cdpr/units", "towers_speech", |ctx| {
                 run(&experiment, ctx)
             });
-        // Per domain the towers and IFO's translator (a record and a network each); a DQN run
-        // per goal and reward (standard, 2 CDPRs, 2 IFOs).
-        assert_eq!(recorded, 2 * 2 * 2 + 2 * 5);
+        // Per domain and reward seed the towers and IFO's translator (a record and a network
+        // each); a DQN run per goal and reward (standard, 2 CDPRs, 2 IFOs).
+        assert_eq!(recorded, 2 * 2 * 2 * 2 + 2 * 5);
     }
 }

@@ -148,16 +148,17 @@ fn pvo_claims(summary: &Value, claims: &mut Vec<Claim>) {
             "values rise as the glass fills (Fig. 21)",
         ),
     ] {
-        let rho = figure(summary, &format!("pvo.value_spearman.{setting}"));
+        let interval = seeds(
+            summary,
+            &format!("pvo.value_spearman_seeds.{setting}.value_spearman_per_seed"),
+        )
+        .and_then(|rhos| mean_interval(&rhos));
         claims.push(Claim {
             experiment: "pvo",
-            claim: format!(
-                "values follow progress on {what} (Spearman >= {threshold}; one network)"
-            ),
+            claim: format!("values follow progress on {what} (Spearman >= {threshold})"),
             dissertation,
-            measured: shown(rho, 3),
-            // One trained network: a single seed decides nothing.
-            holds: None,
+            measured: format!("value_spearman {}", shown_interval(interval, 3)),
+            holds: interval.and_then(|i| i.at_least(threshold)),
         });
     }
     let steps = |method: &str| figure(summary, &format!("pvo.rl.{method}.steps_to_90"));
@@ -261,17 +262,28 @@ fn prf_claims(summary: &Value, claims: &mut Vec<Claim>) {
 
 fn cdpr_claims(summary: &Value, claims: &mut Vec<Claim>) {
     for domain in ["handshape", "speech"] {
-        let cdpr = figure(summary, &format!("cdpr.room_accuracy.{domain}"));
-        let ifo = figure(summary, &format!("cdpr.ifo_room_accuracy.{domain}"));
+        let accuracy = |reward: &str| {
+            seeds(
+                summary,
+                &format!("cdpr.room_accuracy_seeds.{domain}.{reward}_per_seed"),
+            )
+        };
+        let (cdpr, ifo) = (accuracy("cdpr"), accuracy("ifo"));
+        let (difference, holds) = better(cdpr.clone(), ifo.clone());
+        let over_seeds = |values: Option<Vec<f64>>| values.and_then(|v| mean_interval(&v));
         claims.push(Claim {
             experiment: "cdpr",
             claim: format!(
-                "{domain} goals: the CDPR rewards the goal's room on unseen mazes, better than \
-                 IFO (one training each)"
+                "{domain} goals: the CDPR rewards the goal's room on unseen mazes better than IFO"
             ),
             dissertation: "CDPRs are highest in the goal room; IFO's are not (Fig. 16)",
-            measured: format!("room_accuracy {} against {}", shown(cdpr, 3), shown(ifo, 3)),
-            holds: None,
+            measured: format!(
+                "room_accuracy {} against {}; difference {}",
+                shown_interval(over_seeds(cdpr), 3),
+                shown_interval(over_seeds(ifo), 3),
+                shown_interval(difference, 3)
+            ),
+            holds,
         });
         let success = |reward: &str| figure(summary, &format!("cdpr.rl.{reward}.success"));
         let per_seed = |reward: &str| seeds(summary, &format!("cdpr.rl.{reward}.success_per_seed"));
@@ -413,7 +425,8 @@ mod tests {
     fn missing_figures_and_single_trainings_leave_a_claim_undecided() {
         let summary = json!({
             "platformer": { "ilpo": { "easy": { "success": null } } },
-            "cdpr": { "room_accuracy": { "handshape": 1.0 }, "ifo_room_accuracy": { "handshape": 0.2 } },
+            "cdpr": { "room_accuracy_seeds": { "handshape": {
+                "cdpr_per_seed": [1.0], "ifo_per_seed": [0.2] } } },
         });
         let claims = check_claims(&summary);
         assert!(claims.iter().all(|c| c.holds.is_none()), "{claims:?}");
@@ -425,6 +438,41 @@ mod tests {
             platformer.measured.contains("not reached"),
             "{platformer:?}"
         );
+    }
+
+    #[test]
+    fn a_value_claim_holds_only_when_its_seeds_clear_the_threshold() {
+        let pvo = |rhos: Value| {
+            let summary = json!({ "pvo": { "value_spearman_seeds": {
+                "empty": { "value_spearman_per_seed": rhos } } } });
+            check_claims(&summary)
+                .iter()
+                .find(|c| c.claim.contains("empty mazes"))
+                .unwrap()
+                .holds
+        };
+        assert_eq!(pvo(json!([0.95, 0.96, 0.97, 0.95, 0.96])), Some(true));
+        assert_eq!(pvo(json!([0.5, 0.6, 0.55, 0.5, 0.6])), Some(false));
+        assert_eq!(pvo(json!([0.99, 0.6, 0.99, 0.7, 0.99])), None);
+        assert_eq!(pvo(json!([0.99])), None);
+    }
+
+    #[test]
+    fn a_cdpr_rewards_the_goal_room_better_than_ifo_only_when_its_trainings_say_so() {
+        let cdpr = |cdpr: Value, ifo: Value| {
+            let summary = json!({ "cdpr": { "room_accuracy_seeds": {
+                "speech": { "cdpr_per_seed": cdpr, "ifo_per_seed": ifo } } } });
+            check_claims(&summary)
+                .iter()
+                .find(|c| c.claim.starts_with("speech goals"))
+                .unwrap()
+                .holds
+        };
+        let five = |x: f64| json!([x, x + 0.01, x - 0.01, x, x + 0.02]);
+        assert_eq!(cdpr(five(0.95), five(0.25)), Some(true));
+        assert_eq!(cdpr(five(0.2), five(0.9)), Some(false));
+        assert_eq!(cdpr(json!([1.0, 0.1, 1.0, 0.1, 0.9]), five(0.5)), None);
+        assert_eq!(cdpr(json!([1.0]), json!([0.2])), None);
     }
 
     #[test]

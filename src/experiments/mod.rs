@@ -87,6 +87,16 @@ fn one_epoch_plan(dir: &Path) -> TrainingPlan {
     }
 }
 
+/// A Learner plan in `dir` with text progress that checkpoints every epoch and, with `resume`,
+/// continues after the last one checkpointed: for trainings long enough to be interrupted.
+fn resumable_plan(dir: &Path, resume: bool) -> TrainingPlan {
+    TrainingPlan {
+        checkpoints: true,
+        resume,
+        ..one_epoch_plan(dir)
+    }
+}
+
 /// `run` with each greedy return replaced by `success_of(return)`, 1 or 0: a success-rate curve
 /// once averaged over runs.
 pub fn success_curve(run: &[CurvePoint], success_of: impl Fn(f64) -> f64) -> Vec<CurvePoint> {

@@ -39,6 +39,11 @@ pub struct PvoConfig {
     pub batch_size: usize,
     /// Gradient steps, each on `batch_size` freshly sampled observations.
     pub steps: usize,
+    /// Gradient steps of one Learner epoch: how often a training with checkpoints saves one
+    /// (2,000 is about 5 minutes of A.3's full-width network on two cores). The steps are the
+    /// same however they are cut into epochs.
+    #[serde(default = "two_thousand")]
+    pub steps_per_epoch: usize,
     /// Share of demonstrations held out (whole) for validation.
     pub validation_share: f64,
     /// Filters of the value network's five convolutions (appendix A.3: 64, 128, 256, 256, 256).
@@ -64,6 +69,10 @@ pub struct PvoConfig {
     pub planner: Option<ValuePlannerConfig>,
 }
 
+fn two_thousand() -> usize {
+    2_000
+}
+
 fn appendix_kernels() -> [usize; 5] {
     [16, 8, 4, 2, 1]
 }
@@ -75,6 +84,7 @@ impl Default for PvoConfig {
             learning_rate: 2e-5,
             batch_size: 32,
             steps: 100_000,
+            steps_per_epoch: two_thousand(),
             validation_share: 0.1,
             filters: [64, 128, 256, 256, 256],
             kernels: appendix_kernels(),
@@ -89,9 +99,9 @@ impl PvoConfig {
     /// A clear error for a configuration training cannot run with.
     pub fn validate(&self) -> Result<()> {
         check_gamma(self.gamma)?;
-        if self.batch_size == 0 || self.steps == 0 {
+        if self.batch_size == 0 || self.steps == 0 || self.steps_per_epoch == 0 {
             return Err(Error::Config(
-                "PVO needs batch_size >= 1 and steps >= 1".into(),
+                "PVO needs batch_size, steps and steps_per_epoch of at least 1".into(),
             ));
         }
         if !(0.0..1.0).contains(&self.validation_share) {

@@ -10,7 +10,7 @@ use crate::rl::observations::stack;
 use crate::stats::rank_correlation::spearman;
 use crate::stats::statistics::{mean, std};
 use crate::train::adam::tensorflow_adam;
-use crate::train::learner::{TrainingPlan, loaders, supervised_training};
+use crate::train::learner::{TrainingPlan, one_pass_in_epochs, supervised_training, valid_loader};
 use crate::train::seeding::initialise_seeded;
 use crate::{Error, Result};
 use burn::data::dataloader::batcher::Batcher;
@@ -198,6 +198,10 @@ fn best_initial_planner(
 
 /// Trains a value network on observation-only image demonstrations (each episode's last
 /// observation taken as its goal) for `config.steps` gradient steps; returns it for inference.
+///
+/// The steps are one pass over samples drawn up front, cut into epochs of at most
+/// `config.steps_per_epoch`: with checkpoints in `plan`, a resumed training continues after its last
+/// finished epoch and ends with the network the uninterrupted one would have.
 pub fn train_value_network(
     demos: &Demonstrations,
     config: &PvoConfig,
@@ -268,15 +272,23 @@ pub fn train_value_network(
         let network = network_config.try_init(&device).map_err(Error::Config)?;
         initialise_seeded(network, &device, seed)
     };
-    let (train_loader, valid_loader) =
-        loaders(batcher, train, valid, config.batch_size, seed, &device);
+    // The samples already are Algorithm 2's random draws: one pass over them in order is
+    // `steps` steps.
+    let valid_loader = valid_loader(batcher.clone(), valid, config.batch_size, &device);
+    let (train_loader, epochs) = one_pass_in_epochs(
+        batcher,
+        train,
+        config.batch_size,
+        config.steps_per_epoch,
+        plan,
+        &device,
+    );
     let model = ValueModel { network };
-    // The samples already are Algorithm 2's random draws: one epoch over them is `steps` steps.
-    let one_epoch = TrainingPlan {
-        epochs: 1,
+    let in_epochs = TrainingPlan {
+        epochs,
         ..plan.clone()
     };
-    let result = supervised_training::<ValueModel>(&one_epoch, train_loader, valid_loader).launch(
+    let result = supervised_training::<ValueModel>(&in_epochs, train_loader, valid_loader).launch(
         Learner::new(model, tensorflow_adam().init(), config.learning_rate),
     );
     if let Some(error) = result.error {

@@ -8,7 +8,7 @@ use crate::dqn::{DqnConfig, NetworkConfig};
 use crate::experiments::pvo::maze_rl::maze_dqn;
 use crate::experiments::units::UnitStore;
 use crate::experiments::{
-    Report, ReturnFigures, RunContext, mean_curve, one_epoch_plan, parallel_map,
+    Report, ReturnFigures, RunContext, mean_curve, parallel_map, resumable_plan,
 };
 use crate::figures::plot::{Curve, learning_curves};
 use crate::pvo::{
@@ -121,7 +121,7 @@ pub fn prepare(
         let value = train_value_network(
             &demos,
             &experiment.value,
-            &one_epoch_plan(&value_dir),
+            &resumable_plan(&value_dir, units.reuses()),
             0,
             device,
         )?;

@@ -11,8 +11,7 @@ pub mod rl;
 
 use self::rl::{PvoRlExperiment, RlValues, Robustness};
 use super::units::UnitStore;
-use super::{Report, RunContext, one_epoch_plan, parallel_map};
-use crate::Result;
+use super::{Report, RunContext, parallel_map, resumable_plan};
 use crate::data::Demonstrations;
 use crate::figures::plot::{Curve, learning_curves};
 use crate::io::atomic::write_png;
@@ -21,6 +20,8 @@ use crate::pvo::{
     videos_values,
 };
 use crate::stats::rank_correlation::mean_rho;
+use crate::stats::statistics::{SeedFigures, mean, mean_interval};
+use crate::{Error, Result};
 use heat_map::heat_map;
 use maze_rl::{MazeRlConfig, maze_dqn};
 use maze_setting::{CANVAS_CELLS, goal_reached_share, maze_demonstrations, unseen_value_maps};
@@ -64,8 +65,12 @@ pub struct MazeSettings<T> {
 /// The chapter's figures: `summary.json`'s `pvo` object.
 #[derive(Debug, Clone, Serialize)]
 pub struct PvoSummary {
-    /// The headline correlations: `empty`, `obstacles` (the planner) and `pouring`.
+    /// The headline correlations: `empty`, `obstacles` (the planner) and `pouring`, each the
+    /// mean over [`PvoExperiment::value_seeds`] networks.
     pub value_spearman: BTreeMap<&'static str, f64>,
+    /// The same per setting, each network's (`value_spearman_per_seed`) and their mean with its
+    /// 95% interval (`value_spearman_ci`).
+    pub value_spearman_seeds: BTreeMap<&'static str, SeedFigures>,
     /// A.3's network on obstacle mazes, beside the planner: `obstacles`.
     pub value_spearman_convolutional: BTreeMap<&'static str, f64>,
     pub rl: BTreeMap<String, rl::MethodFigures>,
@@ -95,10 +100,19 @@ pub struct PvoExperiment {
     pub pouring: PvoConfig,
     /// DQN on unseen mazes with the maze values (Fig. 23's comparison).
     pub rl: PvoRlExperiment,
-    /// Trainings run at once: the four maze value networks, then the DQN runs.
+    /// Value networks trained, with seeds `seed, seed + 1, ...`, for each headline correlation
+    /// (empty mazes, the obstacle planner, pouring): their claims rest on the spread of these.
+    /// The DQN runs use the first seed's networks.
+    #[serde(default = "one_network")]
+    pub value_seeds: usize,
+    /// Trainings run at once: the value networks, then the DQN runs.
     pub workers: usize,
-    /// Seed of the value networks, and the first seed of the RL runs (run `i`: `seed + i`).
+    /// Seed of the first value networks, and the first seed of the RL runs (run `i`: `seed + i`).
     pub seed: u64,
+}
+
+fn one_network() -> usize {
+    1
 }
 
 impl PvoExperiment {
@@ -111,6 +125,9 @@ impl PvoExperiment {
     /// its obstacle-maze values from 0.611 to 0.663). A.3's network takes Adam 1e-3 there (the
     /// appendix's 2e-5 is far below the 1e-3 the narrowed network needed to leave its
     /// plateau; not yet run at full width), the planner's few parameters 1e-2.
+    ///
+    /// One network per setting: A.3's full-width network takes hours on a CPU, so the value
+    /// claims rest on the quick run's seeds.
     pub fn full() -> Self {
         let maze_augmentations = PvoConfig {
             shift_augmentation: true,
@@ -146,12 +163,13 @@ impl PvoExperiment {
                 },
                 seeds: 5,
             },
+            value_seeds: 1,
             workers: 2,
             seed: 0,
         }
     }
 
-    /// The obstacle planner for 2,000 steps; A.3's network narrowed (filters 16-32-32-32-32)
+    /// Five value networks per headline setting; the obstacle planner for 2,000 steps; A.3's network narrowed (filters 16-32-32-32-32)
     /// with fewer steps, for two CPU cores; on the 25x25 maze pictures also smaller kernels
     /// (5-3-3-2-1), four times faster a step, and Adam 1e-3 (at 3e-4 the maze values had not
     /// left their plateau by 8,000 steps); RL with 5 seeds of 6,000 env steps.
@@ -185,6 +203,7 @@ impl PvoExperiment {
                 },
                 seeds: 5,
             },
+            value_seeds: 5,
             ..full
         }
     }
@@ -228,18 +247,30 @@ fn maze_dir_name(family: MazeFamily, expert: MazeExpert, network: MazeNetwork) -
     name
 }
 
-/// Trains `network` on one maze family's demonstrations, saves it and four heat maps under
-/// `out/pvo/<family>` (`_suboptimal` added for the sub-optimal expert, `_planner` for the
-/// planner), and returns the family's figures with the network.
+/// `name`, with `_seed<N>` added for a seed other than the experiment's first.
+fn seeded_name(name: String, seed: u64, experiment: &PvoExperiment) -> String {
+    if seed == experiment.seed {
+        name
+    } else {
+        format!("{name}_seed{seed}")
+    }
+}
+
+/// Trains `network` with `seed` on one maze family's demonstrations, saves it and four heat
+/// maps under `out/pvo/<family>` (`_suboptimal` added for the sub-optimal expert, `_planner`
+/// for the planner, `_seed<N>` for a seed other than the experiment's), and returns the
+/// family's figures with the network.
 pub fn maze_values(
     experiment: &PvoExperiment,
     family: MazeFamily,
     expert: MazeExpert,
     network: MazeNetwork,
+    seed: u64,
     ctx: &mut RunContext,
 ) -> Result<(MazeValueFigures, ValueNetwork)> {
+    let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
-    let name = maze_dir_name(family, expert, network);
+    let name = seeded_name(maze_dir_name(family, expert, network), seed, experiment);
     let options = match expert {
         MazeExpert::Optimal => ExpertOptions::OPTIMAL,
         MazeExpert::Suboptimal => ExpertOptions::TWO_THIRDS_SUCCESS,
@@ -253,8 +284,8 @@ pub fn maze_values(
     let value = train_value_network(
         &demos,
         config,
-        &one_epoch_plan(&dir.join("learner")),
-        experiment.seed,
+        &resumable_plan(&dir.join("learner"), resume),
+        seed,
         device,
     )?;
     save_value_network(&value, &dir)?;
@@ -285,10 +316,11 @@ pub fn maze_values(
     Ok((figures, value))
 }
 
-/// Trains on the pouring videos, scores the unseen ones, and plots their values (Fig. 21),
-/// under `out/pvo/pouring`.
+/// Trains with `seed` on the pouring videos, scores the unseen ones, and plots their values
+/// (Fig. 21), under `out/pvo/pouring` (`_seed<N>` added for a seed other than the experiment's).
 pub fn pouring_values(
     experiment: &PvoExperiment,
+    seed: u64,
     ctx: &mut RunContext,
 ) -> Result<VideoValueFigures> {
     let demos = pouring_demonstrations(
@@ -301,11 +333,11 @@ pub fn pouring_values(
         1000..1000 + experiment.unseen_videos as u64,
     )?;
     video_experiment(
-        "pouring",
+        &seeded_name("pouring".into(), seed, experiment),
         &demos,
         &unseen,
         &experiment.pouring,
-        experiment.seed,
+        seed,
         ctx,
     )
 }
@@ -320,12 +352,13 @@ pub fn video_experiment(
     seed: u64,
     ctx: &mut RunContext,
 ) -> Result<VideoValueFigures> {
+    let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
     let dir = out.join("pvo").join(name);
     let value = train_value_network(
         demos,
         config,
-        &one_epoch_plan(&dir.join("learner")),
+        &resumable_plan(&dir.join("learner"), resume),
         seed,
         device,
     )?;
@@ -364,44 +397,46 @@ pub fn video_experiment(
     })
 }
 
-/// The report's table of every value network's `value_spearman` against its target.
+/// The report's table of every value network's `value_spearman` against its target: the
+/// headline settings over their seeds, A.3's network on obstacle mazes from the first seed.
 fn write_value_table(
     report: &mut Report,
-    empty: &MazeValueFigures,
-    obstacles: &MazeValueFigures,
+    per_seed: &BTreeMap<&'static str, Vec<f64>>,
     obstacles_convolutional: &MazeValueFigures,
-    pouring: &VideoValueFigures,
 ) {
-    let three = |r: f64| format!("{r:.3}");
+    let over_seeds = |setting: &str| {
+        mean_interval(&per_seed[setting]).map_or("none".into(), |interval| interval.shown(3))
+    };
     report.paragraph(
         "Obstacle-maze values come from a value-iteration planner: a per-pixel network reads \
          which cells are free, where the goal and the agent are, and backups along the four \
          moves spread the goal's value through the free cells. A.3's convolutional network, \
          trained on the same demonstrations, is scored beside it: its values follow the \
          Manhattan distance and miss the detours obstacles force. Empty mazes and the \
-         sub-optimal expert's values use A.3's network.",
+         sub-optimal expert's values use A.3's network. Each headline setting is trained with \
+         every value seed: its mean over them, with the 95% interval.",
     );
     report.table(
         &["setting", "value_spearman", "target"],
         &[
             vec![
                 "empty mazes, unseen 25x25".into(),
-                three(empty.value_spearman),
+                over_seeds("empty"),
                 ">= 0.9".into(),
             ],
             vec![
                 "obstacle mazes, unseen 25x25, planner".into(),
-                three(obstacles.value_spearman),
+                over_seeds("obstacles"),
                 ">= 0.8".into(),
             ],
             vec![
-                "obstacle mazes, unseen 25x25, A.3's network (comparison)".into(),
-                three(obstacles_convolutional.value_spearman),
+                "obstacle mazes, unseen 25x25, A.3's network (comparison, first seed)".into(),
+                format!("{:.3}", obstacles_convolutional.value_spearman),
                 String::new(),
             ],
             vec![
                 "unseen pouring videos".into(),
-                three(pouring.value_spearman),
+                over_seeds("pouring"),
                 ">= 0.9".into(),
             ],
         ],
@@ -416,58 +451,156 @@ struct SectionOf<F> {
     report: String,
 }
 
-/// Runs the value experiments and returns the `pvo` summary.
-pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummary> {
-    let units = UnitStore::open(ctx.out.join("pvo").join("units"), ctx.resume)?;
-    let (out, device, report) = ctx.parts();
-    report.heading(2, "PVO: values from observation (chapter 6)");
-    let rl_family = experiment.rl.maze.family;
+/// One value network the experiment trains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ValueTraining {
+    Maze(MazeFamily, MazeExpert, MazeNetwork),
+    Pouring,
+}
+
+/// A value training's figures; a maze network also loaded, for the DQN runs.
+enum Trained {
+    Maze(MazeValueFigures, Box<ValueNetwork>),
+    Pouring(VideoValueFigures),
+}
+
+/// Every value training of a run with its seed, the first seed's first: with it the four maze
+/// networks and pouring, with each further seed the headline ones (empty mazes, the obstacle
+/// planner, pouring).
+fn value_trainings(experiment: &PvoExperiment) -> Vec<(ValueTraining, u64)> {
     use MazeNetwork::{Convolutional, Planner};
-    let trainings = [
-        (MazeFamily::Empty, MazeExpert::Optimal, Convolutional),
-        (MazeFamily::Obstacles, MazeExpert::Optimal, Planner),
-        (MazeFamily::Obstacles, MazeExpert::Optimal, Convolutional),
-        (rl_family, MazeExpert::Suboptimal, Convolutional),
+    use ValueTraining::{Maze, Pouring};
+    let empty = Maze(MazeFamily::Empty, MazeExpert::Optimal, Convolutional);
+    let planner = Maze(MazeFamily::Obstacles, MazeExpert::Optimal, Planner);
+    let first = experiment.seed;
+    let mut trainings = vec![
+        (empty, first),
+        (planner, first),
+        (
+            Maze(MazeFamily::Obstacles, MazeExpert::Optimal, Convolutional),
+            first,
+        ),
+        (
+            Maze(
+                experiment.rl.maze.family,
+                MazeExpert::Suboptimal,
+                Convolutional,
+            ),
+            first,
+        ),
+        (Pouring, first),
     ];
-    let mut trained = parallel_map(
-        &trainings,
-        experiment.workers,
-        |&(family, expert, network)| {
+    for seed in first + 1..first + experiment.value_seeds as u64 {
+        trainings.extend([(empty, seed), (planner, seed), (Pouring, seed)]);
+    }
+    trainings
+}
+
+/// Runs `training` with `seed` as a unit of `units`, or takes it as a run before finished it;
+/// returns its figures and report section.
+fn run_value_training(
+    experiment: &PvoExperiment,
+    (training, seed): (ValueTraining, u64),
+    units: &UnitStore,
+    out: &std::path::Path,
+    device: &burn::prelude::Device,
+) -> Result<(Trained, Report)> {
+    let mut worker = RunContext::new(out, device);
+    worker.resume = units.reuses();
+    match training {
+        ValueTraining::Maze(family, expert, network) => {
             let id = format!("{family:?}_{expert:?}_{network:?}").to_lowercase();
-            let done = units.once(&id, || {
-                let mut worker = RunContext::new(out, device);
-                let (figures, _) = maze_values(experiment, family, expert, network, &mut worker)?;
+            let done = units.once(&seeded_name(id, seed, experiment), || {
+                let (figures, _) =
+                    maze_values(experiment, family, expert, network, seed, &mut worker)?;
                 Ok(SectionOf {
                     figures,
                     report: worker.report.text().to_string(),
                 })
             })?;
             // The network as the training saved it, whether it trained now or before.
-            let dir = out.join("pvo").join(maze_dir_name(family, expert, network));
-            let value = load_value_network(&dir, device)?;
-            Ok((done.figures, value, Report::from_text(done.report)))
-        },
-    )?
-    .into_iter();
-    let mut next = || {
-        let (summary, value, section) = trained.next().expect("one result per training");
-        report.append(section);
-        (summary, value)
-    };
-    let (empty, empty_value) = next();
-    let (obstacles, obstacles_value) = next();
-    let (obstacles_convolutional, _) = next();
-    let (suboptimal, suboptimal_value) = next();
-    let pouring = units.once("pouring", || {
-        let mut worker = RunContext::new(out, device);
-        let figures = pouring_values(experiment, &mut worker)?;
-        Ok(SectionOf {
-            figures,
-            report: worker.report.text().to_string(),
-        })
+            let name = seeded_name(maze_dir_name(family, expert, network), seed, experiment);
+            let value = load_value_network(&out.join("pvo").join(name), device)?;
+            let section = Report::from_text(done.report);
+            Ok((Trained::Maze(done.figures, Box::new(value)), section))
+        }
+        ValueTraining::Pouring => {
+            let done = units.once(&seeded_name("pouring".into(), seed, experiment), || {
+                let figures = pouring_values(experiment, seed, &mut worker)?;
+                Ok(SectionOf {
+                    figures,
+                    report: worker.report.text().to_string(),
+                })
+            })?;
+            let section = Report::from_text(done.report);
+            Ok((Trained::Pouring(done.figures), section))
+        }
+    }
+}
+
+/// Runs the value experiments and returns the `pvo` summary.
+pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummary> {
+    if experiment.value_seeds == 0 {
+        return Err(Error::Config("PVO needs value_seeds >= 1".into()));
+    }
+    let units = UnitStore::open(ctx.out.join("pvo").join("units"), ctx.resume)?;
+    let (out, device, report) = ctx.parts();
+    report.heading(2, "PVO: values from observation (chapter 6)");
+    let trainings = value_trainings(experiment);
+    let results = parallel_map(&trainings, experiment.workers, |&job| {
+        run_value_training(experiment, job, &units, out, device)
     })?;
-    report.append(Report::from_text(pouring.report));
-    let pouring = pouring.figures;
+    let mut first = BTreeMap::new();
+    let mut per_seed: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
+    let mut pouring = None;
+    for (&(training, seed), (trained, section)) in trainings.iter().zip(results) {
+        let is_first = seed == experiment.seed;
+        // The report shows the first seed's heat maps and curves; the others only count.
+        if is_first {
+            report.append(section);
+        }
+        let (setting, rho) = match (&training, &trained) {
+            (ValueTraining::Pouring, Trained::Pouring(figures)) => {
+                if is_first {
+                    pouring = Some(figures.clone());
+                }
+                (Some("pouring"), figures.value_spearman)
+            }
+            (ValueTraining::Maze(family, expert, network), Trained::Maze(figures, _)) => {
+                let setting = match (family, expert, network) {
+                    (MazeFamily::Empty, MazeExpert::Optimal, MazeNetwork::Convolutional) => {
+                        Some("empty")
+                    }
+                    (MazeFamily::Obstacles, MazeExpert::Optimal, MazeNetwork::Planner) => {
+                        Some("obstacles")
+                    }
+                    _ => None,
+                };
+                (setting, figures.value_spearman)
+            }
+            _ => unreachable!("each training returns its own kind of figures"),
+        };
+        if let Some(setting) = setting {
+            per_seed.entry(setting).or_default().push(rho);
+        }
+        if is_first && let Trained::Maze(figures, value) = trained {
+            first.insert(training_key(training), (figures, value));
+        }
+    }
+    let mut take = |family, expert, network| {
+        let (figures, value) = first
+            .remove(&training_key(ValueTraining::Maze(family, expert, network)))
+            .expect("the first seed trains every maze network");
+        (figures, *value)
+    };
+    use MazeNetwork::{Convolutional, Planner};
+    let rl_family = experiment.rl.maze.family;
+    let (empty, empty_value) = take(MazeFamily::Empty, MazeExpert::Optimal, Convolutional);
+    let (obstacles, obstacles_value) = take(MazeFamily::Obstacles, MazeExpert::Optimal, Planner);
+    let (obstacles_convolutional, _) =
+        take(MazeFamily::Obstacles, MazeExpert::Optimal, Convolutional);
+    let (suboptimal, suboptimal_value) = take(rl_family, MazeExpert::Suboptimal, Convolutional);
+    let pouring = pouring.expect("the first seed trains on the pouring videos");
     let values = RlValues {
         optimal: match rl_family {
             MazeFamily::Empty => &empty_value,
@@ -483,19 +616,13 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         &units,
         ctx,
     )?;
-    write_value_table(
-        &mut ctx.report,
-        &empty,
-        &obstacles,
-        &obstacles_convolutional,
-        &pouring,
-    );
+    write_value_table(&mut ctx.report, &per_seed, &obstacles_convolutional);
     Ok(PvoSummary {
-        value_spearman: BTreeMap::from([
-            ("empty", empty.value_spearman),
-            ("obstacles", obstacles.value_spearman),
-            ("pouring", pouring.value_spearman),
-        ]),
+        value_spearman: per_seed.iter().map(|(&k, v)| (k, mean(v))).collect(),
+        value_spearman_seeds: per_seed
+            .into_iter()
+            .map(|(k, v)| (k, SeedFigures::default().with("value_spearman", v)))
+            .collect(),
         value_spearman_convolutional: BTreeMap::from([(
             "obstacles",
             obstacles_convolutional.value_spearman,
@@ -511,6 +638,11 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         pouring,
         config: experiment.clone(),
     })
+}
+
+/// A maze training's name, as a map key.
+fn training_key(training: ValueTraining) -> String {
+    format!("{training:?}")
 }
 
 #[cfg(test)]
@@ -547,6 +679,7 @@ mod tests {
                 },
                 seeds: 1,
             },
+            value_seeds: 2,
             ..quick
         }
     }
@@ -560,6 +693,11 @@ mod tests {
             "rl_value_level0_seed0",
             |ctx| run(&experiment, ctx),
         );
-        assert_eq!(recorded, 4 + 1 + 4, "4 maze trainings, pouring, 4 RL runs");
+        assert_eq!(
+            recorded,
+            4 + 1 + 3 + 4,
+            "4 maze trainings and pouring, a second seed's empty-maze, planner and pouring \
+             trainings, 4 RL runs"
+        );
     }
 }

@@ -1,10 +1,12 @@
 //! The one place that builds a burn-train `SupervisedTraining`: the TUI dashboard on a terminal,
 //! compact text lines otherwise, checkpoints every epoch, and resumption.
 
+mod epoch_chunks;
 mod loss_output;
 mod step_progress;
 mod text_renderer;
 
+pub use epoch_chunks::{EpochChunks, chunked};
 pub use loss_output::LossOutput;
 pub use step_progress::StepProgress;
 pub use text_renderer::{TextRenderer, progress_every};
@@ -55,6 +57,18 @@ pub struct TrainingPlan {
     pub resume: bool,
 }
 
+impl TrainingPlan {
+    /// The epoch a training with this plan starts after: the last one checkpointed in `dir`
+    /// when it resumes, 0 otherwise.
+    pub fn starting_epoch(&self) -> usize {
+        if self.checkpoints && self.resume {
+            last_checkpoint_epoch(&self.dir).unwrap_or(0)
+        } else {
+            0
+        }
+    }
+}
+
 /// The last epoch with a complete Learner checkpoint in `dir`, if any.
 pub fn last_checkpoint_epoch(dir: &Path) -> Option<usize> {
     let checkpoints = dir.join("checkpoint");
@@ -103,10 +117,8 @@ where
             Box::new(TextRenderer::new(plan.dashboard == Dashboard::Text));
         training = training.renderer(renderer);
     }
-    if plan.checkpoints
-        && plan.resume
-        && let Some(epoch) = last_checkpoint_epoch(&plan.dir)
-    {
+    let epoch = plan.starting_epoch();
+    if epoch > 0 {
         training = training.checkpoint(epoch);
     }
     training
@@ -151,6 +163,38 @@ where
         .shuffle(seed)
         .set_device(device.clone())
         .build(InMemDataset::new(items))
+}
+
+/// One pass over pre-drawn `items` in order, on `device`, as Learner epochs of at most
+/// `max_batches` batches each (see [`EpochChunks`]), starting after `plan`'s starting epoch;
+/// returns the loader and its epoch count, for the plan.
+pub fn one_pass_in_epochs<I, O, B>(
+    batcher: B,
+    items: Vec<I>,
+    batch_size: usize,
+    max_batches: usize,
+    plan: &TrainingPlan,
+    device: &Device,
+) -> (Arc<dyn DataLoader<O>>, usize)
+where
+    I: Clone + std::fmt::Debug + Send + Sync + 'static,
+    O: Clone + std::fmt::Debug + Send + 'static,
+    B: Batcher<I, O> + Clone + 'static,
+{
+    let chunks: Vec<Arc<dyn DataLoader<O>>> = chunked(items, batch_size, max_batches)
+        .into_iter()
+        .map(|chunk| {
+            DataLoaderBuilder::new(batcher.clone())
+                .batch_size(batch_size)
+                .set_device(device.clone())
+                .build(InMemDataset::new(chunk))
+        })
+        .collect();
+    let epochs = chunks.len();
+    (
+        Arc::new(EpochChunks::new(chunks, plan.starting_epoch())),
+        epochs,
+    )
 }
 
 /// The validation half of [`loaders`]: in order, on the inner device of `device`.
