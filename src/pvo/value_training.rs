@@ -162,38 +162,47 @@ fn every_step(targets: &[Vec<f32>], episodes: &[usize]) -> Vec<ValueSample> {
 const PLANNER_CANDIDATES: u64 = 8;
 /// Samples the candidates are scored on.
 const PROBE_SAMPLES: usize = 256;
+/// Trainings tried, from the best-scored draws down, before a planner's values are taken as
+/// they are.
+const PLANNER_ATTEMPTS: usize = 3;
+/// A trained planner whose values rank the probe samples below this has not learned them.
+const PLANNER_LEARNED_SPEARMAN: f64 = 0.8;
 
-/// Of [`PLANNER_CANDIDATES`] planners drawn from seeds derived from `seed`, the one whose values
-/// on `probe` rank most like its targets. A drawn planner that reads the agent or the goal off a
-/// colour covering much of the picture (the floor, the obstacles) starts in a flat value,
-/// which in probes training did not always leave; one that reads them off the two single
-/// pixels starts near Manhattan-distance values. Scoring a draw costs one forward pass.
-fn best_initial_planner(
+/// How the values of `network` on `probe` rank like its targets (-1 where undefined).
+fn probe_spearman(network: &ValueNetwork, probe: &ValueBatch) -> f64 {
+    let targets: Vec<f64> = probe.targets.clone().into_data().iter::<f64>().collect();
+    let values: Vec<f64> = network
+        .valid()
+        .forward(probe.images.clone().inner())
+        .into_data()
+        .iter::<f64>()
+        .collect();
+    spearman(&values, &targets).unwrap_or(-1.0)
+}
+
+/// [`PLANNER_CANDIDATES`] planners drawn from seeds derived from `seed`, those whose values
+/// on `probe` rank most like its targets first. A drawn planner that reads the agent or the
+/// goal off a colour covering much of the picture (the floor, the obstacles) starts in a flat
+/// value, which in probes training did not always leave; one that reads them off the two
+/// single pixels starts near Manhattan-distance values. Scoring a draw costs one forward pass.
+fn ranked_initial_planners(
     config: &ValueNetworkConfig,
     probe: &ValueBatch,
     seed: u64,
     device: &Device,
-) -> Result<ValueNetwork> {
-    let targets: Vec<f64> = probe.targets.clone().into_data().iter::<f64>().collect();
-    let mut best: Option<(f64, ValueNetwork)> = None;
+) -> Result<Vec<ValueNetwork>> {
+    let mut scored = Vec::new();
     for candidate in 0..PLANNER_CANDIDATES {
         let drawn = config.try_init(device).map_err(Error::Config)?;
         let candidate_seed = seed
             .wrapping_mul(PLANNER_CANDIDATES)
             .wrapping_add(candidate);
         let drawn = initialise_seeded(drawn, device, candidate_seed);
-        let values: Vec<f64> = drawn
-            .valid()
-            .forward(probe.images.clone().inner())
-            .into_data()
-            .iter::<f64>()
-            .collect();
-        let score = spearman(&values, &targets).unwrap_or(-1.0);
-        if best.as_ref().is_none_or(|(top, _)| score > *top) {
-            best = Some((score, drawn));
-        }
+        scored.push((probe_spearman(&drawn, probe), drawn));
     }
-    Ok(best.expect("at least one candidate").1)
+    // Stable: equal scores keep the order they were drawn in.
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+    Ok(scored.into_iter().map(|(_, network)| network).collect())
 }
 
 /// Trains a value network on observation-only image demonstrations (each episode's last
@@ -265,38 +274,67 @@ pub fn train_value_network(
                 .clone()
                 .map(|planner| planner.with_discount(config.gamma as f32)),
         );
-    let network = if config.planner.is_some() {
-        let probe = batcher.batch(train.iter().take(PROBE_SAMPLES).cloned().collect(), &device);
-        best_initial_planner(&network_config, &probe, seed, &device)?
-    } else {
-        let network = network_config.try_init(&device).map_err(Error::Config)?;
-        initialise_seeded(network, &device, seed)
-    };
     // The samples already are Algorithm 2's random draws: one pass over them in order is
     // `steps` steps.
-    let valid_loader = valid_loader(batcher.clone(), valid, config.batch_size, &device);
-    let (train_loader, epochs) = one_pass_in_epochs(
-        batcher,
-        train,
-        config.batch_size,
-        config.steps_per_epoch,
-        plan,
-        &device,
-    );
-    let model = ValueModel { network };
-    let in_epochs = TrainingPlan {
-        epochs,
-        ..plan.clone()
+    let fit = |network: ValueNetwork, plan: &TrainingPlan| -> Result<ValueNetwork> {
+        let valid_loader = valid_loader(batcher.clone(), valid.clone(), config.batch_size, &device);
+        let (train_loader, epochs) = one_pass_in_epochs(
+            batcher.clone(),
+            train.clone(),
+            config.batch_size,
+            config.steps_per_epoch,
+            plan,
+            &device,
+        );
+        let in_epochs = TrainingPlan {
+            epochs,
+            ..plan.clone()
+        };
+        let result = supervised_training::<ValueModel>(&in_epochs, train_loader, valid_loader)
+            .launch(Learner::new(
+                ValueModel { network },
+                tensorflow_adam().init(),
+                config.learning_rate,
+            ));
+        match result.error {
+            Some(error) => Err(Error::Model(format!(
+                "PVO value training failed: {error:?}"
+            ))),
+            None => Ok(result.model.network),
+        }
     };
-    let result = supervised_training::<ValueModel>(&in_epochs, train_loader, valid_loader).launch(
-        Learner::new(model, tensorflow_adam().init(), config.learning_rate),
-    );
-    if let Some(error) = result.error {
-        return Err(Error::Model(format!(
-            "PVO value training failed: {error:?}"
-        )));
+    if config.planner.is_none() {
+        let network = network_config.try_init(&device).map_err(Error::Config)?;
+        return fit(initialise_seeded(network, &device, seed), plan);
     }
-    Ok(result.model.network)
+    // A planner can end reading the goal off the agent's own pixel, a flat value it does not
+    // leave (one seed in five of the quick run's obstacle mazes): it then trains again from the
+    // next-best draw, in its own directory, so that a resumed training finds its checkpoints.
+    let probe = batcher.batch(train.iter().take(PROBE_SAMPLES).cloned().collect(), &device);
+    let mut best: Option<(f64, ValueNetwork)> = None;
+    let draws = ranked_initial_planners(&network_config, &probe, seed, &device)?;
+    for (attempt, drawn) in draws.into_iter().take(PLANNER_ATTEMPTS).enumerate() {
+        let attempt_plan = match attempt {
+            0 => plan.clone(),
+            _ => TrainingPlan {
+                dir: plan.dir.join(format!("restart-{attempt}")),
+                ..plan.clone()
+            },
+        };
+        let network = fit(drawn, &attempt_plan)?;
+        let rho = probe_spearman(&network, &probe);
+        if rho >= PLANNER_LEARNED_SPEARMAN {
+            return Ok(network);
+        }
+        println!(
+            "PVO planner: values rank the training samples at Spearman {rho:.3} after training \
+             (below {PLANNER_LEARNED_SPEARMAN}); training again from the next-best draw"
+        );
+        if best.as_ref().is_none_or(|(top, _)| rho > *top) {
+            best = Some((rho, network));
+        }
+    }
+    Ok(best.expect("at least one attempt").1)
 }
 
 #[cfg(test)]
