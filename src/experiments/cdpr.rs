@@ -2,7 +2,7 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
-use super::units::UnitStore;
+use super::units::{UnitStore, seeded_name};
 use super::{
     RunContext, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map, success_curve,
 };
@@ -217,13 +217,7 @@ pub fn domain_reward(
     ctx: &mut RunContext,
 ) -> Result<DomainResult> {
     let (out, device, report) = ctx.parts();
-    let seeded = |name: String| {
-        if seed == experiment.seed {
-            name
-        } else {
-            format!("{name}_seed{seed}")
-        }
-    };
+    let seeded = |name: String| seeded_name(&name, seed, experiment.seed);
     let dir = out.join("cdpr").join(seeded(domain.name().to_string()));
     let config = &experiment.cdpr;
     let towers = units.network_once(

@@ -11,6 +11,16 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
+/// `name` for an experiment's first seed `first`, `<name>_seed<N>` for another seed: the unit ids
+/// and folders of a training repeated over seeds, the first keeping the name it had alone.
+pub fn seeded_name(name: &str, seed: u64, first: u64) -> String {
+    if seed == first {
+        name.to_string()
+    } else {
+        format!("{name}_seed{seed}")
+    }
+}
+
 /// The finished units under one directory.
 pub struct UnitStore {
     dir: PathBuf,

@@ -10,7 +10,7 @@ pub mod pouring;
 pub mod rl;
 
 use self::rl::{PvoRlExperiment, RlValues, Robustness};
-use super::units::UnitStore;
+use super::units::{UnitStore, seeded_name};
 use super::{Report, RunContext, parallel_map, resumable_plan};
 use crate::data::Demonstrations;
 use crate::figures::plot::{Curve, learning_curves};
@@ -247,15 +247,6 @@ fn maze_dir_name(family: MazeFamily, expert: MazeExpert, network: MazeNetwork) -
     name
 }
 
-/// `name`, with `_seed<N>` added for a seed other than the experiment's first.
-fn seeded_name(name: String, seed: u64, experiment: &PvoExperiment) -> String {
-    if seed == experiment.seed {
-        name
-    } else {
-        format!("{name}_seed{seed}")
-    }
-}
-
 /// Trains `network` with `seed` on one maze family's demonstrations, saves it and four heat
 /// maps under `out/pvo/<family>` (`_suboptimal` added for the sub-optimal expert, `_planner`
 /// for the planner, `_seed<N>` for a seed other than the experiment's), and returns the
@@ -270,7 +261,11 @@ pub fn maze_values(
 ) -> Result<(MazeValueFigures, ValueNetwork)> {
     let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
-    let name = seeded_name(maze_dir_name(family, expert, network), seed, experiment);
+    let name = seeded_name(
+        &maze_dir_name(family, expert, network),
+        seed,
+        experiment.seed,
+    );
     let options = match expert {
         MazeExpert::Optimal => ExpertOptions::OPTIMAL,
         MazeExpert::Suboptimal => ExpertOptions::TWO_THIRDS_SUCCESS,
@@ -333,7 +328,7 @@ pub fn pouring_values(
         1000..1000 + experiment.unseen_videos as u64,
     )?;
     video_experiment(
-        &seeded_name("pouring".into(), seed, experiment),
+        &seeded_name("pouring", seed, experiment.seed),
         &demos,
         &unseen,
         &experiment.pouring,
@@ -510,7 +505,7 @@ fn run_value_training(
     match training {
         ValueTraining::Maze(family, expert, network) => {
             let id = format!("{family:?}_{expert:?}_{network:?}").to_lowercase();
-            let done = units.once(&seeded_name(id, seed, experiment), || {
+            let done = units.once(&seeded_name(&id, seed, experiment.seed), || {
                 let (figures, _) =
                     maze_values(experiment, family, expert, network, seed, &mut worker)?;
                 Ok(SectionOf {
@@ -519,13 +514,17 @@ fn run_value_training(
                 })
             })?;
             // The network as the training saved it, whether it trained now or before.
-            let name = seeded_name(maze_dir_name(family, expert, network), seed, experiment);
+            let name = seeded_name(
+                &maze_dir_name(family, expert, network),
+                seed,
+                experiment.seed,
+            );
             let value = load_value_network(&out.join("pvo").join(name), device)?;
             let section = Report::from_text(done.report);
             Ok((Trained::Maze(done.figures, Box::new(value)), section))
         }
         ValueTraining::Pouring => {
-            let done = units.once(&seeded_name("pouring".into(), seed, experiment), || {
+            let done = units.once(&seeded_name("pouring", seed, experiment.seed), || {
                 let figures = pouring_values(experiment, seed, &mut worker)?;
                 Ok(SectionOf {
                     figures,
