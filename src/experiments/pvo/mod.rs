@@ -453,6 +453,20 @@ enum ValueTraining {
     Pouring,
 }
 
+impl ValueTraining {
+    /// The headline correlation (`pvo.value_spearman.<setting>`) this training counts towards,
+    /// if any: the ones [`value_trainings`] repeats over seeds.
+    fn headline(&self) -> Option<&'static str> {
+        use MazeNetwork::{Convolutional, Planner};
+        match self {
+            Self::Maze(MazeFamily::Empty, MazeExpert::Optimal, Convolutional) => Some("empty"),
+            Self::Maze(MazeFamily::Obstacles, MazeExpert::Optimal, Planner) => Some("obstacles"),
+            Self::Maze(..) => None,
+            Self::Pouring => Some("pouring"),
+        }
+    }
+}
+
 /// A value training's figures; a maze network also loaded, for the DQN runs.
 enum Trained {
     Maze(MazeValueFigures, Box<ValueNetwork>),
@@ -558,28 +572,16 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         if is_first {
             report.append(section);
         }
-        let (setting, rho) = match (&training, &trained) {
-            (ValueTraining::Pouring, Trained::Pouring(figures)) => {
+        let rho = match &trained {
+            Trained::Pouring(figures) => {
                 if is_first {
                     pouring = Some(figures.clone());
                 }
-                (Some("pouring"), figures.value_spearman)
+                figures.value_spearman
             }
-            (ValueTraining::Maze(family, expert, network), Trained::Maze(figures, _)) => {
-                let setting = match (family, expert, network) {
-                    (MazeFamily::Empty, MazeExpert::Optimal, MazeNetwork::Convolutional) => {
-                        Some("empty")
-                    }
-                    (MazeFamily::Obstacles, MazeExpert::Optimal, MazeNetwork::Planner) => {
-                        Some("obstacles")
-                    }
-                    _ => None,
-                };
-                (setting, figures.value_spearman)
-            }
-            _ => unreachable!("each training returns its own kind of figures"),
+            Trained::Maze(figures, _) => figures.value_spearman,
         };
-        if let Some(setting) = setting {
+        if let Some(setting) = training.headline() {
             per_seed.entry(setting).or_default().push(rho);
         }
         if is_first && let Trained::Maze(figures, value) = trained {

@@ -25,9 +25,8 @@ impl<O> EpochChunks<O> {
         }
     }
 
-    /// The chunk of the epoch about to run (the last one again, were more epochs asked for).
-    fn current(&self) -> &Arc<dyn DataLoader<O>> {
-        let index = self.next.load(Ordering::SeqCst);
+    /// Chunk `index` (the last one again, were more epochs asked for than there are chunks).
+    fn chunk(&self, index: usize) -> &Arc<dyn DataLoader<O>> {
         &self.chunks[index.min(self.chunks.len() - 1)]
     }
 
@@ -41,12 +40,12 @@ impl<O> EpochChunks<O> {
 
 impl<O: Send + 'static> DataLoader<O> for EpochChunks<O> {
     fn iter<'a>(&'a self) -> Box<dyn DataLoaderIterator<O> + 'a> {
-        let index = self.next.fetch_add(1, Ordering::SeqCst);
-        self.chunks[index.min(self.chunks.len() - 1)].iter()
+        self.chunk(self.next.fetch_add(1, Ordering::SeqCst)).iter()
     }
 
     fn num_items(&self) -> usize {
-        self.current().num_items()
+        // The chunk of the epoch about to run.
+        self.chunk(self.next.load(Ordering::SeqCst)).num_items()
     }
 
     fn to_device(&self, device: &Device) -> Arc<dyn DataLoader<O>> {
