@@ -17,7 +17,7 @@ use perceptual_goals::train::HostAdam;
 use perceptual_goals_models::{
     ConvEncoderConfig, ConvImplementation, EmbeddingTowerConfig, GoalPairs,
     LatentPolicyNetworkConfig, NatureCnnConfig, TwinTowersConfig, ValueNetworkConfig,
-    set_conv_implementation,
+    keep_freed_memory, set_conv_implementation,
 };
 use std::time::Duration;
 
@@ -31,6 +31,7 @@ const ALL: &[(&str, ConvImplementation)] = &[
 ];
 
 fn device() -> Device {
+    keep_freed_memory();
     let device = Device::flex().autodiff();
     device.seed(0);
     device

@@ -41,6 +41,7 @@ pub use centred_mlp_q_network::{CentredMlpQNetwork, CentredMlpQNetworkConfig};
 pub use context_translator::{ContextTranslator, ContextTranslatorConfig, TranslationLosses};
 pub use conv_encoder::{ConvEncoder, ConvEncoderConfig};
 pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
+pub use freed_memory::keep_freed_memory;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
 pub use latent_policy::{
