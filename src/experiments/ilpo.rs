@@ -109,6 +109,10 @@ impl IlpoExperiment {
                 // evaluated: the same ten starts at every point correlate a run's whole curve
                 // (docs/notes/ilpo-reference.md, row 30).
                 eval_fresh_starts: true,
+                // Every transition trains step 1, as in the dissertation's code: holding out the
+                // last 10% of episodes cost 25-epoch networks 4 on noisy Acrobot and 8 on
+                // near-optimal (10 and 5 networks, docs/notes/ilpo-reference.md, row 15).
+                validation_share: 0.0,
                 ..IlpoConfig::default()
             },
             bco: BcoConfig {
