@@ -68,23 +68,24 @@ pub struct IlpoExperiment {
 }
 
 impl IlpoExperiment {
-    /// `--quick`: the full run's protocol at a smaller scale: 5 remapping seeds (1 per |Z|)
-    /// sharing one latent policy network per setting, trained 25 epochs; BCO 3000 gradient
-    /// steps per iteration, BC 100 epochs. Ten epochs per seed cost the same but left
-    /// near-optimal Acrobot's prior on the zero-torque latent
-    /// (`examples/diagnostics/ilpo_acrobot_diagnosis.rs`). 100 epochs on Acrobot (`env_epochs`)
-    /// raised noisy Acrobot's mean over t = 100..1000 by 5 and lowered near-optimal Acrobot's
-    /// by 15 (docs/notes/ilpo-reference.md), so both regimes keep the same 25.
+    /// `--quick`: the full run's protocol at a smaller scale: 5 seeds (1 per |Z| of the sweep),
+    /// each training its own latent policy network 100 epochs (the reference code's later
+    /// scripts) before its remapping; BCO 3000 gradient steps per iteration, BC 100 epochs.
+    /// One network shared by the 5 seeds let a single step-1 draw decide a whole setting: at
+    /// 25 epochs networks' means over t = 100..1000 spread from -90 to -107 on noisy Acrobot,
+    /// and 100 epochs lifted five networks from -99.3 to -97.0 (noisy) and from -99.3 to -98.1
+    /// (near-optimal) (docs/notes/ilpo-reference.md, "A network per seed, 100 epochs").
     pub fn quick() -> Self {
         Self {
             seeds: 5,
             sweep_seeds: 1,
             ilpo: IlpoConfig {
-                epochs: 25,
+                epochs: 100,
                 ..Self::full().ilpo
             },
             bco: BcoConfig::default(),
             bc: BcConfig::default(),
+            shared_latent_policy: false,
             ..Self::full()
         }
     }
@@ -966,7 +967,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn seeds_share_one_step_1_network_per_setting_and_latents_only_when_asked() {
+    fn seeds_share_a_step_1_network_per_setting_and_latents_only_when_asked() {
         let mut experiment = IlpoExperiment::quick();
         let distinct = |experiment: &IlpoExperiment| {
             let mut jobs: Vec<IlpoRunKey> = ilpo_runs(experiment, 3, 2)
@@ -978,12 +979,15 @@ mod tests {
         };
         // 2 regimes x 5 seeds, and 1 seed for each of |Z| = 1, 2, 4, 6 (|Z| = 3 is the main run).
         assert_eq!(ilpo_runs(&experiment, 3, 2).len(), 14);
-        assert!(experiment.shared_latent_policy);
-        assert_eq!(distinct(&experiment), 2 + 4);
-        experiment.shared_latent_policy = false;
+        assert!(
+            !experiment.shared_latent_policy,
+            "the quick run: a network per seed"
+        );
         assert_eq!(distinct(&experiment), 14);
+        experiment.shared_latent_policy = true;
+        assert_eq!(distinct(&experiment), 2 + 4);
         let full = IlpoExperiment::full();
-        assert!(full.shared_latent_policy);
+        assert!(full.shared_latent_policy, "the dissertation's protocol");
         assert_eq!(full.ilpo.epochs, 1000, "the dissertation's step-1 epochs");
         assert_eq!(
             full.bco.gradient_steps, 10_000,
