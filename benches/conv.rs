@@ -1,7 +1,7 @@
 //! Convolution training steps on Flex: forward pass, backward pass and Adam step (the crate's
 //! one-pass `HostAdam` with burn's settings, as DQN trains) of the image
 //! networks, each with burn's own convolutions (`burn`, what `PGS_CONV=burn` picks), with the
-//! default (`fastest`: the backend extension of `models/src/conv_gemm.rs`) and with the
+//! default (`fastest`: the backend extension of `models/src/conv/conv_gemm.rs`) and with the
 //! differentiable `select` and `matmul` route (`matmul`, `PGS_CONV=matmul`). The networks: the Nature CNN on 84x84x3
 //! pictures, the platformer's image ILPO step-1 network (64x64, |Z| = 5), appendix A.3's value
 //! network at full width on 25x25 mazes and appendix A.2's twin towers on 45x45 rooms pictures,

@@ -42,9 +42,10 @@ def nature_cnn_step():
 
 
 class IlpoImageNetwork(nn.Module):
-    """models/src/latent_policy.rs with conv_encoder.rs and image_generator.rs: six 4x4
-    stride-2 convolutions (30, 60, 120, 120, 120, 120 channels), a 120-wide latent code, six
-    4x4 stride-2 transposed convolutions with U-Net skips, run once per (state, latent)."""
+    """models/src/imitation/latent_policy.rs with image_generator.rs and
+    models/src/observations/conv_encoder.rs: six 4x4 stride-2 convolutions (30, 60, 120, 120,
+    120, 120 channels), a 120-wide latent code, six 4x4 stride-2 transposed convolutions with
+    U-Net skips, run once per (state, latent)."""
 
     def __init__(self, latents=5, side=64, widths=(30, 60, 120, 120, 120, 120), code=120):
         super().__init__()

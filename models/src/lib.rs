@@ -3,61 +3,60 @@
 //! Every network has a `#[derive(Config)]` struct whose `init(&device)` builds it on any burn
 //! device (NdArray or Flex on the CPU, wgpu on a GPU): the backend is chosen at run time by the
 //! device, so the same code trains everywhere.
+//!
+//! The folders, by what the networks are for:
+//!
+//! - `q_networks/`: the Q-networks a DQN trains and the soft update of its target network;
+//! - `cdpr/`: CDPR's twin towers, and IFO's context translator that it is compared with;
+//! - `pvo/`: PVO's value network and its value-iteration planner;
+//! - `imitation/`: BC, BCO and ILPO (the latent policy, its picture generator, the remapping);
+//! - `observations/`: the observation batch and the state embeddings the networks share;
+//! - `conv/`: the convolutions on the CPU devices, as matrix products over the batch.
+//!
+//! At the top, what belongs to no one family: `glorot` (TF-slim's initialisation, which most
+//! networks use), `hog` (the hand-defined descriptor a perceptual reward compares) and
+//! `freed_memory` (glibc's allocator kept from handing memory back between training steps).
 
-mod action_remap;
-mod bc_policy;
-mod bco_networks;
-mod centred_mlp_q_network;
-mod context_translator;
-mod conv_encoder;
-mod conv_gemm;
-mod cross_entropy;
-mod embedding_tower;
+mod cdpr;
+mod conv;
 mod freed_memory;
 mod glorot;
 mod hog;
-mod image_generator;
-mod latent_policy;
-mod matmul_conv;
-mod matmul_conv2d;
-mod matmul_conv_transpose2d;
-mod mlp_q_network;
-mod nature_cnn;
-mod observation_batch;
-mod observation_encoder;
-mod patch_columns;
-mod patch_index;
-mod polyak;
-mod q_network;
-mod state_embedding;
-mod twin_towers;
-mod value_network;
-mod value_planner;
+mod imitation;
+mod observations;
+mod pvo;
+mod q_networks;
 
-pub use action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
-pub use bc_policy::{BcPolicy, BcPolicyConfig};
-pub use bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
-pub use centred_mlp_q_network::{CentredMlpQNetwork, CentredMlpQNetworkConfig};
-pub use context_translator::{ContextTranslator, ContextTranslatorConfig, TranslationLosses};
-pub use conv_encoder::{ConvEncoder, ConvEncoderConfig};
-pub use embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
 pub use freed_memory::keep_freed_memory;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
-pub use latent_policy::{
+
+pub use q_networks::centred_mlp_q_network::{CentredMlpQNetwork, CentredMlpQNetworkConfig};
+pub use q_networks::mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
+pub use q_networks::nature_cnn::{NatureCnn, NatureCnnConfig};
+pub use q_networks::polyak::soft_update;
+pub use q_networks::q_network::QNetwork;
+
+pub use cdpr::context_translator::{ContextTranslator, ContextTranslatorConfig, TranslationLosses};
+pub use cdpr::embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
+pub use cdpr::twin_towers::{GoalPairs, TwinTowers, TwinTowersConfig};
+
+pub use pvo::value_network::{ValueNetwork, ValueNetworkConfig};
+pub use pvo::value_planner::{Perception, ValuePlanner, ValuePlannerConfig};
+
+pub use imitation::action_remap::{ActionRemapNetwork, ActionRemapNetworkConfig};
+pub use imitation::bc_policy::{BcPolicy, BcPolicyConfig};
+pub use imitation::bco_networks::{BcoNetworksConfig, BcoPolicy, InverseDynamics};
+pub use imitation::latent_policy::{
     LatentDistance, LatentGenerator, LatentPolicyLosses, LatentPolicyNetwork,
     LatentPolicyNetworkConfig, LatentPrediction,
 };
-pub use matmul_conv::{
+
+pub use observations::conv_encoder::{ConvEncoder, ConvEncoderConfig};
+pub use observations::observation_batch::ObservationBatch;
+pub use observations::observation_encoder::ObservationEncoder;
+pub use observations::state_embedding::{StateEmbedding, StateEmbeddingConfig};
+
+pub use conv::matmul_conv::{
     CONV_SWITCH, ConvImplementation, MatmulConv, conv_implementation, set_conv_implementation,
 };
-pub use mlp_q_network::{MlpQNetwork, MlpQNetworkConfig};
-pub use nature_cnn::{NatureCnn, NatureCnnConfig};
-pub use observation_batch::ObservationBatch;
-pub use observation_encoder::ObservationEncoder;
-pub use polyak::soft_update;
-pub use q_network::QNetwork;
-pub use state_embedding::{StateEmbedding, StateEmbeddingConfig};
-pub use twin_towers::{GoalPairs, TwinTowers, TwinTowersConfig};
-pub use value_network::{ValueNetwork, ValueNetworkConfig};
-pub use value_planner::{Perception, ValuePlanner, ValuePlannerConfig};

@@ -6,12 +6,12 @@
 //! convolution of the input by the output gradient (for an 8x8 stride-4 kernel, a 20x20 kernel
 //! at dilation 4), slow for large kernels. Two routes here replace it with matrix products:
 //!
-//! - [`crate::conv_gemm`], a burn backend extension with its own backward pass: a convolution
+//! - [`super::conv_gemm`], a burn backend extension with its own backward pass: a convolution
 //!   is one product over the batch forward, one for the kernel gradient and one, folded back
 //!   (col2im), for the input gradient; a transposed convolution keeps flex's forward pass and
 //!   takes both gradients as one product each;
 //! - differentiable tensor operations (`PGS_CONV=matmul`): the patches gathered by one
-//!   `select` through a precomputed index ([`crate::patch_index`]) and one `matmul`, whose
+//!   `select` through a precomputed index ([`super::patch_index`]) and one `matmul`, whose
 //!   backward passes autodiff derives (the `select`'s is a scatter-add).
 //!
 //! The default on the CPU devices is the extension, except for first layers with short patches,
@@ -48,7 +48,7 @@ pub trait MatmulConv {
 pub enum ConvImplementation {
     /// burn's own `Conv2d::forward` and `ConvTranspose2d::forward` (`PGS_CONV=burn`).
     Burn,
-    /// The backend extension of [`crate::conv_gemm`], `select` for first layers with short
+    /// The backend extension of [`super::conv_gemm`], `select` for first layers with short
     /// patches (the default).
     Fastest,
     /// Differentiable tensor operations: `select` and `matmul` (`PGS_CONV=matmul`).
@@ -111,7 +111,7 @@ pub(crate) enum Route {
     Burn,
     /// Differentiable tensor operations: patches gathered by `select`, one `matmul`.
     Gather,
-    /// The backend extension of [`crate::conv_gemm`], with its own backward pass.
+    /// The backend extension of [`super::conv_gemm`], with its own backward pass.
     Gemm,
 }
 

@@ -3,8 +3,9 @@
 //! their arithmetic. Written out, the backward pass also runs the generator's layers only on
 //! each transition's closest latent, the only one `L_min` differentiates, instead of on all |Z|.
 
-use super::{Generator, LatentPolicyLosses, LatentPolicyNetwork, one_hot};
+use super::{Generator, LatentPolicyLosses, LatentPolicyNetwork};
 use crate::ObservationEncoder;
+use crate::imitation::one_hot::one_hot;
 use burn::nn::Linear;
 use burn::optim::GradientsParams;
 use burn::prelude::*;

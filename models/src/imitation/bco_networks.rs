@@ -1,7 +1,7 @@
 //! BCO's two networks (appendices A.4.1.3 and A.4.2.2): an inverse dynamics model that labels
 //! expert transitions with actions, and the policy cloned from those labels.
 
-use crate::cross_entropy::cross_entropy;
+use super::cross_entropy::cross_entropy;
 use crate::{ConvEncoderConfig, ObservationEncoder, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;

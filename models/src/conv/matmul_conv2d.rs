@@ -1,11 +1,11 @@
 //! burn's `Conv2d` as the batch's patches times the kernel, by either route of
-//! [`crate::matmul_conv`]: the backend extension of [`crate::conv_gemm`], or `Y = P Kᵀ + b`
+//! [`super::matmul_conv`]: the backend extension of [`super::conv_gemm`], or `Y = P Kᵀ + b`
 //! with `P` gathered by `select`, whose backward pass autodiff derives as `dK = dYᵀ P`,
 //! `db = Σ dY` and the input gradient `dY K` scattered back onto the picture.
 
-use crate::conv_gemm;
-use crate::matmul_conv::{MatmulConv, Route, route};
-use crate::patch_index::PatchGeometry;
+use super::conv_gemm;
+use super::matmul_conv::{MatmulConv, Route, route};
+use super::patch_index::PatchGeometry;
 use burn::nn::PaddingConfig2d;
 use burn::nn::conv::Conv2d;
 use burn::prelude::*;
@@ -89,7 +89,7 @@ fn geometry(conv: &Conv2d, channels: usize, height: usize, width: usize) -> Patc
     }
 }
 
-/// `conv.forward(input)` through [`crate::conv_gemm`]'s extension (the CPU devices, groups of
+/// `conv.forward(input)` through [`super::conv_gemm`]'s extension (the CPU devices, groups of
 /// one only).
 pub(crate) fn gemm_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
     let [_, channels, height, width] = input.dims();
@@ -131,7 +131,7 @@ pub(crate) fn matmul_conv2d(conv: &Conv2d, input: Tensor<4>) -> Tensor<4> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::matmul_conv::parity::{
+    use crate::conv::matmul_conv::parity::{
         assert_follows_loss_curve, assert_same_training_step, device, max_difference,
     };
     use burn::nn::conv::Conv2dConfig;

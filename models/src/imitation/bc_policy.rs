@@ -1,6 +1,6 @@
 //! Behavioural cloning's policy network (appendix A.4.1.2) and its loss.
 
-use crate::cross_entropy::cross_entropy;
+use super::cross_entropy::cross_entropy;
 use crate::{StateEmbedding, StateEmbeddingConfig, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;

@@ -1,7 +1,8 @@
 //! ILPO's latent policy network (dissertation §7.2.2, appendices A.4.1.1 and A.4.2.1): a latent
 //! forward model `G(E_p(s), z)` and a latent prior `pi(z|s)`, learned from observations alone.
 
-use crate::image_generator::{ImageGeneratorShape, ImageLatentGenerator};
+use super::image_generator::{ImageGeneratorShape, ImageLatentGenerator};
+use super::one_hot::one_hot;
 use crate::{
     ConvEncoderConfig, ObservationEncoder, StateEmbeddingConfig, glorot_linear, glorot_part,
 };
@@ -107,16 +108,6 @@ impl LatentGenerator {
             second,
             deltas: out.reshape([batch, num_latents, dim]),
         }
-    }
-}
-
-/// `[batch, n]` one-hot rows for `indices`; burn's `one_hot` refuses `n = 1`, which |Z| = 1 needs.
-pub(crate) fn one_hot(indices: Tensor<1, Int>, n: usize) -> Tensor<2> {
-    if n == 1 {
-        let batch = indices.dims()[0];
-        Tensor::ones([batch, 1], &indices.device())
-    } else {
-        indices.one_hot(n).float()
     }
 }
 

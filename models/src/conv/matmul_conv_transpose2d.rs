@@ -1,12 +1,12 @@
 //! burn's `ConvTranspose2d` with both gradients as one product each over the batch
-//! ([`crate::conv_gemm`]), or wholly as the input times the kernel folded onto the output: with `X` the
+//! ([`super::conv_gemm`]), or wholly as the input times the kernel folded onto the output: with `X` the
 //! input as `[batch * h * w, channels_in]` and `K` as `[channels_in, channels_out * k_h * k_w]`,
-//! `Y = col2im(X K) + b`, the scatter-add of [`crate::patch_index`]'s map (see
-//! [`crate::matmul_conv`]). Autodiff derives `dX = gather(dY) Kᵀ` and `dK = Xᵀ gather(dY)`.
+//! `Y = col2im(X K) + b`, the scatter-add of [`super::patch_index`]'s map (see
+//! [`super::matmul_conv`]). Autodiff derives `dX = gather(dY) Kᵀ` and `dK = Xᵀ gather(dY)`.
 
-use crate::conv_gemm;
-use crate::matmul_conv::{MatmulConv, Route, route};
-use crate::patch_index::PatchGeometry;
+use super::conv_gemm;
+use super::matmul_conv::{MatmulConv, Route, route};
+use super::patch_index::PatchGeometry;
 use burn::backend::ops::ConvTransposeOptions;
 use burn::nn::conv::ConvTranspose2d;
 use burn::prelude::*;
@@ -69,7 +69,7 @@ fn geometry(
     }
 }
 
-/// `layer.forward(input)` through [`crate::conv_gemm`]'s extension: the backend's forward pass,
+/// `layer.forward(input)` through [`super::conv_gemm`]'s extension: the backend's forward pass,
 /// both gradients as one product each (the CPU devices, groups of one only).
 pub(crate) fn gemm_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>) -> Tensor<4> {
     let [_, channels_in, height, width] = input.dims();
@@ -127,7 +127,7 @@ pub(crate) fn matmul_conv_transpose2d(layer: &ConvTranspose2d, input: Tensor<4>)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::matmul_conv::parity::{
+    use crate::conv::matmul_conv::parity::{
         assert_follows_loss_curve, assert_same_training_step, device,
     };
     use burn::nn::conv::ConvTranspose2dConfig;

@@ -2,8 +2,8 @@
 //! learned from expert observations alone. Its body is A.3's convolutions, or for grid mazes
 //! a value-iteration planner ([`crate::ValuePlanner`]).
 
+use super::value_planner::{ValuePlanner, ValuePlannerConfig};
 use crate::MatmulConv;
-use crate::value_planner::{ValuePlanner, ValuePlannerConfig};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;

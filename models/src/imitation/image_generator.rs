@@ -2,10 +2,10 @@
 //! last feature map and transposed convolutions paint the predicted frame difference, each
 //! reading the encoder's map of its size too (U-Net skip connections).
 
+use super::one_hot::one_hot;
 use crate::MatmulConv;
 use crate::glorot::glorot_conv;
 use crate::glorot_linear;
-use crate::latent_policy::one_hot;
 use burn::nn::conv::{ConvTranspose2d, ConvTranspose2dConfig};
 use burn::nn::{LeakyRelu, Linear};
 use burn::prelude::*;

@@ -2,7 +2,8 @@
 //! `pi_xi(a | z, E_a(s))`, which turns the latent policy's choice into an action of the real
 //! environment.
 
-use crate::cross_entropy::{cross_entropy, weighted_cross_entropy};
+use super::cross_entropy::{cross_entropy, weighted_cross_entropy};
+use super::one_hot::one_hot;
 use crate::{ConvEncoderConfig, ObservationEncoder, glorot_linear};
 use burn::nn::{LeakyRelu, LeakyReluConfig, Linear};
 use burn::prelude::*;
@@ -89,7 +90,7 @@ impl ActionRemapNetwork {
     pub fn forward(&self, states: Tensor<2>, latents: Tensor<1, Int>) -> Tensor<2> {
         let codes = self
             .latent_encoder
-            .forward(crate::latent_policy::one_hot(latents, self.num_latents));
+            .forward(one_hot(latents, self.num_latents));
         let x = Tensor::cat(vec![codes, self.embedding.forward(states)], 1);
         let x = self.activation.forward(x);
         let x = self.activation.forward(self.fc1.forward(x));

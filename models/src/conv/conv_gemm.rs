@@ -5,7 +5,7 @@
 //! backward pass of its own: burn derives the kernel gradient as a convolution over swapped
 //! batch and channel dimensions, for an 8x8 stride-4 kernel a 20x20 kernel at dilation 4. Here,
 //! with `P` the batch's patch matrix `[channels * k_h * k_w, batch * out_h * out_w]`
-//! ([`crate::patch_columns`]) and `K` the kernel as `[filters, channels * k_h * k_w]`:
+//! ([`super::patch_columns`]) and `K` the kernel as `[filters, channels * k_h * k_w]`:
 //!
 //! - forward: `Y = K P`, one product; `P` is kept for the backward pass;
 //! - kernel gradient: `dK = dY Pᵀ`, one product;
@@ -23,7 +23,7 @@
 
 #![allow(deprecated)] // NdArray is deprecated upstream; the tests run on it
 
-use crate::patch_index::PatchGeometry;
+use super::patch_index::PatchGeometry;
 use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
 use burn::backend::autodiff::grads::Gradients;

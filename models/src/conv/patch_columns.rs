@@ -1,5 +1,5 @@
 //! The batch's patch matrix laid out column by column, built (im2col) and folded back onto the
-//! pictures (col2im) on the host, for [`crate::conv_gemm`].
+//! pictures (col2im) on the host, for [`super::conv_gemm`].
 //!
 //! Row `(channel, i, j)` of the matrix holds kernel tap `(i, j)` of `channel` for every output
 //! pixel of every picture, `batch * out_h * out_w` values, picture after picture. Laid out this
@@ -8,7 +8,7 @@
 //! batch. Rows fill in parallel; folding back runs one channel per task, so no two tasks add
 //! into the same value.
 
-use crate::patch_index::PatchGeometry;
+use super::patch_index::PatchGeometry;
 use rayon::prelude::*;
 use std::ops::Range;
 

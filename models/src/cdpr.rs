@@ -1,0 +1,5 @@
+//! CDPR's twin network of image towers and IFO's context translator, the baseline it is compared with.
+
+pub(crate) mod context_translator;
+pub(crate) mod embedding_tower;
+pub(crate) mod twin_towers;

@@ -1,0 +1,6 @@
+//! How the networks take observations in: the batch's layout and the embeddings of vectors and pictures.
+
+pub(crate) mod conv_encoder;
+pub(crate) mod observation_batch;
+pub(crate) mod observation_encoder;
+pub(crate) mod state_embedding;
