@@ -8,7 +8,7 @@ use perceptual_goals::rl::replay::Transition;
 
 fn trainer(device: &Device) -> DqnTrainer {
     let spec = make("cartpole").unwrap().spec();
-    let mut trainer = DqnTrainer::new(DqnConfig::for_env("cartpole"), spec, 0, device).unwrap();
+    let mut trainer = DqnTrainer::new(DqnConfig::cartpole(), spec, 0, device).unwrap();
     for i in 0..1_000 {
         let s = Observation::Vector(vec![i as f32 * 1e-3, 0.0, 0.01, 0.0]);
         trainer

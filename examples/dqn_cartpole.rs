@@ -24,7 +24,7 @@ fn main() -> perceptual_goals::Result<()> {
 
     // The tuned CartPole settings, shortened: a smaller network, at most 20,000 env steps,
     // stopping as soon as a greedy evaluation averages 475 (CartPole's "solved").
-    let config = DqnConfig::for_env("cartpole");
+    let config = DqnConfig::cartpole();
     let mut trainer = DqnTrainer::new(config, env.spec(), 0, &device)?;
     let outcome = trainer.run(&mut env, &make_env, &mut EnvReward, &MaxTargetQ, &mut ())?;
     for point in &outcome.evaluations {

@@ -99,7 +99,7 @@ fn short_cartpole_training_beats_random() {
     };
     let random_mean = evaluate(&make_env, &mut random, 20, 0).mean();
 
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.total_env_steps = 12_000;
     config.network = NetworkConfig::Mlp {
         hidden: vec![64, 64],
@@ -125,7 +125,7 @@ fn short_cartpole_training_beats_random() {
 fn gradient_step_lowers_the_loss_on_a_fixed_buffer() {
     let device = ndarray();
     let spec = make("cartpole").unwrap().spec();
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.network = NetworkConfig::Mlp { hidden: vec![32] };
     config.learning_rate = 1e-3;
     let mut trainer = DqnTrainer::new(config, spec, 0, &device).unwrap();
@@ -153,35 +153,35 @@ fn gradient_step_lowers_the_loss_on_a_fixed_buffer() {
 #[test]
 fn bad_configs_are_refused_with_the_field_named() {
     let spec = make("cartpole").unwrap().spec();
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.batch_size = 0;
     let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("batch_size"), "{err}");
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.n_step = 0;
     let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("n_step"), "{err}");
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.network = NetworkConfig::NatureCnn;
     let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("does not fit"), "{err}");
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.network = NetworkConfig::CentredMlp { hidden: vec![8, 0] };
     let err = DqnTrainer::new(config, spec.clone(), 0, &ndarray())
         .err()
         .unwrap()
         .to_string();
     assert!(err.contains("hidden widths"), "{err}");
-    let mut config = DqnConfig::for_env("cartpole");
+    let mut config = DqnConfig::cartpole();
     config.eval_exploration = 1.5;
     let err = DqnTrainer::new(config, spec, 0, &ndarray())
         .err()
@@ -198,7 +198,7 @@ fn evaluation_episodes_on_a_fixed_start_differ_only_through_random_actions() {
         let config = DqnConfig {
             eval_episodes: 8,
             eval_exploration,
-            ..DqnConfig::for_env("cartpole")
+            ..DqnConfig::cartpole()
         };
         let trainer = DqnTrainer::new(config, spec.clone(), 0, &ndarray()).unwrap();
         trainer.evaluate(&make_fixed).lengths

@@ -37,7 +37,7 @@ fn config() -> DqnConfig {
         eval_episodes: 3,
         stop_at_return: None,
         network: NetworkConfig::Mlp { hidden: vec![16] },
-        ..DqnConfig::for_env("cartpole")
+        ..DqnConfig::cartpole()
     }
 }
 

@@ -151,7 +151,7 @@ fn trainer(
         );
     }
     let mut config = config_file::with_overrides(
-        &DqnConfig::for_env(&spec.name),
+        &DqnConfig::for_env(&spec.name)?,
         args.common.run.config.as_deref(),
     )?;
     if let Some(steps) = args.steps {

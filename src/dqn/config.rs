@@ -1,7 +1,9 @@
-//! DQN hyperparameters, with defaults per environment.
+//! DQN hyperparameters: the built-in environments' own, and a generic start for any other.
 
 use super::{BootstrapTarget, DoubleQ, MaxTargetQ};
+use crate::envs::ENV_NAMES;
 use crate::rl::schedule::LinearSchedule;
+use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// How the target network follows the online one.
@@ -81,64 +83,131 @@ fn one_step() -> usize {
 }
 
 impl DqnConfig {
-    /// Defaults tuned for `env` (CartPole and Acrobot follow the rl-zoo settings); other envs get
-    /// the CartPole settings.
-    pub fn for_env(env: &str) -> Self {
+    /// The settings of the built-in environment `env` (a name [`make`](crate::envs::make)
+    /// accepts). Any other name is an error that lists the built-in ones: an environment of
+    /// one's own has no tuned settings, and starts from [`DqnConfig::generic`].
+    pub fn for_env(env: &str) -> Result<Self> {
         match env {
-            "acrobot" => Self {
-                total_env_steps: 100_000,
-                network: NetworkConfig::Mlp {
-                    hidden: vec![256, 256],
-                },
-                learning_rate: 6.3e-4,
-                max_grad_norm: Some(10.0),
-                batch_size: 128,
-                buffer_capacity: 50_000,
-                learning_starts: 0,
-                gamma: 0.99,
-                n_step: 1,
-                train_freq: 4,
-                gradient_steps: 4,
-                target_update: TargetUpdate::Hard { every: 250 },
-                double_dqn: false,
-                huber_delta: 1.0,
-                exploration: LinearSchedule {
-                    start: 1.0,
-                    end: 0.1,
-                    fraction: 0.12,
-                },
-                eval_every: 2_000,
-                eval_episodes: 20,
-                eval_exploration: 0.0,
-                stop_at_return: Some(-100.0),
+            "cartpole" | "CartPole-v1" => Ok(Self::cartpole()),
+            "acrobot" | "Acrobot-v1" => Ok(Self::acrobot()),
+            "maze" | "maze-obstacles" | "face-happiness" | "face-surprise" | "rooms-green"
+            | "rooms-blue" | "rooms-yellow" | "platformer-easy" | "platformer-hard" => {
+                Ok(Self::picture_tasks())
+            }
+            _ => Err(Error::Config(format!(
+                "no DQN settings for environment '{env}'; the built-in environments are {} \
+                 (an environment of one's own starts from DqnConfig::generic())",
+                ENV_NAMES.join(", ")
+            ))),
+        }
+    }
+
+    /// A starting point for an environment with no tuned settings: Stable-Baselines3's DQN
+    /// defaults (a 64-64 MLP, one gradient step every 4 env steps, the target copied every
+    /// 10,000), with a tenth of its million-transition buffer so that picture observations fit
+    /// in memory. It never stops early: no return means "solved" for an unknown task.
+    pub fn generic() -> Self {
+        Self {
+            total_env_steps: 100_000,
+            network: NetworkConfig::Mlp {
+                hidden: vec![64, 64],
             },
-            _ => Self {
-                total_env_steps: 50_000,
-                network: NetworkConfig::Mlp {
-                    hidden: vec![256, 256],
-                },
-                learning_rate: 2.3e-3,
-                max_grad_norm: Some(10.0),
-                batch_size: 64,
-                buffer_capacity: 100_000,
-                learning_starts: 1_000,
-                gamma: 0.99,
-                n_step: 1,
-                train_freq: 256,
-                gradient_steps: 128,
-                target_update: TargetUpdate::Hard { every: 128 },
-                double_dqn: false,
-                huber_delta: 1.0,
-                exploration: LinearSchedule {
-                    start: 1.0,
-                    end: 0.04,
-                    fraction: 0.16,
-                },
-                eval_every: 1_000,
-                eval_episodes: 20,
-                eval_exploration: 0.0,
-                stop_at_return: Some(475.0),
+            learning_rate: 1e-4,
+            max_grad_norm: Some(10.0),
+            batch_size: 32,
+            buffer_capacity: 100_000,
+            learning_starts: 100,
+            gamma: 0.99,
+            n_step: 1,
+            train_freq: 4,
+            gradient_steps: 1,
+            target_update: TargetUpdate::Hard { every: 10_000 },
+            double_dqn: false,
+            huber_delta: 1.0,
+            exploration: LinearSchedule {
+                start: 1.0,
+                end: 0.05,
+                fraction: 0.1,
             },
+            eval_every: 5_000,
+            eval_episodes: 10,
+            eval_exploration: 0.0,
+            stop_at_return: None,
+        }
+    }
+
+    /// CartPole-v1's rl-zoo settings, stopping once greedy evaluations average 475 (its
+    /// "solved" return).
+    pub fn cartpole() -> Self {
+        Self {
+            total_env_steps: 50_000,
+            network: NetworkConfig::Mlp {
+                hidden: vec![256, 256],
+            },
+            learning_rate: 2.3e-3,
+            max_grad_norm: Some(10.0),
+            batch_size: 64,
+            buffer_capacity: 100_000,
+            learning_starts: 1_000,
+            gamma: 0.99,
+            n_step: 1,
+            train_freq: 256,
+            gradient_steps: 128,
+            target_update: TargetUpdate::Hard { every: 128 },
+            double_dqn: false,
+            huber_delta: 1.0,
+            exploration: LinearSchedule {
+                start: 1.0,
+                end: 0.04,
+                fraction: 0.16,
+            },
+            eval_every: 1_000,
+            eval_episodes: 20,
+            eval_exploration: 0.0,
+            stop_at_return: Some(475.0),
+        }
+    }
+
+    /// Acrobot-v1's rl-zoo settings, stopping once greedy evaluations average -100 (its
+    /// "solved" return).
+    pub fn acrobot() -> Self {
+        Self {
+            total_env_steps: 100_000,
+            network: NetworkConfig::Mlp {
+                hidden: vec![256, 256],
+            },
+            learning_rate: 6.3e-4,
+            max_grad_norm: Some(10.0),
+            batch_size: 128,
+            buffer_capacity: 50_000,
+            learning_starts: 0,
+            gamma: 0.99,
+            n_step: 1,
+            train_freq: 4,
+            gradient_steps: 4,
+            target_update: TargetUpdate::Hard { every: 250 },
+            double_dqn: false,
+            huber_delta: 1.0,
+            exploration: LinearSchedule {
+                start: 1.0,
+                end: 0.1,
+                fraction: 0.12,
+            },
+            eval_every: 2_000,
+            eval_episodes: 20,
+            eval_exploration: 0.0,
+            stop_at_return: Some(-100.0),
+        }
+    }
+
+    /// The mazes, faces, rooms and platformers on their standard reward: the CartPole settings
+    /// they have always had here (their experiments configure DQN themselves), without its
+    /// early stop, which their returns never reach: at most 1 in a maze, 10 for a face or a
+    /// platformer, 50 in the rooms.
+    fn picture_tasks() -> Self {
+        Self {
+            stop_at_return: None,
+            ..Self::cartpole()
         }
     }
 
@@ -206,6 +275,57 @@ impl DqnConfig {
 }
 
 #[cfg(test)]
+/// Which settings each environment name gets.
+mod env_settings {
+    use super::*;
+
+    #[test]
+    fn every_built_in_environment_has_its_own_settings() {
+        for name in ENV_NAMES {
+            let config = DqnConfig::for_env(name).unwrap();
+            let expected = match *name {
+                "cartpole" => DqnConfig::cartpole(),
+                "acrobot" => DqnConfig::acrobot(),
+                _ => DqnConfig::picture_tasks(),
+            };
+            assert_eq!(config, expected, "{name}");
+            assert_eq!(config.validate(), Ok(()), "{name}");
+        }
+        assert_eq!(DqnConfig::cartpole().stop_at_return, Some(475.0));
+        assert_eq!(DqnConfig::acrobot().stop_at_return, Some(-100.0));
+        assert_eq!(DqnConfig::picture_tasks().stop_at_return, None);
+        assert_eq!(
+            DqnConfig::for_env("Acrobot-v1").unwrap(),
+            DqnConfig::acrobot()
+        );
+    }
+
+    #[test]
+    fn an_unknown_environment_is_an_error_that_lists_the_built_in_ones() {
+        let err = DqnConfig::for_env("my-env").unwrap_err().to_string();
+        assert!(err.contains("'my-env'"), "{err}");
+        for name in ENV_NAMES {
+            assert!(err.contains(name), "{name} missing from: {err}");
+        }
+        assert!(err.contains("DqnConfig::generic()"), "{err}");
+    }
+
+    #[test]
+    fn the_generic_settings_never_stop_early_and_are_not_cartpoles() {
+        let generic = DqnConfig::generic();
+        assert_eq!(generic.stop_at_return, None);
+        assert_eq!(generic.validate(), Ok(()));
+        assert_ne!(
+            generic,
+            DqnConfig {
+                stop_at_return: None,
+                ..DqnConfig::cartpole()
+            }
+        );
+    }
+}
+
+#[cfg(test)]
 /// Configuration files laid over the DQN defaults: typos and wrong types are errors.
 mod config_file_overrides {
     use super::*;
@@ -215,7 +335,7 @@ mod config_file_overrides {
     fn a_section_overrides_its_own_keys_and_unknown_sections_are_errors() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("c.toml");
-        let defaults = DqnConfig::for_env("cartpole");
+        let defaults = DqnConfig::cartpole();
         let sections = ["cartpole", "acrobot"];
         std::fs::write(&path, "[cartpole]\ngamma = 0.9\n[acrobot]\ngamma = 0.5\n").unwrap();
         let config = with_section_overrides(&defaults, &path, "cartpole", &sections).unwrap();
@@ -245,7 +365,7 @@ mod config_file_overrides {
     fn overrides_keys_and_rejects_typos() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("c.toml");
-        let defaults = DqnConfig::for_env("cartpole");
+        let defaults = DqnConfig::cartpole();
         std::fs::write(
             &path,
             "learning_rate = 0.01\n[exploration]\nend = 0.2\n[target_update.polyak]\ntau = 0.005\n",

@@ -164,7 +164,7 @@ fn train_expert(
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let spec = env.spec();
-    let mut config = DqnConfig::for_env(env_name);
+    let mut config = DqnConfig::for_env(env_name)?;
     // CartPole's solved line (475 over 20 episodes) admits experts that fall over as soon as
     // random actions push them off their path: 77 against 487 for noisy demonstrations of an
     // expert trained on to the maximum, 500, which costs about 50% more env steps.

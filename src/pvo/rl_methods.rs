@@ -121,7 +121,7 @@ mod tests {
                 &make_eval,
                 &crate::dqn::DqnConfig {
                     total_env_steps: 10,
-                    ..crate::dqn::DqnConfig::for_env("cartpole")
+                    ..crate::dqn::DqnConfig::generic()
                 },
                 PvoRlSetup {
                     method: PvoRlMethod::Sparse,
