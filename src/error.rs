@@ -8,11 +8,12 @@ pub enum Error {
     Env(#[from] perceptual_goals_envs::EnvError),
     #[error("{path}: {message}")]
     Data { path: PathBuf, message: String },
-    #[error("{path}: {source}")]
+    /// The message carries the OS error, so the OS error is not also this error's source: a
+    /// printed chain would show it twice.
+    #[error("{path}: {error}")]
     Io {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("invalid configuration: {0}")]
     Config(String),
@@ -32,10 +33,10 @@ impl Error {
     }
 
     /// An I/O failure on a path.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error,
         }
     }
 }

@@ -334,6 +334,138 @@ fn bad_input_gets_a_clear_error() {
     }
 }
 
+/// Random-policy CartPole demonstrations recorded by `pgs demos` into `dir`.
+fn record_random_demos(dir: &Path) {
+    let run = pgs(&[
+        "demos",
+        "--env",
+        "cartpole",
+        "--policy",
+        "random",
+        "--episodes",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+        "--device",
+        "ndarray",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+/// A failed run's standard error.
+fn failure(args: &[&str]) -> String {
+    let run = pgs(args);
+    assert!(!run.status.success(), "pgs {args:?} succeeded");
+    String::from_utf8_lossy(&run.stderr).into_owned()
+}
+
+#[test]
+fn a_missing_config_file_is_named_once_with_its_os_error_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nofile.toml");
+    let missing = missing.to_str().unwrap();
+    let stderr = failure(&[
+        "dqn",
+        "--env",
+        "cartpole",
+        "--config",
+        missing,
+        "--out",
+        dir.path().join("run").to_str().unwrap(),
+    ]);
+    assert_eq!(stderr.matches(missing).count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("(os error").count(), 1, "{stderr}");
+}
+
+#[test]
+fn eval_names_the_path_it_was_given_when_it_holds_no_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nodir");
+    let missing = missing.to_str().unwrap();
+    let stderr = failure(&["eval", "--policy", missing, "--device", "ndarray"]);
+    assert_eq!(stderr.matches(missing).count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("(os error").count(), 1, "{stderr}");
+    assert!(!stderr.contains("model.json"), "{stderr}");
+
+    let empty = dir.path().to_str().unwrap();
+    let stderr = failure(&["eval", "--policy", empty, "--device", "ndarray"]);
+    assert!(
+        stderr.contains(&format!("{empty}: not a saved policy")),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn bc_on_observation_only_demonstrations_says_they_have_no_actions() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    record_random_demos(&demos);
+    // The recording's observations folder alone: per-episode .npy arrays, no actions.
+    let observations = demos.join("observations");
+    let stderr = failure(&[
+        "bc",
+        "--env",
+        "cartpole",
+        "--demos",
+        observations.to_str().unwrap(),
+        "--out",
+        dir.path().join("bc").to_str().unwrap(),
+        "--device",
+        "ndarray",
+    ]);
+    assert!(
+        stderr.contains("BC needs actions; these demonstrations have none"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("demos.json"), "{stderr}");
+}
+
+#[test]
+fn ilpo_ends_with_a_line_free_of_option_syntax() {
+    let dir = tempfile::tempdir().unwrap();
+    let demos = dir.path().join("demos");
+    record_random_demos(&demos);
+    let config = dir.path().join("small.toml");
+    std::fs::write(
+        &config,
+        "epochs = 1\nremap_env_steps = 40\neval_every = 20\neval_episodes = 1\n",
+    )
+    .unwrap();
+    // With and without the demonstrations' returns (the .npy folder has none).
+    for (i, source) in [demos.clone(), demos.join("observations")]
+        .iter()
+        .enumerate()
+    {
+        let run = pgs(&[
+            "ilpo",
+            "--env",
+            "cartpole",
+            "--demos",
+            source.to_str().unwrap(),
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            dir.path().join(format!("ilpo-{i}")).to_str().unwrap(),
+            "--device",
+            "ndarray",
+            "--no-tui",
+        ]);
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let last = stdout.lines().last().unwrap_or_default();
+        assert!(last.starts_with("ILPO greedy return"), "{stdout}");
+        assert!(!last.contains("None") && !last.contains("Some("), "{last}");
+    }
+}
+
 #[test]
 fn pvo_train_learns_from_png_frame_folders_and_names_bad_sources() {
     let dir = tempfile::tempdir().unwrap();

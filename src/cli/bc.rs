@@ -3,7 +3,7 @@
 use super::common::CommonArgs;
 use super::saved_policy::{PolicyDescription, PolicyNetwork, save_policy};
 use clap::Args;
-use perceptual_goals::data::dataset_dir;
+use perceptual_goals::data;
 use perceptual_goals::envs::make;
 use perceptual_goals::imitation::bc::{BcConfig, train_bc};
 use perceptual_goals::io::config_file;
@@ -41,7 +41,7 @@ pub fn run(args: BcArgs) -> anyhow::Result<()> {
     if let Some(epochs) = args.epochs {
         config.epochs = epochs;
     }
-    let demos = dataset_dir::load_with_actions(&args.demos)?;
+    let demos = data::load_with_actions(&args.demos)?;
     demos.check_space(spec.observation, &spec.name)?;
     let out = RunDir::create(&common.run.out)?;
     out.write_config(&json!({

@@ -90,15 +90,81 @@ impl ImitationRun<'_> {
             &[curve],
             &references,
         )?;
-        println!(
-            "{} greedy return {:.2} ± {:.2} after {} env steps (demonstrations: {}; reached at {:?})",
-            self.label,
-            last.eval_return_mean,
-            last.eval_return_std,
-            last.env_steps,
-            demo_return.map_or("unknown".into(), |d| format!("{d:.2}")),
-            self.steps_to_demo()
-        );
+        println!("{}", self.final_line(last));
         Ok(())
+    }
+
+    /// The run's last return, beside the demonstrations' and when it first reached theirs.
+    fn final_line(&self, last: &CurvePoint) -> String {
+        let demonstrations = match (self.demos.mean_return(), self.steps_to_demo()) {
+            (None, _) => "the demonstrations' return is unknown".to_string(),
+            (Some(demo), None) => format!("demonstrations: {demo:.2}, not reached"),
+            (Some(demo), Some(steps)) => {
+                format!("demonstrations: {demo:.2}, first reached after {steps} env steps")
+            }
+        };
+        format!(
+            "{} greedy return {:.2} ± {:.2} after {} env steps ({demonstrations})",
+            self.label, last.eval_return_mean, last.eval_return_std, last.env_steps,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use perceptual_goals::data::Episode;
+    use perceptual_goals::envs::Observation;
+
+    fn demos(episode_return: Option<f64>) -> Demonstrations {
+        let episode = Episode {
+            observations: vec![Observation::Vector(vec![0.0]); 3],
+            actions: None,
+            episode_return,
+        };
+        Demonstrations::new(vec![episode], None, &|_| "demos".into()).unwrap()
+    }
+
+    fn final_line(demos: &Demonstrations, returns: &[f64]) -> String {
+        let curve: Vec<_> = returns
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| CurvePoint {
+                env_steps: 100 * (i + 1),
+                eval_return_mean: r,
+                eval_return_std: 0.0,
+            })
+            .collect();
+        let run = ImitationRun {
+            method: "ilpo",
+            label: "ILPO",
+            env: "cartpole",
+            seed: 0,
+            curve: &curve,
+            demos,
+            eval_episodes: 1,
+            started: Instant::now(),
+            extra: serde_json::Map::new(),
+        };
+        run.final_line(curve.last().unwrap())
+    }
+
+    #[test]
+    fn the_final_line_says_whether_and_when_the_demonstrations_were_reached() {
+        assert_eq!(
+            final_line(&demos(Some(20.0)), &[10.0, 25.0, 15.0]),
+            "ILPO greedy return 15.00 ± 0.00 after 300 env steps \
+             (demonstrations: 20.00, first reached after 200 env steps)"
+        );
+        assert_eq!(
+            final_line(&demos(Some(20.0)), &[10.0]),
+            "ILPO greedy return 10.00 ± 0.00 after 100 env steps \
+             (demonstrations: 20.00, not reached)"
+        );
+        assert_eq!(
+            final_line(&demos(None), &[10.0]),
+            "ILPO greedy return 10.00 ± 0.00 after 100 env steps \
+             (the demonstrations' return is unknown)"
+        );
     }
 }

@@ -53,19 +53,36 @@ pub fn save_policy(
     write_json(&dir.join("model.json"), description)
 }
 
-/// Resolves a run directory or a `model.bpk` path to the pair of files.
-fn files(path: &Path) -> (PathBuf, PathBuf) {
-    let dir = if path.is_dir() {
+/// Resolves a run directory or a `model.bpk` path to the pair of files, or an error that
+/// names the path as given: the description file is an internal name the user never typed.
+fn files(path: &Path) -> Result<(PathBuf, PathBuf)> {
+    let metadata = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+    let dir = if metadata.is_dir() {
         path
     } else {
         path.parent().unwrap_or(Path::new("."))
     };
-    (dir.join("model.json"), dir.join("model.bpk"))
+    let json = dir.join("model.json");
+    if !json.is_file() {
+        let place = if metadata.is_dir() {
+            "in it"
+        } else {
+            "beside it"
+        };
+        return Err(Error::data(
+            path,
+            format!(
+                "not a saved policy (no model.json {place}); give the --out directory of a \
+                 pgs dqn or pgs bc run"
+            ),
+        ));
+    }
+    Ok((json, dir.join("model.bpk")))
 }
 
 /// Loads a saved policy as a greedy [`Policy`] on `device`, with its description.
 pub fn load_policy(path: &Path, device: &Device) -> Result<(PolicyDescription, Box<dyn Policy>)> {
-    let (json, weights) = files(path);
+    let (json, weights) = files(path)?;
     let text = std::fs::read_to_string(&json).map_err(|e| Error::io(&json, e))?;
     let description: PolicyDescription = serde_json::from_str(&text)
         .map_err(|e| Error::data(&json, format!("not a policy description: {e}")))?;

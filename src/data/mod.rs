@@ -24,22 +24,32 @@ pub use record::record_demonstrations;
 use crate::{Error, Result};
 use std::path::Path;
 
-/// Loads demonstrations from any supported layout, detected from what `path` holds.
-pub fn load(path: &Path) -> Result<Demonstrations> {
-    if path.join(dataset_dir::MANIFEST).is_file() {
-        return dataset_dir::load(path);
-    }
-    if !path.is_dir() {
+/// The layouts demonstrations load from.
+enum Layout {
+    DatasetDir,
+    Npy,
+    Frames,
+}
+
+/// Which layout `path` holds, or an error naming what it should hold.
+fn layout(path: &Path) -> Result<Layout> {
+    if !std::fs::metadata(path)
+        .map_err(|e| Error::io(path, e))?
+        .is_dir()
+    {
         return Err(Error::data(path, "not a directory of demonstrations"));
+    }
+    if path.join(dataset_dir::MANIFEST).is_file() {
+        return Ok(Layout::DatasetDir);
     }
     let entries = sorted_entries(path)?;
     if entries
         .iter()
         .any(|p| p.extension().is_some_and(|e| e == "npy"))
     {
-        npy::load_episodes(path)
+        Ok(Layout::Npy)
     } else if entries.iter().any(|p| p.is_dir()) {
-        frames::load_episodes(path)
+        Ok(Layout::Frames)
     } else {
         Err(Error::data(
             path,
@@ -48,6 +58,29 @@ pub fn load(path: &Path) -> Result<Demonstrations> {
                 dataset_dir::MANIFEST
             ),
         ))
+    }
+}
+
+/// Loads demonstrations from any supported layout, detected from what `path` holds.
+pub fn load(path: &Path) -> Result<Demonstrations> {
+    match layout(path)? {
+        Layout::DatasetDir => dataset_dir::load(path),
+        Layout::Npy => npy::load_episodes(path),
+        Layout::Frames => frames::load_episodes(path),
+    }
+}
+
+/// Loads demonstrations with their actions, for behavioural cloning. Only the dataset
+/// directories `pgs demos` writes record actions, so the other layouts are an error that says
+/// so rather than one about a missing manifest.
+pub fn load_with_actions(path: &Path) -> Result<Demonstrations> {
+    match layout(path)? {
+        Layout::DatasetDir => dataset_dir::load_with_actions(path),
+        Layout::Npy | Layout::Frames => Err(Error::data(
+            path,
+            "BC needs actions; these demonstrations have none (they hold observations only; \
+             pgs demos records the actions beside them)",
+        )),
     }
 }
 
