@@ -1,4 +1,4 @@
-//! CDPR's twin network of image towers and IFO's context translator, the baseline it is compared with.
+//! CDPR's twin network of image towers, and IFO's context translator that it is compared with.
 
 pub(crate) mod context_translator;
 pub(crate) mod embedding_tower;

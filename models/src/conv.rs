@@ -1,4 +1,4 @@
-//! Convolutions as matrix products over the batch on the CPU devices, and the switch that picks them.
+//! Convolutions as matrix products over the batch on the CPU devices, and the switch to them.
 
 mod conv_gemm;
 pub(crate) mod matmul_conv;

@@ -1,4 +1,4 @@
-//! How the networks take observations in: the batch's layout and the embeddings of vectors and pictures.
+//! How networks take observations in: the batch's layout, the embeddings of vectors and pictures.
 
 pub(crate) mod conv_encoder;
 pub(crate) mod observation_batch;
