@@ -16,7 +16,7 @@ const FILTERS: [usize; 5] = [16, 32, 32, 32, 32];
 
 /// The start pictures of the first `n` unseen 25x25 obstacle mazes.
 fn maze_pictures(device: &Device, n: usize) -> Tensor<4> {
-    let config = maze_config(CANVAS_CELLS, MazeFamily::Obstacles, MazeSplit::Test);
+    let config = maze_config(CANVAS_CELLS, MazeFamily::Obstacles, MazeSplit::Validation);
     let mut maze = Maze::new(config).unwrap();
     let pictures: Vec<_> = (0..n as u64).map(|level| maze.reset(level)).collect();
     match stack(&pictures, maze.spec().observation, device) {

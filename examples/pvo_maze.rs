@@ -60,9 +60,10 @@ fn main() -> perceptual_goals::Result<()> {
     let value = train_value_network(&demos, &config, &plan, 0, &device)?;
     let _ = std::fs::remove_dir_all(&plan.dir);
 
-    // Unseen (test-split) levels: the value at every free cell against minus its distance.
+    // Unseen (validation-split) levels: the value at every free cell against minus its
+    // distance.
     for size in [8, 12] {
-        let mut unseen = Maze::new(mazes(size, MazeSplit::Test))?;
+        let mut unseen = Maze::new(mazes(size, MazeSplit::Validation))?;
         let maps = (0..10)
             .map(|level| {
                 unseen.reset(level);

@@ -36,7 +36,7 @@ fn handshape_oracle(maze: &RoomsMaze, rooms: &RoomsConfig) -> OracleReward {
         maze: maze.clone(),
         bank: GoalBank::new(
             GoalDomain::Handshape,
-            MazeSplit::Test,
+            MazeSplit::Validation,
             1,
             rooms.image_side(),
         ),
@@ -108,9 +108,9 @@ impl GoalReward for OracleReward {
     }
 }
 
-/// The first test level with all three rooms.
+/// The first validation level with all three rooms.
 fn three_room_maze(rooms: &RoomsConfig) -> RoomsMaze {
-    level_mazes(rooms, MazeSplit::Test, 30)
+    level_mazes(rooms, MazeSplit::Validation, 30)
         .unwrap()
         .into_iter()
         .find(|m| m.rooms().len() == 3)
@@ -123,7 +123,7 @@ fn reward_maps_cover_every_free_cell_and_favour_the_oracle_s_room() {
     let maze = three_room_maze(&rooms);
     let bank = GoalBank::new(
         GoalDomain::Handshape,
-        MazeSplit::Test,
+        MazeSplit::Validation,
         2,
         rooms.image_side(),
     );
@@ -157,7 +157,12 @@ fn reward_maps_cover_every_free_cell_and_favour_the_oracle_s_room() {
 fn room_accuracy_is_one_for_the_oracle_and_zero_for_its_opposite() {
     let rooms = RoomsConfig::default();
     let maze = three_room_maze(&rooms);
-    let bank = GoalBank::new(GoalDomain::Speech, MazeSplit::Test, 2, rooms.image_side());
+    let bank = GoalBank::new(
+        GoalDomain::Speech,
+        MazeSplit::Validation,
+        2,
+        rooms.image_side(),
+    );
     let accuracy = |sign| {
         let oracle = OracleReward {
             maze: maze.clone(),
@@ -238,7 +243,7 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
     let rooms = RoomsConfig::default();
     let mut env = GoalMaze::new(
         RoomsConfig {
-            split: MazeSplit::Test,
+            split: MazeSplit::Validation,
             ..rooms.clone()
         },
         0,
@@ -334,7 +339,7 @@ fn the_dqn_plug_in_rewards_each_transition_by_the_state_it_arrives_in() {
 #[test]
 fn states_drawn_one_pixel_a_cell_are_scored_as_the_rewards_pictures() {
     let rooms = RoomsConfig {
-        split: MazeSplit::Test,
+        split: MazeSplit::Validation,
         ..RoomsConfig::default()
     };
     let small = RoomsConfig {
@@ -413,7 +418,7 @@ fn the_rooms_dqn_learns_to_walk_into_the_goal_room_of_a_small_maze() {
     let config = RoomsConfig {
         size: 11,
         cell_pixels: 1,
-        split: MazeSplit::Test,
+        split: MazeSplit::Validation,
         ..RoomsConfig::default()
     };
     let maze = |start| {

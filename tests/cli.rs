@@ -735,11 +735,12 @@ epochs = 1
 eval_episodes = 2
 "#;
 
-/// The arguments of `pgs reproduce EXPERIMENTS --no-tui --out OUT --config CONFIG EXTRA...`.
+/// The arguments of `pgs reproduce EXPERIMENTS --no-tui --split validation --out OUT --config
+/// CONFIG EXTRA...`: these runs check the program, so they stay off the test split.
 fn reproduce_args(experiments: &[&str], out: &Path, config: &Path, extra: &[&str]) -> Vec<String> {
     let mut args = vec!["reproduce".to_string()];
     args.extend(experiments.iter().map(|e| e.to_string()));
-    args.extend(["--no-tui", "--out"].map(String::from));
+    args.extend(["--no-tui", "--split", "validation", "--out"].map(String::from));
     args.push(out.to_str().unwrap().into());
     args.push("--config".into());
     args.push(config.to_str().unwrap().into());
@@ -756,6 +757,26 @@ fn reproduce(
 ) -> std::process::Output {
     let args = reproduce_args(experiments, out, config, extra);
     pgs(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+#[test]
+fn a_reproduction_records_the_split_its_figures_come_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let split_of = |extra: &[&str]| {
+        let out = dir.path().join(format!("plan{}", extra.len()));
+        let mut args = vec!["reproduce", "prf", "--quick", "--plan", "--out"];
+        args.push(out.to_str().unwrap());
+        args.extend(extra);
+        let run = pgs(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        json(&out.join("config.json"))["prf"]["split"].clone()
+    };
+    assert_eq!(split_of(&["--split", "validation"]), "validation");
+    assert_eq!(split_of(&[]), "test", "the report's split by default");
 }
 
 #[test]

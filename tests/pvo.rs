@@ -117,7 +117,7 @@ fn the_planner_values_unseen_larger_obstacle_mazes_by_their_paths() {
     };
     let dir = tempfile::tempdir().unwrap();
     let network = train_value_network(&demos, &pvo, &plan(dir.path()), 0, &device).unwrap();
-    let mut unseen = Maze::new(config(12, MazeSplit::Test)).unwrap();
+    let mut unseen = Maze::new(config(12, MazeSplit::Validation)).unwrap();
     let rhos: Vec<f64> = (0..5)
         .map(|level| {
             unseen.reset(level);

@@ -1,10 +1,16 @@
 //! PVO step 2 on unseen mazes: the runs `pgs pvo rl` and `pgs reproduce pvo` make.
 
 use perceptual_goals::device::ndarray;
-use perceptual_goals::envs::maze::MazeFamily;
-use perceptual_goals::experiments::pvo::maze_rl::{MazeRlConfig, maze_dqn, maze_rl_run};
+use perceptual_goals::envs::maze::{MazeFamily, MazeSplit};
+use perceptual_goals::experiments::pvo::maze_rl::{MazeLevel, MazeRlConfig, maze_dqn, maze_rl_run};
 use perceptual_goals::pvo::PvoRlMethod;
 use perceptual_goals_models::ValueNetworkConfig;
+
+/// Validation level 0: these runs check the code, they report no figure.
+const LEVEL: MazeLevel = MazeLevel {
+    split: MazeSplit::Validation,
+    index: 0,
+};
 
 /// A 3x3 unseen maze on the 25x25 canvas, short episodes and a short run.
 fn small_maze(env_steps: usize) -> MazeRlConfig {
@@ -26,7 +32,7 @@ fn sparse_dqn_learns_a_small_unseen_maze_and_evaluates_with_a_step_cost() {
         &config,
         PvoRlMethod::Sparse,
         None,
-        0,
+        LEVEL,
         0,
         &ndarray(),
         &mut (),
@@ -56,7 +62,7 @@ fn sparse_dqn_learns_a_small_unseen_maze_and_evaluates_with_a_step_cost() {
 fn pvo_value_and_shaping_need_a_value_network_for_the_maze_pictures() {
     let config = small_maze(300);
     for method in [PvoRlMethod::Value, PvoRlMethod::Shaping] {
-        let error = maze_rl_run(&config, method, None, 0, 0, &ndarray(), &mut ())
+        let error = maze_rl_run(&config, method, None, LEVEL, 0, &ndarray(), &mut ())
             .unwrap_err()
             .to_string();
         assert!(error.contains("needs a value network"), "{error}");
@@ -68,7 +74,7 @@ fn pvo_value_and_shaping_need_a_value_network_for_the_maze_pictures() {
         &config,
         PvoRlMethod::Value,
         Some(&wrong),
-        0,
+        LEVEL,
         0,
         &ndarray(),
         &mut (),

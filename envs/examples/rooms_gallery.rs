@@ -1,9 +1,9 @@
 //! Saves pictures of the rooms mazes and their cross-domain goals, to check how they look:
 //! `cargo run -p perceptual-goals-envs --example rooms_gallery -- DIR`.
 //!
-//! Writes, 4x enlarged (nearest neighbour, so pixels stay as the agent sees them): a few training
-//! and test mazes with the agent at its training start (`mazes.png`), each training maze's goal
-//! image for every room it has (`goal_images.png`), handshape samples per letter
+//! Writes, 4x enlarged (nearest neighbour, so pixels stay as the agent sees them): a few
+//! training and validation mazes with the agent at its training start (`mazes.png`), each
+//! training maze's goal image for every room it has (`goal_images.png`), handshape samples per letter
 //! (`handshapes.png`, one row per letter: G, B, Y) and speech spectrogram samples per colour
 //! (`spectrograms.png`, one row per colour), plus each picture on its own.
 
@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let mut mazes = Vec::new();
     let mut goal_images = Vec::new();
-    for split in [MazeSplit::Train, MazeSplit::Test] {
+    for split in [MazeSplit::Train, MazeSplit::Validation] {
         let mut env = Rooms::new(
             RoomsConfig {
                 split,

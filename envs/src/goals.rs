@@ -5,8 +5,8 @@
 //!
 //! Both are RGB pictures of any side (give them the maze observation's), drawn from a seed with
 //! the variation a dataset has; the same seed always gives the same picture. Seeds of
-//! [`crate::maze::MazeSplit::level_seed`] keep training and test samples apart. Neither shares
-//! a colour with the maze pictures: handshapes are warm, spectrograms grey.
+//! [`crate::maze::MazeSplit::level_seed`] keep training, validation and test samples apart.
+//! Neither shares a colour with the maze pictures: handshapes are warm, spectrograms grey.
 
 mod backdrop;
 mod hand_style;

@@ -2,8 +2,8 @@
 //! dissertation's "Perceptual Values from Observation" experiments (chapter 6), where a value
 //! network learns from maze images and a DQN is tested on mazes it never saw.
 //!
-//! [`Maze`] is the environment, [`MazeConfig`] its settings, [`MazeSplit`] keeps train and
-//! test levels apart, and [`MazeExpert`] / [`record_demonstration`] give (optionally
+//! [`Maze`] is the environment, [`MazeConfig`] its settings, [`MazeSplit`] keeps train,
+//! validation and test levels apart, and [`MazeExpert`] / [`record_demonstration`] give (optionally
 //! imperfect) observation-only demonstrations.
 
 mod astar;

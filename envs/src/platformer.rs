@@ -8,8 +8,8 @@
 //! [`Platformer`] is the environment, [`PlatformerConfig`] its settings, [`PlatformerLevel`] one
 //! generated level, [`PlatformerState`] the agent's physical state that
 //! [`PlatformerLevel::simulate`] advances without rendering, and [`PlatformerExpert`] a planner
-//! over those dynamics that records demonstrations. Train and test levels come from disjoint
-//! seeds, as the grid mazes' do ([`LevelSplit`]).
+//! over those dynamics that records demonstrations. Train, validation and test levels come
+//! from disjoint seeds, as the grid mazes' do ([`LevelSplit`]).
 
 mod action;
 mod config;

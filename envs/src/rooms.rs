@@ -4,8 +4,8 @@
 //! learned reward, not the room's coordinates, must tell the agent where to go.
 //!
 //! [`Rooms`] is the environment, [`RoomsConfig`] its settings, [`RoomsMaze`] one generated maze
-//! with its [`Room`]s, and [`RoomColour`] the goals. Levels come from disjoint train and test
-//! seeds, as the grid mazes' do ([`crate::maze::MazeSplit`]).
+//! with its [`Room`]s, and [`RoomColour`] the goals. Levels come from disjoint train,
+//! validation and test seeds, as the grid mazes' do ([`crate::maze::MazeSplit`]).
 
 mod colour;
 mod config;

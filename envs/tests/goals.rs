@@ -44,7 +44,7 @@ fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 /// The colour is what a colour's pictures have in common: (1) on average two pictures of
 /// different colours are further apart than two of one colour (standardised mean pixel
 /// distance), and (2) the nearest of the colours' mean training pictures names the colour of
-/// unseen test pictures at least `min_accuracy` of the time (chance is 1/3).
+/// unseen validation pictures at least `min_accuracy` of the time (chance is 1/3).
 fn assert_colours_separate(
     picture: impl Fn(RoomColour, u64) -> RgbImage,
     train: u64,
@@ -63,7 +63,7 @@ fn assert_colours_separate(
     };
     let (train, test) = (
         samples(MazeSplit::Train, train),
-        samples(MazeSplit::Test, test),
+        samples(MazeSplit::Validation, test),
     );
 
     let (mut within, mut between) = (Vec::new(), Vec::new());

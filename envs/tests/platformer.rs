@@ -231,18 +231,20 @@ fn the_same_seed_and_actions_give_the_same_frames() {
 }
 
 #[test]
-fn train_and_test_levels_are_disjoint_and_reset_stays_in_its_set() {
+fn the_three_splits_levels_are_disjoint_and_reset_stays_in_its_set() {
     for difficulty in [Difficulty::Easy, Difficulty::Hard] {
         let levels = |split: LevelSplit| -> Vec<PlatformerLevel> {
             (0..200)
                 .map(|i| PlatformerLevel::generate(difficulty, split.level_seed(i)))
                 .collect()
         };
-        let (train, test) = (levels(LevelSplit::Train), levels(LevelSplit::Test));
+        let [train, validation, test] = LevelSplit::ALL.map(levels);
+        assert!(train.iter().all(|level| !validation.contains(level)));
         assert!(train.iter().all(|level| !test.contains(level)));
+        assert!(validation.iter().all(|level| !test.contains(level)));
     }
     let mut env = Platformer::new(PlatformerConfig {
-        split: LevelSplit::Test,
+        split: LevelSplit::Validation,
         levels: 10,
         ..PlatformerConfig::default()
     })
@@ -252,7 +254,7 @@ fn train_and_test_levels_are_disjoint_and_reset_stays_in_its_set() {
         assert_eq!(env.level_index(), seed % 10);
         assert_eq!(
             LevelSplit::of_level_seed(env.level_seed()),
-            LevelSplit::Test
+            LevelSplit::Validation
         );
     }
     env.reset(3);
@@ -262,7 +264,7 @@ fn train_and_test_levels_are_disjoint_and_reset_stays_in_its_set() {
 
     // A set of one level that starts at the split's level 3 plays that level on every reset.
     let mut alone = Platformer::new(PlatformerConfig {
-        split: LevelSplit::Test,
+        split: LevelSplit::Validation,
         levels: 1,
         first_level: 3,
         ..PlatformerConfig::default()
@@ -271,7 +273,7 @@ fn train_and_test_levels_are_disjoint_and_reset_stays_in_its_set() {
     assert_eq!(*alone.level(), third);
     alone.reset(7);
     assert_eq!((alone.level_index(), alone.level()), (0, &third));
-    assert_eq!(alone.level_seed(), LevelSplit::Test.level_seed(3));
+    assert_eq!(alone.level_seed(), LevelSplit::Validation.level_seed(3));
 }
 
 #[test]
@@ -306,7 +308,7 @@ fn falling_into_a_pit_kills_with_no_reward() {
 #[test]
 fn touching_the_coin_pays_10_and_terminates() {
     for difficulty in [Difficulty::Easy, Difficulty::Hard] {
-        let mut env = platformer(difficulty, LevelSplit::Test);
+        let mut env = platformer(difficulty, LevelSplit::Validation);
         for seed in 0..10 {
             env.reset(seed);
             let (coin_x, coin_y) = env.coin();
@@ -428,8 +430,8 @@ fn the_agent_never_enters_a_solid_tile() {
 }
 
 #[test]
-fn the_expert_collects_the_coin_on_at_least_90_percent_of_50_easy_test_levels() {
-    let mut env = platformer(Difficulty::Easy, LevelSplit::Test);
+fn the_expert_collects_the_coin_on_at_least_90_percent_of_50_easy_validation_levels() {
+    let mut env = platformer(Difficulty::Easy, LevelSplit::Validation);
     let collected = (0..50)
         .filter(|&level| {
             record_demonstration(&mut env, level, PlatformerExpertOptions::OPTIMAL)
@@ -442,7 +444,7 @@ fn the_expert_collects_the_coin_on_at_least_90_percent_of_50_easy_test_levels() 
 
 #[test]
 fn the_expert_also_wins_hard_levels_and_its_demonstrations_are_reproducible() {
-    let mut env = platformer(Difficulty::Hard, LevelSplit::Test);
+    let mut env = platformer(Difficulty::Hard, LevelSplit::Validation);
     let collected = (0..10)
         .filter(|&level| {
             record_demonstration(&mut env, level, PlatformerExpertOptions::OPTIMAL)
@@ -546,7 +548,7 @@ fn bad_configurations_levels_and_options_are_errors_that_name_them() {
     }
 
     let mut env = Platformer::new(PlatformerConfig {
-        split: LevelSplit::Test,
+        split: LevelSplit::Validation,
         levels: 20,
         ..default
     })
@@ -563,7 +565,7 @@ fn bad_configurations_levels_and_options_are_errors_that_name_them() {
     ));
     let message = error.to_string();
     assert!(
-        message.contains("20") && message.contains("test"),
+        message.contains("20") && message.contains("validation"),
         "{message}"
     );
     assert_eq!(env.level_index(), 19, "a refused level changes nothing");

@@ -208,36 +208,39 @@ fn the_standard_reward_is_one_exactly_in_the_goal_room() {
 }
 
 #[test]
-fn same_seed_same_maze_and_train_and_test_levels_are_disjoint() {
+fn same_seed_same_maze_and_the_three_splits_levels_are_disjoint() {
     let (mut a, mut b) = (rooms(RoomColour::Blue), rooms(RoomColour::Blue));
     assert_eq!(a.reset(9), b.reset(9));
     assert_eq!(a.maze(), b.maze());
     assert_eq!(a.agent(), b.agent());
-    let mut test = Rooms::new(
-        RoomsConfig {
-            split: MazeSplit::Test,
-            ..RoomsConfig::default()
-        },
-        RoomColour::Blue,
-    )
-    .unwrap();
-    let mut train_mazes = HashSet::new();
-    let mut test_mazes = HashSet::new();
-    for seed in 0..100 {
-        a.reset(seed);
-        test.reset(seed);
-        assert_eq!(MazeSplit::of_level_seed(a.level_seed()), MazeSplit::Train);
-        assert_eq!(MazeSplit::of_level_seed(test.level_seed()), MazeSplit::Test);
-        train_mazes.insert(format!("{:?}", a.maze()));
-        test_mazes.insert(format!("{:?}", test.maze()));
-    }
-    assert_eq!(train_mazes.len(), 100, "distinct seeds give distinct mazes");
-    assert!(train_mazes.is_disjoint(&test_mazes));
-    // Whatever the seed a trainer passes, a test environment plays a test level.
-    for seed in [u64::MAX, 1 << 63, 0x9E37_79B9_7F4A_7C15] {
-        test.reset(seed);
-        assert_eq!(MazeSplit::of_level_seed(test.level_seed()), MazeSplit::Test);
-    }
+    let mut mazes_of = |split: MazeSplit| -> HashSet<String> {
+        let mut env = Rooms::new(
+            RoomsConfig {
+                split,
+                ..RoomsConfig::default()
+            },
+            RoomColour::Blue,
+        )
+        .unwrap();
+        let mazes: HashSet<String> = (0..100)
+            .map(|seed| {
+                env.reset(seed);
+                assert_eq!(MazeSplit::of_level_seed(env.level_seed()), split);
+                format!("{:?}", env.maze())
+            })
+            .collect();
+        // Whatever the seed a trainer passes, the environment plays a level of its split.
+        for seed in [u64::MAX, 1 << 63, 1 << 62, 0x9E37_79B9_7F4A_7C15] {
+            env.reset(seed);
+            assert_eq!(MazeSplit::of_level_seed(env.level_seed()), split);
+        }
+        mazes
+    };
+    let [train, validation, test] = MazeSplit::ALL.map(&mut mazes_of);
+    assert_eq!(train.len(), 100, "distinct seeds give distinct mazes");
+    assert!(train.is_disjoint(&validation));
+    assert!(train.is_disjoint(&test));
+    assert!(validation.is_disjoint(&test));
 }
 
 #[test]

@@ -16,6 +16,7 @@ use perceptual_goals::envs::PlatformerConfig;
 use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::platformer::PlatformerExperiment;
 use perceptual_goals::experiments::platformer::pvo_runs;
+use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::pvo::PvoRlMethod;
 
 /// Runs the platformer's PVO comparison (value network, then DQN on unseen easy levels) alone.
@@ -94,6 +95,7 @@ fn main() -> anyhow::Result<()> {
     let summary = pvo_runs::run(
         &pvo,
         &game,
+        EvalSplit::Validation,
         experiment.workers,
         &mut RunContext::new(&out, &device),
     )?;

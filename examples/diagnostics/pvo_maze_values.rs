@@ -165,7 +165,7 @@ fn main() -> anyhow::Result<()> {
         mean_spearman(&trained)
     );
     for size in [10, 20, CANVAS_CELLS] {
-        let maps = unseen_value_maps(&value, family, size, 20, &device)?;
+        let maps = unseen_value_maps(&value, family, size, MazeSplit::Validation, 20, &device)?;
         if let Some(dir) = &args.heatmaps {
             std::fs::create_dir_all(dir)?;
             for (level, map) in maps.iter().enumerate() {
@@ -201,7 +201,7 @@ fn symmetrised_spearman(
     device: &burn::prelude::Device,
 ) -> anyhow::Result<f64> {
     use burn::module::Module;
-    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Validation))?;
     let value = value.valid();
     let symmetrised = |pictures: &[Observation]| -> perceptual_goals::Result<Vec<f32>> {
         let mut sum = vec![0.0; pictures.len()];
@@ -233,7 +233,7 @@ fn symmetrised_spearman(
 /// The `value_spearman` of minus the Manhattan distance to the goal over the same 20 unseen
 /// mazes, their mean and each maze's: the reference a value blind to obstacles reaches.
 fn manhattan_spearman(family: MazeFamily, size: usize) -> anyhow::Result<(f64, Vec<f64>)> {
-    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Validation))?;
     let rhos = (0..20u64)
         .map(|level| {
             maze.reset(level);

@@ -12,8 +12,8 @@
 //! ```
 //!
 //! `--config` overrides the CDPR experiment's rooms DQN settings (without it, or with an empty
-//! file, they are kept); the maze is test level `--level` with the goal `--colour`: goal 2 of the
-//! experiment by default, goal 1 being `--level 0 --colour green`. `--cell-pixels` (1, as the
+//! file, they are kept); the maze is validation level `--level` with the goal `--colour`: goal 2
+//! of the experiment's validation split by default, goal 1 being `--level 0 --colour green`. `--cell-pixels` (1, as the
 //! experiment's DQN sees it) draws the maze larger, for the convolutional networks.
 
 use clap::Parser;
@@ -27,13 +27,13 @@ use perceptual_goals::experiments::cdpr::CdprExperiment;
 use perceptual_goals::io::config_file::with_overrides;
 use perceptual_goals::rl::observations::stack;
 
-/// Trains DQN on a rooms test maze with the standard reward and prints its greedy policy.
+/// Trains DQN on a rooms validation maze with the standard reward and prints its greedy policy.
 #[derive(Parser)]
 struct Args {
     /// TOML file of DQN keys laid over the CDPR experiment's rooms DQN settings.
     #[arg(long, value_name = "FILE")]
     config: Option<std::path::PathBuf>,
-    /// The test maze's level.
+    /// The validation maze's level.
     #[arg(long, default_value_t = 1)]
     level: u64,
     /// The goal room's colour: green, blue or yellow.
@@ -53,7 +53,7 @@ fn main() -> anyhow::Result<()> {
     let (level, colour, cell_pixels) = (args.level, args.colour, args.cell_pixels);
     let rooms = RoomsConfig {
         cell_pixels,
-        split: MazeSplit::Test,
+        split: MazeSplit::Validation,
         ..RoomsConfig::default()
     };
     let maze = |start| GoalMaze::new(rooms.clone(), level, &RoomColour::ALL, colour, start);

@@ -1,5 +1,5 @@
-//! A fixed set of goal pictures per colour, drawn once: the "dataset" of a goal domain. Training
-//! and testing banks come from disjoint seeds, so test goals are unseen samples.
+//! A fixed set of goal pictures per colour, drawn once: the "dataset" of a goal domain. Training,
+//! validation and test banks come from disjoint seeds, so held-out goals are unseen samples.
 
 use super::GoalDomain;
 use image::RgbImage;
@@ -59,14 +59,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn train_and_test_banks_share_no_picture() {
-        let train = GoalBank::new(GoalDomain::Handshape, MazeSplit::Train, 3, 32);
-        let test = GoalBank::new(GoalDomain::Handshape, MazeSplit::Test, 3, 32);
-        assert_eq!(train.per_colour(), 3);
-        for colour in RoomColour::ALL {
-            for a in 0..3 {
-                for b in 0..3 {
-                    assert_ne!(train.picture(colour, a), test.picture(colour, b));
+    fn the_three_splits_banks_share_no_picture() {
+        let banks = MazeSplit::ALL.map(|split| GoalBank::new(GoalDomain::Handshape, split, 3, 32));
+        assert_eq!(banks[0].per_colour(), 3);
+        for (i, one) in banks.iter().enumerate() {
+            for other in &banks[i + 1..] {
+                for colour in RoomColour::ALL {
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            assert_ne!(one.picture(colour, a), other.picture(colour, b));
+                        }
+                    }
                 }
             }
         }

@@ -135,8 +135,9 @@ pub fn train_ifo(
         })
     };
     let train = batcher(MazeSplit::Train, config.training_mazes, config.goal_samples)?;
+    // The validation loss's items: validation levels and goal samples, never the test split.
     let valid = batcher(
-        MazeSplit::Test,
+        MazeSplit::Validation,
         config.validation_mazes,
         config.validation_goal_samples,
     )?;

@@ -48,7 +48,13 @@ pub fn train_cdpr(
     config.validate()?;
     let side = config.rooms.image_side();
     let train_mazes = level_mazes(&config.rooms, MazeSplit::Train, config.training_mazes)?;
-    let valid_mazes = level_mazes(&config.rooms, MazeSplit::Test, config.validation_mazes)?;
+    // The validation loss's pairs: validation levels and goal samples, never the test split a
+    // reported figure comes from.
+    let valid_mazes = level_mazes(
+        &config.rooms,
+        MazeSplit::Validation,
+        config.validation_mazes,
+    )?;
     let train = sample_pairs(
         &train_mazes,
         config.goal_samples,
@@ -75,7 +81,11 @@ pub fn train_cdpr(
         &device,
     );
     let valid_loader = valid_loader(
-        batcher(valid_mazes, MazeSplit::Test, config.validation_goal_samples),
+        batcher(
+            valid_mazes,
+            MazeSplit::Validation,
+            config.validation_goal_samples,
+        ),
         valid,
         config.batch_size,
         &device,

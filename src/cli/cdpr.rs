@@ -8,6 +8,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
 use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
+use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::experiments::units::UnitStore;
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::module_file::load_module;
@@ -93,8 +94,12 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.run.device)?;
     let domain = args.domain.domain();
-    let mut experiment = CdprExperiment::quick();
-    experiment.seed = args.run.seed;
+    // Scored on the validation split: the test split is for `pgs reproduce`.
+    let mut experiment = CdprExperiment {
+        split: EvalSplit::Validation,
+        seed: args.run.seed,
+        ..CdprExperiment::quick()
+    };
     experiment = config_file::with_overrides(&experiment, args.run.config.as_deref())?;
     if let Some(steps) = args.steps {
         experiment.cdpr.steps = steps;
@@ -158,7 +163,12 @@ fn load_cdpr(
 fn rl(args: RlArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.run.device)?;
-    let mut experiment = CdprExperiment::quick();
+    // The goals' mazes and pictures of the validation split: the test split is for
+    // `pgs reproduce`.
+    let mut experiment = CdprExperiment {
+        split: EvalSplit::Validation,
+        ..CdprExperiment::quick()
+    };
     let learned = match &args.cdpr {
         Some(dir) => {
             let (cdpr, domain, config) = load_cdpr(dir, &device)?;

@@ -6,12 +6,13 @@ use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use clap::{Args, Subcommand, ValueEnum};
 use perceptual_goals::data::{self, Demonstrations, Episode};
-use perceptual_goals::envs::maze::MazeFamily;
+use perceptual_goals::envs::maze::{MazeFamily, MazeSplit};
 use perceptual_goals::experiments::RunContext;
-use perceptual_goals::experiments::pvo::maze_rl::maze_rl_run;
+use perceptual_goals::experiments::pvo::maze_rl::{MazeLevel, maze_rl_run};
 use perceptual_goals::experiments::pvo::{
     MazeExpert, MazeNetwork, PvoExperiment, maze_values, pouring_values, video_experiment,
 };
+use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::run_output::{RunDir, Summary};
 use perceptual_goals::pvo::{PvoConfig, PvoRlMethod, load_value_network};
@@ -66,7 +67,7 @@ struct RlArgs {
     /// Maze family: `empty` or `obstacles` (the quick reproduction's by default).
     #[arg(long, value_enum)]
     family: Option<FamilyChoice>,
-    /// Which unseen (test-split) maze to play.
+    /// Which unseen (validation-split) maze to play: the test split is for `pgs reproduce`.
     #[arg(long, default_value_t = 0)]
     level: u64,
     /// Training interaction.
@@ -143,7 +144,10 @@ fn rl(args: RlArgs) -> anyhow::Result<()> {
         &maze,
         method,
         value.as_ref(),
-        args.level,
+        MazeLevel {
+            split: MazeSplit::Validation,
+            index: args.level,
+        },
         args.run.seed,
         &device,
         &mut progress,
@@ -267,8 +271,12 @@ struct TrainSettings {
 }
 
 fn train_settings(args: &TrainArgs) -> anyhow::Result<TrainSettings> {
-    let mut experiment = PvoExperiment::quick();
-    experiment.seed = args.run.seed;
+    // Scored on the validation split: the test split is for `pgs reproduce`.
+    let mut experiment = PvoExperiment {
+        split: EvalSplit::Validation,
+        seed: args.run.seed,
+        ..PvoExperiment::quick()
+    };
     let source = args.demos.as_str();
     let maze_family = match source {
         "maze" => Some(MazeFamily::Empty),

@@ -5,6 +5,7 @@ use super::overall_progress::OverallProgress;
 use burn::prelude::Device;
 use clap::{Args, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
+use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::experiments::{
     Claim, Report, RunContext, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
 };
@@ -44,9 +45,14 @@ pub struct ReproduceArgs {
     #[arg(long)]
     quick: bool,
     /// First seed: the runs of each experiment take this seed and the ones after it (without
-    /// it, each experiment's own, which gave the figures in docs/results).
+    /// it, each experiment's own, which gave the figures in docs/results), plus 1000 on the
+    /// test split.
     #[arg(long)]
     seed: Option<u64>,
+    /// The split every figure comes from: `test` for the report, `validation` to run the same
+    /// protocol while choosing settings (docs/splits.md).
+    #[arg(long, value_enum, default_value_t = EvalSplit::Test)]
+    split: EvalSplit,
     /// Compute device.
     #[arg(long, value_enum, default_value_t = DeviceChoice::Flex)]
     device: DeviceChoice,
@@ -138,7 +144,8 @@ impl ReproduceArgs {
             .any(|&chosen| chosen == experiment || chosen == Experiment::All)
     }
 
-    /// `experiment`'s settings if this reproduction runs it, with `--seed` as its first seed.
+    /// `experiment`'s settings if this reproduction runs it, with `--seed` as its first seed
+    /// and `--split` as its split.
     fn chosen<E: Serialize + DeserializeOwned>(
         &self,
         experiment: Experiment,
@@ -146,6 +153,7 @@ impl ReproduceArgs {
         quick: fn() -> E,
         full: fn() -> E,
         seed: fn(&mut E) -> &mut u64,
+        split: fn(&mut E) -> &mut EvalSplit,
     ) -> perceptual_goals::Result<Option<E>> {
         if !self.runs(experiment) {
             return Ok(None);
@@ -154,6 +162,7 @@ impl ReproduceArgs {
         if let Some(first) = self.seed {
             *seed(&mut settings) = first;
         }
+        *split(&mut settings) = self.split;
         Ok(Some(settings))
     }
 }
@@ -178,6 +187,7 @@ impl Chosen {
                 ilpo::IlpoExperiment::quick,
                 ilpo::IlpoExperiment::full,
                 |e| &mut e.seed,
+                |e| &mut e.split,
             )?,
             pvo: args.chosen(
                 E::Pvo,
@@ -185,6 +195,7 @@ impl Chosen {
                 pvo::PvoExperiment::quick,
                 pvo::PvoExperiment::full,
                 |e| &mut e.seed,
+                |e| &mut e.split,
             )?,
             prf: args.chosen(
                 E::Prf,
@@ -192,6 +203,7 @@ impl Chosen {
                 prf::PrfExperiment::quick,
                 prf::PrfExperiment::full,
                 |e| &mut e.seed,
+                |e| &mut e.split,
             )?,
             cdpr: args.chosen(
                 E::Cdpr,
@@ -199,6 +211,7 @@ impl Chosen {
                 cdpr::CdprExperiment::quick,
                 cdpr::CdprExperiment::full,
                 |e| &mut e.seed,
+                |e| &mut e.split,
             )?,
             platformer: args.chosen(
                 E::Platformer,
@@ -206,6 +219,7 @@ impl Chosen {
                 platformer::PlatformerExperiment::quick,
                 platformer::PlatformerExperiment::full,
                 |e| &mut e.seed,
+                |e| &mut e.split,
             )?,
         })
     }

@@ -2,6 +2,7 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
+use super::split::EvalSplit;
 use super::units::{UnitStore, seeded_name};
 use super::{
     RunContext, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map, success_curve,
@@ -45,6 +46,8 @@ pub struct RlSuccess {
 /// The chapter's figures: `summary.json`'s `cdpr` object.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CdprSummary {
+    /// The split every figure comes from: its unseen mazes, goal samples and seeds.
+    pub split: EvalSplit,
     /// Per goal domain, the learned reward's `room_accuracy` on unseen mazes and goals: the
     /// mean over [`CdprExperiment::reward_seeds`] trainings.
     pub room_accuracy: BTreeMap<String, f64>,
@@ -61,7 +64,7 @@ pub struct CdprSummary {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvaluationGoal {
-    /// A test-split level index.
+    /// A level index in the experiment's split.
     pub level: u64,
     pub colour: RoomColour,
 }
@@ -90,6 +93,12 @@ pub struct CdprExperiment {
     /// Seed of the towers and translators, and the first seed of the RL runs (run `i`:
     /// `seed + i`).
     pub seed: u64,
+    /// The split the figures are reported on: the unseen mazes and goal samples of
+    /// `room_accuracy`, the RL goals' mazes and goal pictures, and the seeds
+    /// ([`EvalSplit::seed`]). The validation loss of the trainings is always measured on
+    /// the validation split.
+    #[serde(default)]
+    pub split: EvalSplit,
 }
 
 fn one_training() -> usize {
@@ -132,7 +141,14 @@ impl CdprExperiment {
             reward_seeds: 5,
             workers: 2,
             seed: 0,
+            split: EvalSplit::default(),
         }
+    }
+
+    /// The seed of the first towers and translators and of the first RL run, on the reported
+    /// split.
+    pub fn first_seed(&self) -> u64 {
+        self.split.seed(self.seed)
     }
 
     /// Fewer unseen mazes, half the CDPR steps (1500 reached a `room_accuracy` of 1.000 in both
@@ -217,7 +233,7 @@ pub fn domain_reward(
     ctx: &mut RunContext,
 ) -> Result<DomainResult> {
     let (out, device, report) = ctx.parts();
-    let seeded = |name: String| seeded_name(&name, seed, experiment.seed);
+    let seeded = |name: String| seeded_name(&name, seed, experiment.first_seed());
     let dir = out.join("cdpr").join(seeded(domain.name().to_string()));
     let config = &experiment.cdpr;
     let towers = units.network_once(
@@ -250,16 +266,17 @@ pub fn domain_reward(
     save_module(&translator, &dir.join("ifo_translator.bpk"))?;
     let (cdpr, ifo) = (Cdpr::new(&towers), Ifo::new(&translator));
     report.heading(3, &format!("{domain} goals"));
+    let split = experiment.split.levels();
     let unseen = Unseen {
         goals: GoalBank::new(
             domain,
-            MazeSplit::Test,
+            split,
             experiment.accuracy_samples,
             config.rooms.image_side(),
         ),
-        mazes: level_mazes(&config.rooms, MazeSplit::Test, experiment.accuracy_mazes)?,
+        mazes: level_mazes(&config.rooms, split, experiment.accuracy_mazes)?,
     };
-    let heat_maps = seed == experiment.seed;
+    let heat_maps = seed == experiment.first_seed();
     let room_accuracy = score_reward("CDPR", &cdpr, &unseen, experiment, domain, heat_maps, ctx)?;
     let ifo_room_accuracy = score_reward("IFO", &ifo, &unseen, experiment, domain, heat_maps, ctx)?;
     Ok(DomainResult {
@@ -306,7 +323,7 @@ fn score_reward(
         return Ok(accuracy);
     }
     for (i, goal) in experiment.goals.iter().enumerate() {
-        let picture = goal_heat_map(reward, domain, goal, config, device)?;
+        let picture = goal_heat_map(reward, domain, goal, experiment, device)?;
         let file = format!(
             "{}_heat_map_{domain}_goal{}.png",
             name.to_lowercase(),
@@ -325,22 +342,28 @@ fn score_reward(
     Ok(accuracy)
 }
 
-/// The maze of an evaluation goal, with all three rooms.
-fn goal_maze(goal: &EvaluationGoal, rooms: &RoomsConfig, start: Start) -> Result<GoalMaze> {
+/// The maze of an evaluation goal in `split`, with all three rooms.
+fn goal_maze(
+    goal: &EvaluationGoal,
+    rooms: &RoomsConfig,
+    split: MazeSplit,
+    start: Start,
+) -> Result<GoalMaze> {
     let config = RoomsConfig {
-        split: MazeSplit::Test,
+        split,
         ..rooms.clone()
     };
     GoalMaze::new(config, goal.level, &RoomColour::ALL, goal.colour, start)
 }
 
-/// The unseen goal picture RL and the heat maps use: test sample 0 of the goal's colour.
-fn goal_picture(domain: GoalDomain, goal: &EvaluationGoal, rooms: &RoomsConfig) -> image::RgbImage {
-    domain.picture(
-        goal.colour,
-        MazeSplit::Test.level_seed(0),
-        rooms.image_side(),
-    )
+/// The unseen goal picture RL and the heat maps use: sample 0 of `split` in the goal's colour.
+fn goal_picture(
+    domain: GoalDomain,
+    goal: &EvaluationGoal,
+    rooms: &RoomsConfig,
+    split: MazeSplit,
+) -> image::RgbImage {
+    domain.picture(goal.colour, split.level_seed(0), rooms.image_side())
 }
 
 /// Fig. 16: the reward of every agent position for the goal, the goal's room outlined in white.
@@ -348,13 +371,14 @@ fn goal_heat_map(
     reward: &dyn GoalReward,
     domain: GoalDomain,
     goal: &EvaluationGoal,
-    config: &CdprConfig,
+    experiment: &CdprExperiment,
     device: &Device,
 ) -> Result<image::RgbImage> {
-    let env = goal_maze(goal, &config.rooms, Start::Evaluation)?;
+    let (config, split) = (&experiment.cdpr, experiment.split.levels());
+    let env = goal_maze(goal, &config.rooms, split, Start::Evaluation)?;
     let maze = env.maze();
     let encoded = reward.encode_goal(
-        &goal_picture(domain, goal, &config.rooms),
+        &goal_picture(domain, goal, &config.rooms, split),
         &env.context_picture(),
         device,
     )?;
@@ -394,25 +418,25 @@ pub fn rl_run(
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
-    let rooms = &experiment.cdpr.rooms;
+    let (rooms, split) = (&experiment.cdpr.rooms, experiment.split.levels());
     let small = RoomsConfig {
         cell_pixels: 1,
         ..rooms.clone()
     };
-    let mut env = goal_maze(goal, &small, Start::Anywhere)?;
-    goal_maze(goal, &small, Start::Evaluation)?;
+    let mut env = goal_maze(goal, &small, split, Start::Anywhere)?;
+    goal_maze(goal, &small, split, Start::Evaluation)?;
     let make_eval_env = || -> Box<dyn Env> {
-        Box::new(goal_maze(goal, &small, Start::Evaluation).expect("built above"))
+        Box::new(goal_maze(goal, &small, split, Start::Evaluation).expect("built above"))
     };
     let mut source: Box<dyn RewardSource> = match reward {
         None => Box::new(EnvReward),
         Some((learned, domain)) => {
             let chance_states = random_walk_pictures(&mut env, CALIBRATION_STEPS, seed, device)?;
-            let context = goal_maze(goal, rooms, Start::Evaluation)?.context_picture();
+            let context = goal_maze(goal, rooms, split, Start::Evaluation)?.context_picture();
             Box::new(
                 GoalRewardSource::new(
                     learned,
-                    &goal_picture(domain, goal, rooms),
+                    &goal_picture(domain, goal, rooms, split),
                     &context,
                     device,
                 )?
@@ -489,7 +513,7 @@ pub fn rl_experiment(
         let per_seed: Vec<f64> = (0..experiment.seeds as u64)
             .map(|i| {
                 mean(&final_returns(&runs_where(&|job| {
-                    job.seed == experiment.seed + i
+                    job.seed == experiment.first_seed() + i
                 })))
             })
             .collect();
@@ -548,7 +572,7 @@ fn rl_runs(
                 (0..experiment.seeds as u64).map(move |i| RlJob {
                     goal,
                     reward,
-                    seed: experiment.seed + i,
+                    seed: experiment.first_seed() + i,
                 })
             })
         })
@@ -591,7 +615,7 @@ pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSumm
     // 1.2 of the two cores busy. The first seed's come first: the report shows them.
     // Each training and each DQN run is a unit: a resumed reproduction keeps those that finished.
     let units = UnitStore::open(out.join("cdpr").join("units"), resume)?;
-    let first = experiment.seed;
+    let first = experiment.first_seed();
     let jobs: Vec<(GoalDomain, u64)> = (first..first + experiment.reward_seeds as u64)
         .flat_map(|seed| GoalDomain::ALL.map(|domain| (domain, seed)))
         .collect();
@@ -632,6 +656,7 @@ pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSumm
     }
     let rl = rl_experiment(experiment, &rewards, &units, ctx)?;
     Ok(CdprSummary {
+        split: experiment.split,
         room_accuracy: per_seed
             .iter()
             .map(|(domain, (cdpr, _))| (domain.clone(), mean(cdpr)))
@@ -679,8 +704,37 @@ mod tests {
             },
             seeds: 1,
             reward_seeds: 2,
+            split: EvalSplit::Validation,
             ..quick
         }
+    }
+
+    #[test]
+    fn the_test_split_plays_other_mazes_and_goals_with_other_seeds() {
+        let on = |split| CdprExperiment {
+            split,
+            ..CdprExperiment::quick()
+        };
+        let (validation, test) = (on(EvalSplit::Validation), on(EvalSplit::Test));
+        assert_eq!(validation.first_seed(), 0, "the tuned seeds");
+        assert!(test.first_seed() >= validation.first_seed() + validation.seeds as u64);
+        let goal = &validation.goals[0];
+        let level_of = |experiment: &CdprExperiment| {
+            let rooms = &experiment.cdpr.rooms;
+            let maze = goal_maze(goal, rooms, experiment.split.levels(), Start::Evaluation);
+            maze.unwrap().maze().clone()
+        };
+        assert_ne!(level_of(&validation), level_of(&test));
+        let picture_of = |experiment: &CdprExperiment| {
+            let rooms = &experiment.cdpr.rooms;
+            goal_picture(
+                GoalDomain::Handshape,
+                goal,
+                rooms,
+                experiment.split.levels(),
+            )
+        };
+        assert_ne!(picture_of(&validation), picture_of(&test));
     }
 
     #[test]

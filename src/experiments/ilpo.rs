@@ -3,6 +3,7 @@
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
 use super::report::cell;
+use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, final_mean, final_returns, mean_curve, parallel_map};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
@@ -65,6 +66,12 @@ pub struct IlpoExperiment {
     /// The first seed of the ILPO and BCO runs: run `i` of a setting takes `seed + i` (the
     /// experts and demonstrations stay the same).
     pub seed: u64,
+    /// The split the figures are reported on. The tasks are fixed, so the split is in the
+    /// seeds: on the test split every seed (the experts', the demonstrations', BC's, the
+    /// reference lines' and every run's) is its validation value plus
+    /// [`super::split::TEST_SEED_OFFSET`].
+    #[serde(default)]
+    pub split: EvalSplit,
 }
 
 impl IlpoExperiment {
@@ -128,7 +135,13 @@ impl IlpoExperiment {
             expert_env_steps: None,
             shared_latent_policy: true,
             seed: 0,
+            split: EvalSplit::default(),
         }
+    }
+
+    /// The seed of run 0 of every setting, on the reported split.
+    fn first_seed(&self) -> u64 {
+        self.split.seed(self.seed)
     }
 }
 
@@ -154,11 +167,12 @@ fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
     move || make(name).expect("the environment was made once already")
 }
 
-/// A DQN expert with the environment's default configuration, trained to its solved return
-/// (CartPole: to its maximum).
+/// A DQN expert with the environment's default configuration, trained with `seed` to its
+/// solved return (CartPole: to its maximum).
 fn train_expert(
     env_name: &str,
     env_steps: Option<usize>,
+    seed: u64,
     device: &Device,
 ) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
     let make_env = env_factory(env_name);
@@ -175,7 +189,7 @@ fn train_expert(
         config.total_env_steps = steps;
         config.eval_every = config.eval_every.min(steps);
     }
-    let mut trainer = DqnTrainer::new(config, spec.clone(), 0, device)?;
+    let mut trainer = DqnTrainer::new(config, spec.clone(), seed, device)?;
     let outcome = trainer.run(
         env.as_mut(),
         &make_env,
@@ -369,9 +383,17 @@ fn prepare(
     root: &Path,
     device: &Device,
 ) -> Result<Vec<Setting>> {
-    let mut expert = train_expert(env_name, experiment.expert_env_steps, device)?;
+    // The fixed seeds of the validation split, moved with it.
+    let seed = |validation_seed| experiment.split.seed(validation_seed);
+    let mut expert = train_expert(env_name, experiment.expert_env_steps, seed(0), device)?;
     let make_env = env_factory(env_name);
-    let expert_return = evaluate(&make_env, &mut expert, experiment.reference_episodes, 0).mean();
+    let expert_return = evaluate(
+        &make_env,
+        &mut expert,
+        experiment.reference_episodes,
+        seed(0),
+    )
+    .mean();
     let spec = make_env().spec();
     let mut settings = Vec::new();
     for (regime, share) in &experiment.regimes {
@@ -383,7 +405,7 @@ fn prepare(
             1,
             experiment.demo_transitions,
             *share,
-            1,
+            seed(1),
         )?;
         dataset_dir::save(
             &demos,
@@ -398,25 +420,25 @@ fn prepare(
             spec.num_actions(),
             &experiment.bc,
             &silent_plan(&dir.join("bc"), experiment.bc.epochs),
-            0,
+            seed(0),
             device,
         )?;
         let bc = evaluate(
             &make_env,
             &mut Greedy::new(&bc_policy, spec.observation, device),
             experiment.reference_episodes,
-            0,
+            seed(0),
         )
         .mean();
         let mut random_policy = RandomPolicy {
             num_actions: spec.num_actions(),
-            rng: rand::rngs::StdRng::seed_from_u64(0),
+            rng: rand::rngs::StdRng::seed_from_u64(seed(0)),
         };
         let random = evaluate(
             &make_env,
             &mut random_policy,
             experiment.reference_episodes,
-            0,
+            seed(0),
         )
         .mean();
         settings.push(Setting {
@@ -488,7 +510,7 @@ fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -
             (0..experiment.seeds as u64).map(move |i| IlpoRunKey {
                 setting,
                 latents: None,
-                seed: experiment.seed + i,
+                seed: experiment.first_seed() + i,
             })
         })
         .collect();
@@ -498,7 +520,7 @@ fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -
             runs.extend((0..experiment.sweep_seeds as u64).map(|i| IlpoRunKey {
                 setting: 0,
                 latents: Some(z),
-                seed: experiment.seed + i,
+                seed: experiment.first_seed() + i,
             }));
         }
     }
@@ -509,7 +531,7 @@ fn ilpo_runs(experiment: &IlpoExperiment, num_actions: usize, settings: usize) -
 fn latent_job_of(experiment: &IlpoExperiment, run: IlpoRunKey) -> IlpoRunKey {
     if experiment.shared_latent_policy {
         IlpoRunKey {
-            seed: experiment.seed,
+            seed: experiment.first_seed(),
             ..run
         }
     } else {
@@ -603,7 +625,7 @@ fn run_pool(
     jobs.extend((0..settings.len()).flat_map(|setting| {
         (0..experiment.seeds as u64).map(move |i| Job::Bco {
             setting,
-            seed: experiment.seed + i,
+            seed: experiment.first_seed() + i,
         })
     }));
     // BCO first: each BCO run is longer than one remapping.
@@ -731,8 +753,14 @@ pub struct EnvFigures {
     pub latent_sweep: Option<BTreeMap<String, Option<f64>>>,
 }
 
-/// The chapter's figures (`summary.json`'s `ilpo`), per environment.
-pub type IlpoSummary = BTreeMap<String, EnvFigures>;
+/// The chapter's figures (`summary.json`'s `ilpo`): the split they come from, and each
+/// environment's by name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IlpoSummary {
+    pub split: EvalSplit,
+    #[serde(flatten)]
+    pub envs: BTreeMap<String, EnvFigures>,
+}
 
 /// Writes one regime's curves, figures and latent-usage histograms; returns its report row
 /// and figures.
@@ -874,7 +902,10 @@ pub fn run(
 ) -> Result<IlpoSummary> {
     let units = UnitStore::open(ctx.out.join("ilpo").join("units"), ctx.resume)?;
     let (root, device, report) = ctx.parts();
-    let mut summary = IlpoSummary::new();
+    let mut summary = IlpoSummary {
+        split: experiment.split,
+        envs: BTreeMap::new(),
+    };
     report.heading(
         2,
         "ILPO: imitating latent policies from observation (chapter 7)",
@@ -956,7 +987,7 @@ pub fn run(
             ],
             &rows,
         );
-        summary.insert(env_name.clone(), env_summary);
+        summary.envs.insert(env_name.clone(), env_summary);
         finished(&summary)?;
     }
     Ok(summary)
@@ -998,6 +1029,24 @@ mod tests {
     }
 
     #[test]
+    fn test_split_runs_take_seeds_disjoint_from_the_validation_ones() {
+        let on = |split| IlpoExperiment {
+            split,
+            ..IlpoExperiment::quick()
+        };
+        let seeds = |experiment: &IlpoExperiment| -> std::collections::BTreeSet<u64> {
+            ilpo_runs(experiment, 3, 2).iter().map(|r| r.seed).collect()
+        };
+        let (validation, test) = (on(EvalSplit::Validation), on(EvalSplit::Test));
+        assert_eq!(seeds(&validation), (0..5).collect(), "the tuned seeds");
+        assert!(seeds(&validation).is_disjoint(&seeds(&test)));
+        assert_eq!(
+            test.first_seed(),
+            crate::experiments::split::TEST_SEED_OFFSET
+        );
+    }
+
+    #[test]
     fn a_tiny_run_writes_every_summary_key_and_figure() {
         let device = crate::device::ndarray();
         let experiment = IlpoExperiment {
@@ -1031,6 +1080,7 @@ mod tests {
             expert_env_steps: Some(1_500),
             shared_latent_policy: false,
             seed: 0,
+            split: EvalSplit::Validation,
         };
         let root = tempfile::tempdir().unwrap();
         let mut ctx = RunContext::new(root.path(), &device);

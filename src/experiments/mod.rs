@@ -9,6 +9,7 @@ pub mod platformer;
 pub mod prf;
 pub mod pvo;
 mod report;
+pub mod split;
 pub mod units;
 
 pub use claims::{Claim, check_claims, write_claims};

@@ -20,8 +20,8 @@ const CORNER_POINTS: usize = 6;
 
 /// A picture of a hand fingerspelling `colour`'s letter, `side` x `side` RGB. The seed fixes the
 /// style and the small differences of finger lengths and angles, so the same seed always gives
-/// the same picture, and a seed shows the same hand and backdrop whatever the letter. Draw train
-/// and test samples from disjoint seeds, e.g. [`crate::maze::MazeSplit::level_seed`]'s.
+/// the same picture, and a seed shows the same hand and backdrop whatever the letter. Draw train,
+/// validation and test samples from disjoint seeds, e.g. [`crate::maze::MazeSplit::level_seed`]'s.
 ///
 /// Every pixel is warm (red over green over blue, strictly), which no maze colour is, so a
 /// network cannot match a handshape to a maze by colour. Below about 32 pixels fingers merge.

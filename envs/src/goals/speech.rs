@@ -98,7 +98,7 @@ impl SpeechCommands {
     /// A sample of `colour`'s command: the recording of a voice drawn from `seed`, pitch
     /// shifted by a factor in 0.85 to 1.2, with white noise 15 to 40 dB below it. The same seed
     /// always gives the same sample, and the same voice, pitch and noise whatever the colour.
-    /// Draw train and test samples from disjoint seeds, e.g.
+    /// Draw train, validation and test samples from disjoint seeds, e.g.
     /// [`crate::maze::MazeSplit::level_seed`]'s.
     pub fn utterance(&self, colour: RoomColour, seed: u64) -> Vec<f32> {
         let mut rng = StdRng::seed_from_u64(seed);

@@ -336,16 +336,18 @@ mod tests {
     }
 
     #[test]
-    fn a_test_maze_plays_only_test_levels_whatever_the_reset_seed() {
-        let mut env = Maze::new(MazeConfig {
-            split: MazeSplit::Test,
-            ..MazeConfig::default()
-        })
-        .unwrap();
-        assert_eq!(MazeSplit::of_level_seed(env.level_seed()), MazeSplit::Test);
-        for seed in [0, 1, 2, u64::MAX, 0x9E37_79B9_7F4A_7C15] {
-            env.reset(seed);
-            assert_eq!(MazeSplit::of_level_seed(env.level_seed()), MazeSplit::Test);
+    fn a_held_out_maze_plays_only_its_own_split_whatever_the_reset_seed() {
+        for split in [MazeSplit::Validation, MazeSplit::Test] {
+            let mut env = Maze::new(MazeConfig {
+                split,
+                ..MazeConfig::default()
+            })
+            .unwrap();
+            assert_eq!(MazeSplit::of_level_seed(env.level_seed()), split);
+            for seed in [0, 1, 2, u64::MAX, 0x9E37_79B9_7F4A_7C15] {
+                env.reset(seed);
+                assert_eq!(MazeSplit::of_level_seed(env.level_seed()), split);
+            }
         }
     }
 

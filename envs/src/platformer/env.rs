@@ -1,7 +1,7 @@
 //! The platformer environment: the agent runs and jumps to the coin and sees a camera view.
 
 use super::render::Renderer;
-use super::{Action, LevelSplit, Outcome, PlatformerConfig, PlatformerLevel, PlatformerState};
+use super::{Action, Outcome, PlatformerConfig, PlatformerLevel, PlatformerState};
 use crate::{Env, EnvError, EnvSpec, Frame, Observation, ObservationSpace, RgbImage, Step};
 
 /// Reward for the tick that touches the coin; every other tick earns nothing.
@@ -55,7 +55,7 @@ impl Platformer {
         self.level_index
     }
 
-    /// The seed the current level was generated from; [`LevelSplit::of_level_seed`] tells its
+    /// The seed the current level was generated from; [`super::LevelSplit::of_level_seed`] tells its
     /// split.
     pub fn level_seed(&self) -> u64 {
         self.config
@@ -133,7 +133,7 @@ impl Platformer {
             return Err(EnvError::LevelOutOfSet {
                 index,
                 levels: self.config.levels,
-                split: split_name(self.config.split),
+                split: self.config.split.name(),
             });
         }
         self.start_level(index);
@@ -173,13 +173,6 @@ fn starting_state(level: &PlatformerLevel) -> PlatformerState {
     PlatformerState {
         grounded: true,
         ..PlatformerState::at_rest(x, y)
-    }
-}
-
-fn split_name(split: LevelSplit) -> &'static str {
-    match split {
-        LevelSplit::Train => "train",
-        LevelSplit::Test => "test",
     }
 }
 

@@ -4,6 +4,7 @@
 
 pub mod pvo_runs;
 
+use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, final_returns, mean_curve, parallel_map, success_curve};
 use crate::data::{Demonstrations, record_platformer_demonstrations};
@@ -44,7 +45,10 @@ pub struct PlatformerExperiment {
     /// Side of the velocity patches in sixteenths of the picture (see
     /// [`PlatformerConfig::velocity_patch`]).
     pub velocity_patch: usize,
-    /// The training level (its index in the split) each difficulty's imitation runs play.
+    /// The level each difficulty's imitation runs play on the validation split: its index
+    /// among the training levels (chosen by looking at runs on them). The test split plays,
+    /// for each difficulty, the first test level on which the planning expert (without random
+    /// actions) collects the coin, a rule that looks at no imitation run.
     pub easy_level: u64,
     pub hard_level: u64,
     /// ILPO and BCO seeds per level.
@@ -54,7 +58,7 @@ pub struct PlatformerExperiment {
     /// Share of random actions in the demonstrations: without it every episode on one level
     /// is the same.
     pub demo_random_share: f64,
-    /// Unseen easy levels the expert is scored on.
+    /// Unseen easy levels (of the experiment's split) the expert is scored on.
     pub expert_levels: usize,
     /// Random-action steps timed for the environment's speed (64x64 pictures, one core).
     pub speed_steps: usize,
@@ -68,7 +72,16 @@ pub struct PlatformerExperiment {
     /// The first seed of the ILPO, BCO and DQN runs: run `i` takes `seed + i` (levels and
     /// demonstrations stay the same).
     pub seed: u64,
+    /// The split the figures are reported on: the imitation levels (see `easy_level`), the
+    /// expert's and the DQN runs' unseen levels, and the seeds ([`EvalSplit::seed`]: the runs',
+    /// the demonstrations', step 1's, the value network's and the reference lines').
+    #[serde(default)]
+    pub split: EvalSplit,
 }
+
+/// Levels searched, per difficulty, for a test level on which the planning expert collects the
+/// coin.
+const LEVELS_SEARCHED: u64 = 100;
 
 impl PlatformerExperiment {
     /// A.4.2's protocol: 64x64 pictures, 1000 demonstrations, ILPO step 1 for 10 epochs with
@@ -130,6 +143,7 @@ impl PlatformerExperiment {
             pvo: PlatformerPvoExperiment::full(),
             workers: 2,
             seed: 0,
+            split: EvalSplit::default(),
         }
     }
 
@@ -173,18 +187,58 @@ impl PlatformerExperiment {
         }
     }
 
-    /// The single training level of `difficulty` the imitation runs play.
-    fn level(&self, difficulty: Difficulty) -> PlatformerConfig {
+    /// The seed of the first ILPO, BCO and DQN runs, on the reported split.
+    fn first_seed(&self) -> u64 {
+        self.split.seed(self.seed)
+    }
+
+    /// The single level of `difficulty` the imitation runs play: on the validation split the
+    /// training level `easy_level` or `hard_level`, on the test split the first test level on
+    /// which the planning expert collects the coin.
+    fn level(&self, difficulty: Difficulty) -> Result<PlatformerConfig> {
+        match self.split {
+            EvalSplit::Validation => {
+                let index = match difficulty {
+                    Difficulty::Easy => self.easy_level,
+                    Difficulty::Hard => self.hard_level,
+                };
+                Ok(self.one_level(difficulty, LevelSplit::Train, index))
+            }
+            EvalSplit::Test => self.first_level_won(difficulty, LevelSplit::Test),
+        }
+    }
+
+    /// Level `index` of `split` alone, in this experiment's game.
+    fn one_level(&self, difficulty: Difficulty, split: LevelSplit, index: u64) -> PlatformerConfig {
         PlatformerConfig {
             difficulty,
-            split: LevelSplit::Train,
+            split,
             levels: 1,
-            first_level: match difficulty {
-                Difficulty::Easy => self.easy_level,
-                Difficulty::Hard => self.hard_level,
-            },
+            first_level: index,
             ..self.game()
         }
+    }
+
+    /// The first level of `difficulty` in `split` on which the planning expert, without random
+    /// actions, collects the coin.
+    fn first_level_won(
+        &self,
+        difficulty: Difficulty,
+        split: LevelSplit,
+    ) -> Result<PlatformerConfig> {
+        for index in 0..LEVELS_SEARCHED {
+            let level = self.one_level(difficulty, split, index);
+            let mut env = Platformer::new(level.clone())?;
+            if record_demonstration(&mut env, 0, PlatformerExpertOptions::OPTIMAL)?.collected_coin {
+                return Ok(level);
+            }
+        }
+        Err(Error::Config(format!(
+            "the planning expert collects the coin on none of the first {LEVELS_SEARCHED} {} \
+             levels of the {} split",
+            difficulty.name(),
+            split.name()
+        )))
     }
 }
 
@@ -254,6 +308,8 @@ pub struct SuccessFigures {
 /// The platformer's figures: `summary.json`'s `platformer` object.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlatformerSummary {
+    /// The split every figure comes from: its levels and seeds.
+    pub split: EvalSplit,
     /// The environment's speed with rendering, random actions, one core.
     pub env_steps_per_second: f64,
     /// The planning expert's success on unseen easy levels.
@@ -300,7 +356,7 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
                 [true, false].map(|is_ilpo| Training::Imitation {
                     level,
                     is_ilpo,
-                    seed: experiment.seed + i,
+                    seed: experiment.first_seed() + i,
                 })
             })
         })
@@ -322,7 +378,7 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
                 &pvo,
                 method,
                 level,
-                experiment.seed + level,
+                experiment.first_seed() + level,
                 device,
             ),
         })
@@ -351,7 +407,7 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
         bco.insert(setting.difficulty.name(), level.bco);
         rows.push(level.row);
     }
-    write_level_table(experiment, rows, &mut ctx.report);
+    write_level_table(experiment, &settings, rows, &mut ctx.report);
     let pvo_curves: Vec<Vec<CurvePoint>> = trainings
         .iter()
         .zip(curves)
@@ -360,6 +416,7 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
         .collect();
     let pvo = pvo_runs::summarize(&experiment.pvo, &pvo, &pvo_curves, ctx.out, &mut ctx.report)?;
     Ok(PlatformerSummary {
+        split: experiment.split,
         env_steps_per_second: steps_per_second,
         expert_success_easy,
         ilpo,
@@ -458,17 +515,23 @@ fn level_figures(
 /// The report's table of both levels, with the settings that produced it.
 fn write_level_table(
     experiment: &PlatformerExperiment,
+    settings: &[LevelSetting],
     rows: Vec<Vec<String>>,
     report: &mut Report,
 ) {
+    let levels: Vec<String> = settings
+        .iter()
+        .map(|s| {
+            let (split, index) = (s.config.split.name(), s.config.first_level);
+            format!("{} level: {split} level {index}", s.difficulty.name())
+        })
+        .collect();
     report.paragraph(&format!(
-        "{} seeds per method and level (easy training level {}, hard training level {}), {} \
-         environment steps each, evaluated with {:.0}% random actions on the level they \
-         trained on; the demonstrations are {} expert episodes with {:.0}% random actions, \
-         observations only.",
+        "{} seeds per method and level ({}), {} environment steps each, evaluated with {:.0}% \
+         random actions on the level they trained on; the demonstrations are {} expert \
+         episodes with {:.0}% random actions, observations only.",
         experiment.seeds,
-        experiment.easy_level,
-        experiment.hard_level,
+        levels.join(", "),
         experiment.ilpo.remap_env_steps,
         100.0 * experiment.ilpo.eval_exploration,
         experiment.demo_episodes,
@@ -546,13 +609,14 @@ fn prepare(
         Preparation::Pvo => Prepared::Pvo(Box::new(pvo_runs::prepare(
             &experiment.pvo,
             &experiment.game(),
+            experiment.split,
             out,
             units,
             device,
         )?)),
         Preparation::References(difficulty) => Prepared::References(
             difficulty,
-            references(experiment, &experiment.level(difficulty))?,
+            references(experiment, &experiment.level(difficulty)?)?,
         ),
     })
 }
@@ -566,15 +630,16 @@ fn level_setting(
     device: &Device,
 ) -> Result<LevelSetting> {
     let started = Instant::now();
-    let config = experiment.level(difficulty);
+    let config = experiment.level(difficulty)?;
     let mut env = Platformer::new(config.clone())?;
+    let seed = experiment.split.seed(0);
     let demos = record_platformer_demonstrations(
         &mut env,
         experiment.demo_episodes,
         PlatformerExpertOptions {
             random_action_share: experiment.demo_random_share,
         },
-        0,
+        seed,
     )?;
     let plan = TrainingPlan {
         dir: out.join(format!("platformer/{}_step1", difficulty.name())),
@@ -587,7 +652,7 @@ fn level_setting(
     let latent = units.network_once(
         &format!("step1_{}", difficulty.name()),
         || Ok(latent_network(demos.space, actions, &experiment.ilpo)?.init(device)),
-        || train_latent_policy(&demos, actions, &experiment.ilpo, &plan, 0, device),
+        || train_latent_policy(&demos, actions, &experiment.ilpo, &plan, seed, device),
     )?;
     println!(
         "  platformer, {} level: {} demonstrated transitions, ILPO step 1 in {:.0} s",
@@ -671,7 +736,7 @@ fn environment_speed(steps: usize) -> Result<f64> {
 /// The optimal expert's share of unseen easy levels on which it collects the coin.
 fn expert_success(experiment: &PlatformerExperiment) -> Result<f64> {
     let config = PlatformerConfig {
-        split: LevelSplit::Test,
+        split: experiment.split.levels(),
         levels: experiment.expert_levels as u64,
         ..PlatformerConfig::default()
     };
@@ -686,6 +751,7 @@ fn expert_success(experiment: &PlatformerExperiment) -> Result<f64> {
 /// The expert's and a random policy's success on `level`, with the evaluations' share of random
 /// actions for the expert.
 fn references(experiment: &PlatformerExperiment, level: &PlatformerConfig) -> Result<(f64, f64)> {
+    let seed = |validation_seed| experiment.split.seed(validation_seed);
     let mut env = Platformer::new(level.clone())?;
     let expert = record_platformer_demonstrations(
         &mut env,
@@ -693,7 +759,7 @@ fn references(experiment: &PlatformerExperiment, level: &PlatformerConfig) -> Re
         PlatformerExpertOptions {
             random_action_share: experiment.ilpo.eval_exploration,
         },
-        1_000_000,
+        seed(1_000_000),
     )?
     .mean_return()
     .unwrap_or(0.0)
@@ -702,10 +768,10 @@ fn references(experiment: &PlatformerExperiment, level: &PlatformerConfig) -> Re
         || -> Box<dyn Env> { Box::new(Platformer::new(level.clone()).expect("validated above")) };
     let mut random = RandomPolicy {
         num_actions: env.spec().num_actions(),
-        rng: rand::rngs::StdRng::seed_from_u64(7),
+        rng: rand::rngs::StdRng::seed_from_u64(seed(7)),
     };
     let random =
-        evaluate(&make, &mut random, experiment.reference_episodes, 7).mean() / COIN_REWARD;
+        evaluate(&make, &mut random, experiment.reference_episodes, seed(7)).mean() / COIN_REWARD;
     Ok((expert, random))
 }
 
@@ -848,6 +914,46 @@ mod tests {
             },
             workers: 2,
             seed: 0,
+            split: EvalSplit::Validation,
+        }
+    }
+
+    #[test]
+    fn validation_keeps_the_tuned_levels_and_seeds_and_test_moves_both() {
+        let on = |split| PlatformerExperiment {
+            split,
+            ..PlatformerExperiment::quick()
+        };
+        let (validation, test) = (on(EvalSplit::Validation), on(EvalSplit::Test));
+        let hard = validation.level(Difficulty::Hard).unwrap();
+        assert_eq!(
+            (hard.split, hard.levels, hard.first_level),
+            (LevelSplit::Train, 1, 3),
+            "the training level chosen by looking"
+        );
+        assert_eq!(validation.first_seed(), 0, "the tuned seeds");
+        assert!(test.first_seed() >= validation.seeds as u64);
+    }
+
+    #[test]
+    fn the_test_levels_rule_takes_the_first_level_the_expert_wins() {
+        // Shown on validation levels: the test split's are played only for the report.
+        let experiment = PlatformerExperiment::quick();
+        let won = |level: &PlatformerConfig| {
+            let mut env = Platformer::new(level.clone()).unwrap();
+            let expert = record_demonstration(&mut env, 0, PlatformerExpertOptions::OPTIMAL);
+            expert.unwrap().collected_coin
+        };
+        for difficulty in [Difficulty::Easy, Difficulty::Hard] {
+            let first = experiment
+                .first_level_won(difficulty, LevelSplit::Validation)
+                .unwrap();
+            assert_eq!((first.split, first.levels), (LevelSplit::Validation, 1));
+            assert!(won(&first));
+            for index in 0..first.first_level {
+                let earlier = experiment.one_level(difficulty, LevelSplit::Validation, index);
+                assert!(!won(&earlier), "validation level {index}");
+            }
         }
     }
 

@@ -6,6 +6,7 @@ use crate::Result;
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::dqn::{DqnConfig, NetworkConfig};
 use crate::experiments::pvo::maze_rl::maze_dqn;
+use crate::experiments::split::EvalSplit;
 use crate::experiments::units::UnitStore;
 use crate::experiments::{
     Report, ReturnFigures, RunContext, mean_curve, parallel_map, resumable_plan,
@@ -33,7 +34,7 @@ pub struct PlatformerPvoExperiment {
     pub demo_levels: usize,
     pub value: PvoConfig,
     pub methods: Vec<PvoRlMethod>,
-    /// Runs per method, seed `i` on unseen easy level `i`.
+    /// Runs per method, seed `i` on unseen easy level `i` (of the experiment's split).
     pub seeds: usize,
     pub dqn: DqnConfig,
 }
@@ -106,11 +107,13 @@ pub struct PvoPreparation {
     along_expert: Vec<Option<f64>>,
 }
 
-/// Trains the value network on `game`'s kind of level (its pictures and step limit) and scores
-/// it along the expert's path on the unseen levels the DQN runs will play.
+/// Trains the value network (with `split`'s seed) on `game`'s kind of level (its pictures and
+/// step limit) and scores it along the expert's path on the unseen levels of `split` the DQN
+/// runs will play.
 pub fn prepare(
     experiment: &PlatformerPvoExperiment,
     game: &PlatformerConfig,
+    split: EvalSplit,
     out: &Path,
     units: &UnitStore,
     device: &Device,
@@ -122,7 +125,7 @@ pub fn prepare(
             &demos,
             &experiment.value,
             &resumable_plan(&value_dir, units.reuses()),
-            0,
+            split.seed(0),
             device,
         )?;
         save_value_network(&value, &value_dir)
@@ -131,7 +134,7 @@ pub fn prepare(
     let value = load_value_network(&value_dir, device)?;
     // Seed i plays unseen level i: `FixedReset` replays reset seed i, level i of the set.
     let unseen = PlatformerConfig {
-        split: LevelSplit::Test,
+        split: split.levels(),
         levels: experiment.seeds as u64,
         ..game.clone()
     };
@@ -185,7 +188,7 @@ pub fn dqn_run(
     )?;
     let curve: Vec<CurvePoint> = outcome.curve();
     println!(
-        "  platformer PVO: {} on unseen level {seed} ends at return {:.1} ({:.0} s)",
+        "  platformer PVO: {} on unseen level {level} (seed {seed}) ends at return {:.1} ({:.0} s)",
         method.name(),
         curve.last().map_or(0.0, |p| p.eval_return_mean),
         started.elapsed().as_secs_f64()
@@ -210,20 +213,29 @@ pub struct PlatformerPvoFigures {
     pub methods: BTreeMap<&'static str, ReturnFigures>,
 }
 
-/// Trains the value network, runs every method on every unseen level of `game`'s kind, draws
-/// the return curves into `out/platformer/pvo_return.png` and returns the figures.
+/// Trains the value network, runs every method on every unseen level of `game`'s kind in
+/// `split` (level `i` with `split`'s seed `i`), draws the return curves into
+/// `out/platformer/pvo_return.png` and returns the figures.
 pub fn run(
     experiment: &PlatformerPvoExperiment,
     game: &PlatformerConfig,
+    split: EvalSplit,
     workers: usize,
     ctx: &mut RunContext,
 ) -> Result<PlatformerPvoFigures> {
     let resume = ctx.resume;
     let (out, device, report) = ctx.parts();
     let units = UnitStore::open(out.join("platformer/units"), resume)?;
-    let prepared = prepare(experiment, game, out, &units, device)?;
+    let prepared = prepare(experiment, game, split, out, &units, device)?;
     let finished = parallel_map(&runs(experiment), workers, |&(method, level)| {
-        dqn_run(experiment, &prepared, method, level, level, device)
+        dqn_run(
+            experiment,
+            &prepared,
+            method,
+            level,
+            split.seed(level),
+            device,
+        )
     })?;
     summarize(experiment, &prepared, &finished, out, report)
 }

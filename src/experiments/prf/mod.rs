@@ -3,6 +3,7 @@
 
 pub mod face_task;
 
+use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, mean_curve, parallel_map};
 use crate::Result;
@@ -39,6 +40,11 @@ pub struct PrfExperiment {
     pub workers: usize,
     /// The first seed: run `i` of a setting takes `seed + i`.
     pub seed: u64,
+    /// The split the figures are reported on. The task is fixed, so the split is in the seeds:
+    /// on the test split each run's is its validation seed plus
+    /// [`super::split::TEST_SEED_OFFSET`].
+    #[serde(default)]
+    pub split: EvalSplit,
 }
 
 impl PrfExperiment {
@@ -53,6 +59,7 @@ impl PrfExperiment {
             smoothing: 50,
             workers: 2,
             seed: 0,
+            split: EvalSplit::default(),
         }
     }
 
@@ -107,7 +114,8 @@ fn jobs(experiment: &PrfExperiment) -> Vec<Job> {
         fast,
     ));
     let mut jobs = Vec::new();
-    for seed in (0..experiment.seeds as u64).map(|i| experiment.seed + i) {
+    let first = experiment.split.seed(experiment.seed);
+    for seed in (0..experiment.seeds as u64).map(|i| first + i) {
         for (expression, kind, label, task) in &variants {
             jobs.push(Job {
                 expression: *expression,
@@ -137,6 +145,8 @@ pub struct FaceRunFigures {
 /// The chapter's figures: `summary.json`'s `prf` object.
 #[derive(Debug, Clone, Serialize)]
 pub struct PrfSummary {
+    /// The split every figure comes from (its seeds).
+    pub split: EvalSplit,
     /// Per expression, per reward (and `neutral`, the untrained face): the mean over seeds of
     /// `goal_state_distance`.
     pub goal_state_distance: BTreeMap<&'static str, BTreeMap<&'static str, f64>>,
@@ -204,6 +214,7 @@ pub fn run(experiment: &PrfExperiment, ctx: &mut RunContext) -> Result<PrfSummar
         &rows,
     );
     Ok(PrfSummary {
+        split: experiment.split,
         goal_state_distance,
         goal_state_distance_seeds,
         motion_template_delta_units: experiment.task.agent_template.duration_units.name(),
@@ -449,8 +460,23 @@ mod tests {
             },
             seeds: 1,
             smoothing: 2,
+            split: EvalSplit::Validation,
             ..quick
         }
+    }
+
+    #[test]
+    fn test_split_runs_take_seeds_disjoint_from_the_validation_ones() {
+        let seeds = |split| -> std::collections::BTreeSet<u64> {
+            let experiment = PrfExperiment {
+                split,
+                ..PrfExperiment::quick()
+            };
+            jobs(&experiment).iter().map(|job| job.seed).collect()
+        };
+        let validation = seeds(EvalSplit::Validation);
+        assert_eq!(validation, (0..5).collect(), "the tuned seeds");
+        assert!(validation.is_disjoint(&seeds(EvalSplit::Test)));
     }
 
     #[test]

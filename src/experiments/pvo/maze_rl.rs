@@ -13,8 +13,8 @@ use perceptual_goals_envs::{Env, FixedReset};
 use perceptual_goals_models::ValueNetwork;
 use serde::{Deserialize, Serialize};
 
-/// Where the RL runs play: unseen (test-split) mazes of one family and size, drawn like the
-/// value network's training pictures.
+/// Where the RL runs play: unseen (validation- or test-split) mazes of one family and size,
+/// drawn like the value network's training pictures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MazeRlConfig {
@@ -25,21 +25,28 @@ pub struct MazeRlConfig {
     pub dqn: DqnConfig,
 }
 
+/// One unseen maze: level `index` of `split`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MazeLevel {
+    pub split: MazeSplit,
+    pub index: u64,
+}
+
 impl MazeRlConfig {
-    /// Training plays for the sparse reward: +1 at the goal, nothing else.
-    fn training_maze(&self) -> MazeConfig {
+    /// Training on `split`'s levels plays for the sparse reward: +1 at the goal, nothing else.
+    fn training_maze(&self, split: MazeSplit) -> MazeConfig {
         MazeConfig {
             max_steps: Some(self.max_steps),
-            ..maze_config(self.size, self.family, MazeSplit::Test)
+            ..maze_config(self.size, self.family, split)
         }
     }
 
     /// Evaluation counts a step cost of 1 (the paper's negative step cost), so a greedy return
     /// is `1 - steps` when the goal is reached and `-max_steps` when it is not.
-    fn evaluation_maze(&self) -> MazeConfig {
+    fn evaluation_maze(&self, split: MazeSplit) -> MazeConfig {
         MazeConfig {
             step_reward: -1.0,
-            ..self.training_maze()
+            ..self.training_maze(split)
         }
     }
 
@@ -87,17 +94,18 @@ pub fn maze_rl_run(
     config: &MazeRlConfig,
     method: PvoRlMethod,
     value: Option<&ValueNetwork>,
-    level: u64,
+    level: MazeLevel,
     seed: u64,
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
-    let mut env = FixedReset::new(Maze::new(config.training_maze())?, level);
+    let training = Maze::new(config.training_maze(level.split))?;
+    let mut env = FixedReset::new(training, level.index);
     // Built once here so that a bad configuration is an error, not a panic in the closure.
-    Maze::new(config.evaluation_maze())?;
+    Maze::new(config.evaluation_maze(level.split))?;
     let make_eval_env = || -> Box<dyn Env> {
-        let maze = Maze::new(config.evaluation_maze()).expect("checked above");
-        Box::new(FixedReset::new(maze, level))
+        let maze = Maze::new(config.evaluation_maze(level.split)).expect("checked above");
+        Box::new(FixedReset::new(maze, level.index))
     };
     pvo_dqn_run(
         &mut env,

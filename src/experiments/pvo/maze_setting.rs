@@ -64,15 +64,16 @@ pub fn goal_reached_share(demos: &Demonstrations) -> f64 {
     reached as f64 / demos.episodes.len().max(1) as f64
 }
 
-/// Value maps of the first `count` unseen (test-split) levels of `size`.
+/// Value maps of the first `count` unseen levels of `size` in `split`.
 pub fn unseen_value_maps(
     value: &ValueNetwork,
     family: MazeFamily,
     size: usize,
+    split: MazeSplit,
     count: usize,
     device: &Device,
 ) -> Result<Vec<ValueMap>> {
-    let mut maze = Maze::new(maze_config(size, family, MazeSplit::Test))?;
+    let mut maze = Maze::new(maze_config(size, family, split))?;
     (0..count as u64)
         .map(|level| {
             maze.reset(level);

@@ -9,7 +9,8 @@ pub mod maze_setting;
 pub mod pouring;
 pub mod rl;
 
-use self::rl::{PvoRlExperiment, RlValues, Robustness};
+use self::rl::{PvoRlExperiment, RlRuns, RlValues, Robustness};
+use super::split::EvalSplit;
 use super::units::{UnitStore, seeded_name};
 use super::{Report, RunContext, parallel_map, resumable_plan};
 use crate::data::Demonstrations;
@@ -65,6 +66,8 @@ pub struct MazeSettings<T> {
 /// The chapter's figures: `summary.json`'s `pvo` object.
 #[derive(Debug, Clone, Serialize)]
 pub struct PvoSummary {
+    /// The split every figure comes from: its unseen mazes, videos and seeds.
+    pub split: EvalSplit,
     /// The headline correlations: `empty`, `obstacles` (the planner) and `pouring`, each the
     /// mean over [`PvoExperiment::value_seeds`] networks.
     pub value_spearman: BTreeMap<&'static str, f64>,
@@ -109,6 +112,11 @@ pub struct PvoExperiment {
     pub workers: usize,
     /// Seed of the first value networks, and the first seed of the RL runs (run `i`: `seed + i`).
     pub seed: u64,
+    /// The split the figures are reported on: its unseen 25x25 mazes (the value maps' and the
+    /// RL runs'), its unseen pouring videos ([`EvalSplit::video_seeds`]) and its seeds
+    /// ([`EvalSplit::seed`]). The training mazes and videos are the same on both.
+    #[serde(default)]
+    pub split: EvalSplit,
 }
 
 fn one_network() -> usize {
@@ -166,7 +174,13 @@ impl PvoExperiment {
             value_seeds: 1,
             workers: 2,
             seed: 0,
+            split: EvalSplit::default(),
         }
+    }
+
+    /// The seed of the first value networks and of the first RL run, on the reported split.
+    pub fn first_seed(&self) -> u64 {
+        self.split.seed(self.seed)
     }
 
     /// Five value networks per headline setting; the obstacle planner for 2,000 steps; A.3's network narrowed (filters 16-32-32-32-32)
@@ -264,7 +278,7 @@ pub fn maze_values(
     let name = seeded_name(
         &maze_dir_name(family, expert, network),
         seed,
-        experiment.seed,
+        experiment.first_seed(),
     );
     let options = match expert {
         MazeExpert::Optimal => ExpertOptions::OPTIMAL,
@@ -288,6 +302,7 @@ pub fn maze_values(
         &value,
         family,
         CANVAS_CELLS,
+        experiment.split.levels(),
         experiment.unseen_mazes,
         device,
     )?;
@@ -322,13 +337,12 @@ pub fn pouring_values(
         &experiment.pouring_video,
         0..experiment.pouring_videos as u64,
     )?;
-    // Unseen videos come from seeds far past the training ones.
     let unseen = pouring_demonstrations(
         &experiment.pouring_video,
-        1000..1000 + experiment.unseen_videos as u64,
+        experiment.split.video_seeds(experiment.unseen_videos),
     )?;
     video_experiment(
-        &seeded_name("pouring", seed, experiment.seed),
+        &seeded_name("pouring", seed, experiment.first_seed()),
         &demos,
         &unseen,
         &experiment.pouring,
@@ -481,7 +495,7 @@ fn value_trainings(experiment: &PvoExperiment) -> Vec<(ValueTraining, u64)> {
     use ValueTraining::{Maze, Pouring};
     let empty = Maze(MazeFamily::Empty, MazeExpert::Optimal, Convolutional);
     let planner = Maze(MazeFamily::Obstacles, MazeExpert::Optimal, Planner);
-    let first = experiment.seed;
+    let first = experiment.first_seed();
     let mut trainings = vec![
         (empty, first),
         (planner, first),
@@ -519,7 +533,7 @@ fn run_value_training(
     match training {
         ValueTraining::Maze(family, expert, network) => {
             let id = format!("{family:?}_{expert:?}_{network:?}").to_lowercase();
-            let done = units.once(&seeded_name(&id, seed, experiment.seed), || {
+            let done = units.once(&seeded_name(&id, seed, experiment.first_seed()), || {
                 let (figures, _) =
                     maze_values(experiment, family, expert, network, seed, &mut worker)?;
                 Ok(SectionOf {
@@ -531,20 +545,23 @@ fn run_value_training(
             let name = seeded_name(
                 &maze_dir_name(family, expert, network),
                 seed,
-                experiment.seed,
+                experiment.first_seed(),
             );
             let value = load_value_network(&out.join("pvo").join(name), device)?;
             let section = Report::from_text(done.report);
             Ok((Trained::Maze(done.figures, Box::new(value)), section))
         }
         ValueTraining::Pouring => {
-            let done = units.once(&seeded_name("pouring", seed, experiment.seed), || {
-                let figures = pouring_values(experiment, seed, &mut worker)?;
-                Ok(SectionOf {
-                    figures,
-                    report: worker.report.text().to_string(),
-                })
-            })?;
+            let done = units.once(
+                &seeded_name("pouring", seed, experiment.first_seed()),
+                || {
+                    let figures = pouring_values(experiment, seed, &mut worker)?;
+                    Ok(SectionOf {
+                        figures,
+                        report: worker.report.text().to_string(),
+                    })
+                },
+            )?;
             let section = Report::from_text(done.report);
             Ok((Trained::Pouring(done.figures), section))
         }
@@ -567,7 +584,7 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
     let mut per_seed: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
     let mut pouring = None;
     for (&(training, seed), (trained, section)) in trainings.iter().zip(results) {
-        let is_first = seed == experiment.seed;
+        let is_first = seed == experiment.first_seed();
         // The report shows the first seed's heat maps and curves; the others only count.
         if is_first {
             report.append(section);
@@ -609,16 +626,15 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
         },
         suboptimal: Some(&suboptimal_value),
     };
-    let rl = rl::run(
-        &experiment.rl,
-        &values,
-        experiment.seed,
-        experiment.workers,
-        &units,
-        ctx,
-    )?;
+    let plan = RlRuns {
+        split: experiment.split.levels(),
+        first_seed: experiment.first_seed(),
+        workers: experiment.workers,
+    };
+    let rl = rl::run(&experiment.rl, &values, plan, &units, ctx)?;
     write_value_table(&mut ctx.report, &per_seed, &obstacles_convolutional);
     Ok(PvoSummary {
+        split: experiment.split,
         value_spearman: per_seed.iter().map(|(&k, v)| (k, mean(v))).collect(),
         value_spearman_seeds: per_seed
             .into_iter()
@@ -681,8 +697,26 @@ mod tests {
                 seeds: 1,
             },
             value_seeds: 2,
+            split: EvalSplit::Validation,
             ..quick
         }
+    }
+
+    #[test]
+    fn the_test_split_trains_with_seeds_disjoint_from_the_validation_ones() {
+        let on = |split| PvoExperiment {
+            split,
+            ..PvoExperiment::quick()
+        };
+        let (validation, test) = (on(EvalSplit::Validation), on(EvalSplit::Test));
+        let seeds = |experiment: &PvoExperiment| -> std::collections::BTreeSet<u64> {
+            value_trainings(experiment)
+                .into_iter()
+                .map(|(_, seed)| seed)
+                .collect()
+        };
+        assert_eq!(seeds(&validation), (0..5).collect(), "the tuned seeds");
+        assert!(seeds(&validation).is_disjoint(&seeds(&test)));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! and PVO shaping, one unseen maze per seed, with values learned from the A* expert; then
 //! shaping again with values learned from the sub-optimal expert (robustness).
 
-use super::maze_rl::{MazeRlConfig, maze_rl_run};
+use super::maze_rl::{MazeLevel, MazeRlConfig, maze_rl_run};
 use crate::Result;
 use crate::experiments::units::UnitStore;
 use crate::experiments::{
@@ -13,6 +13,7 @@ use crate::pvo::PvoRlMethod;
 use crate::rl::evaluation::CurvePoint;
 use crate::stats::statistics::SeedFigures;
 use burn::prelude::Device;
+use perceptual_goals_envs::maze::MazeSplit;
 use perceptual_goals_models::ValueNetwork;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -22,7 +23,7 @@ use std::collections::BTreeMap;
 #[serde(deny_unknown_fields)]
 pub struct PvoRlExperiment {
     pub maze: MazeRlConfig,
-    /// Runs per method, seed `i` on unseen level `i`.
+    /// Runs per method, seed `i` on unseen level `i` (of the experiment's split).
     pub seeds: usize,
 }
 
@@ -65,19 +66,25 @@ pub struct RlValues<'a> {
     pub suboptimal: Option<&'a ValueNetwork>,
 }
 
-/// Runs every method (and shaping with the sub-optimal values), draws success and return
-/// curves into `out/pvo/`, and returns their figures.
-/// Run `i` of a method plays unseen level `i` with seed `first_seed + i`; `workers` runs train
-/// at once.
+/// Where and how the runs of a comparison play: run `i` of a method plays level `i` of
+/// `split` with seed `first_seed + i`, `workers` runs training at once.
+#[derive(Debug, Clone, Copy)]
+pub struct RlRuns {
+    pub split: MazeSplit,
+    pub first_seed: u64,
+    pub workers: usize,
+}
+
+/// Runs every method (and shaping with the sub-optimal values) as `plan` says, draws success
+/// and return curves into `out/pvo/`, and returns their figures.
 pub fn run(
     experiment: &PvoRlExperiment,
     values: &RlValues,
-    first_seed: u64,
-    workers: usize,
+    plan: RlRuns,
     units: &UnitStore,
     ctx: &mut RunContext,
 ) -> Result<RlFigures> {
-    let runs = train_runs(experiment, values, first_seed, workers, units, ctx.device)?;
+    let runs = train_runs(experiment, values, plan, units, ctx.device)?;
     let maze = &experiment.maze;
     let reached = |r: f64| f64::from(u8::from(maze.reached_goal(r)));
     let mut rl = BTreeMap::new();
@@ -127,8 +134,7 @@ pub fn run(
 fn train_runs(
     experiment: &PvoRlExperiment,
     values: &RlValues,
-    first_seed: u64,
-    workers: usize,
+    plan: RlRuns,
     units: &UnitStore,
     device: &Device,
 ) -> Result<BTreeMap<&'static str, Vec<Run>>> {
@@ -143,10 +149,14 @@ fn train_runs(
     let jobs: Vec<(usize, u64)> = (0..methods.len())
         .flat_map(|method| (0..experiment.seeds as u64).map(move |level| (method, level)))
         .collect();
-    let finished = parallel_map(&jobs, workers, |&(method, level)| {
+    let finished = parallel_map(&jobs, plan.workers, |&(method, index)| {
         let (name, method, value) = methods[method];
-        let seed = first_seed + level;
-        units.once(&format!("rl_{name}_level{level}_seed{seed}"), || {
+        let seed = plan.first_seed + index;
+        let level = MazeLevel {
+            split: plan.split,
+            index,
+        };
+        units.once(&format!("rl_{name}_level{index}_seed{seed}"), || {
             let outcome = maze_rl_run(
                 &experiment.maze,
                 method,
