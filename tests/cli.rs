@@ -854,13 +854,16 @@ eval_every = 100
 eval_episodes = 1
 "#;
 
-/// `summary` without what depends on the machine's speed (run times).
+/// `summary` without what depends on the machine's speed or the clock (run times, dates).
 fn without_timings(summary: &serde_json::Value) -> serde_json::Value {
     match summary {
         serde_json::Value::Object(map) => serde_json::Value::Object(
             map.iter()
                 .filter(|(key, _)| {
-                    !matches!(key.as_str(), "wall_seconds" | "step1_seconds_per_epoch")
+                    !matches!(
+                        key.as_str(),
+                        "wall_seconds" | "step1_seconds_per_epoch" | "date"
+                    )
                 })
                 .map(|(key, value)| (key.clone(), without_timings(value)))
                 .collect(),
@@ -931,6 +934,43 @@ fn a_plan_run_unit_by_unit_in_separate_processes_equals_one_process() {
     );
     assert_eq!(without_timings(&merged), without_timings(&one));
     assert!(spread.join("report.md").exists());
+    // Every experiment records the commit and CPU it ran on, and the summary their common one.
+    let commit = merged["commit"].as_str().expect("a commit").to_string();
+    assert_eq!(
+        merged["prf"]["provenance"]["commit"],
+        serde_json::json!(commit)
+    );
+    assert!(merged["cpu"]["model_name"].is_string(), "{merged}");
+    assert_eq!(merged["prf"]["settings"]["seeds"], serde_json::json!(1));
+
+    // A unit from another commit is refused by --merge unless --allow-mixed is given, and
+    // then the report's first line says so.
+    let finished = spread.join("finished/prf.json");
+    let mut unit = json(&finished);
+    unit["summary"]["provenance"]["commit"] = serde_json::json!("0".repeat(40));
+    std::fs::write(&finished, unit.to_string()).unwrap();
+    let mixed = reproduce(&["ilpo", "prf"], &spread, &config, &["--merge"]);
+    let stderr = String::from_utf8_lossy(&mixed.stderr);
+    assert!(
+        !mixed.status.success()
+            && stderr.contains(&format!("ilpo from commit {commit}"))
+            && stderr.contains("--allow-mixed"),
+        "{stderr}"
+    );
+    run(&spread, &["--merge", "--allow-mixed"]);
+    let report = std::fs::read_to_string(spread.join("report.md")).unwrap();
+    assert!(
+        report
+            .lines()
+            .next()
+            .unwrap()
+            .starts_with("**Assembled from experiments of different code"),
+        "{report}"
+    );
+    assert_eq!(
+        json(&spread.join("summary.json"))["commit"],
+        serde_json::Value::Null
+    );
 }
 
 #[test]

@@ -12,6 +12,7 @@ mod imitation_outputs;
 mod overall_progress;
 mod prf;
 mod pvo;
+mod report;
 mod reproduce;
 mod saved_policy;
 
@@ -54,6 +55,8 @@ enum Command {
     Pvo(pvo::PvoArgs),
     /// Regenerate the dissertation's experiments: figures, a report and summary.json.
     Reproduce(reproduce::ReproduceArgs),
+    /// Text generated from a reproduction's outputs (the README's results table).
+    Report(report::ReportArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -68,5 +71,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Prf(args) => prf::run(args),
         Command::Pvo(args) => pvo::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Report(args) => report::run(args),
     }
 }

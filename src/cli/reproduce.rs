@@ -11,6 +11,7 @@ use perceptual_goals::experiments::{
 };
 use perceptual_goals::io::atomic::write_json;
 use perceptual_goals::io::config_file;
+use perceptual_goals::io::provenance::Provenance;
 use perceptual_goals::train::learner::Dashboard;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -85,6 +86,10 @@ pub struct ReproduceArgs {
     /// any unit of the plan is unfinished.
     #[arg(long, conflicts_with = "resume")]
     merge: bool,
+    /// With `--merge` or `--resume`: assemble experiments run from different commits (or from
+    /// uncommitted code) instead of refusing; the report's first line then says so.
+    #[arg(long)]
+    allow_mixed: bool,
 }
 
 /// What a reproduction does with its experiments.
@@ -277,6 +282,7 @@ impl Chosen {
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
+    let provenance = Provenance::of_this_build();
     let device = super::common::device(args.device)?;
     let chosen = Chosen::of(&args)?;
     let settings = chosen.settings();
@@ -330,6 +336,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         // chapters keep it up to date as each one ends.
         partial_summaries: matches!(mode, Mode::Whole { .. }),
         resume_units: keep_finished,
+        provenance: &provenance,
     };
     chosen.run(&mut chapters, &runs, &args.out.join("summary.json"))?;
     overall.finish();
@@ -348,7 +355,66 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             .sum(),
         _ => started.elapsed().as_secs_f64(),
     };
-    assemble(&args, summary, report, wall_seconds)
+    let code = CodeOrigin::of(&summary, args.allow_mixed)?;
+    assemble(&args, summary, report, wall_seconds, &code)
+}
+
+/// The code an assembled report's experiments ran from: one commit, or (with `--allow-mixed`)
+/// several.
+enum CodeOrigin {
+    /// Every experiment ran from this commit, all with uncommitted changes to the code or none
+    /// (its `dirty` says which; the report then says so).
+    One(Provenance),
+    /// Experiments ran from these (commit or "uncommitted changes") origins.
+    Mixed(Vec<String>),
+}
+
+impl CodeOrigin {
+    /// The origin of `summary`'s experiments, each of which records its `provenance`; mixed
+    /// origins are refused unless `allow_mixed`.
+    fn of(
+        summary: &serde_json::Map<String, serde_json::Value>,
+        allow_mixed: bool,
+    ) -> anyhow::Result<Self> {
+        let mut origins = std::collections::BTreeMap::<String, Vec<&str>>::new();
+        let mut first = None;
+        for (name, experiment) in summary {
+            let provenance: Option<Provenance> = experiment
+                .get("provenance")
+                .and_then(|p| serde_json::from_value(p.clone()).ok());
+            let origin = match &provenance {
+                Some(Provenance {
+                    commit: Some(commit),
+                    dirty: Some(false),
+                    ..
+                }) => format!("commit {commit}"),
+                Some(Provenance {
+                    commit: Some(commit),
+                    ..
+                }) => format!("commit {commit} with uncommitted changes"),
+                _ => "an unrecorded commit".to_string(),
+            };
+            origins.entry(origin).or_default().push(name);
+            first = first.or(provenance);
+        }
+        if origins.len() == 1
+            && let Some(provenance) = first
+        {
+            return Ok(CodeOrigin::One(provenance));
+        }
+        let listed: Vec<String> = origins
+            .iter()
+            .map(|(origin, names)| format!("{} from {origin}", names.join(", ")))
+            .collect();
+        if !allow_mixed {
+            anyhow::bail!(
+                "the experiments did not all run from one committed tree: {}; rerun them from \
+                 one commit, or pass --allow-mixed to assemble them anyway",
+                listed.join("; ")
+            );
+        }
+        Ok(CodeOrigin::Mixed(listed))
+    }
 }
 
 /// Writes summary.json (the experiments' figures, the claims checked against them) and
@@ -358,15 +424,28 @@ fn assemble(
     mut summary: serde_json::Map<String, serde_json::Value>,
     mut report: Report,
     wall_seconds: f64,
+    code: &CodeOrigin,
 ) -> anyhow::Result<()> {
     let report_path = args.out.join("report.md");
     let claims = check_claims(&json!(summary));
     summary.insert("claims".into(), json!(claims));
     summary.insert("wall_seconds".into(), json!(wall_seconds));
+    match code {
+        CodeOrigin::One(provenance) => {
+            summary.insert("commit".into(), json!(provenance.commit));
+            summary.insert("dirty".into(), json!(provenance.dirty));
+            summary.insert("cpu".into(), json!(provenance.cpu));
+            summary.insert("date".into(), json!(provenance.date));
+        }
+        CodeOrigin::Mixed(origins) => {
+            summary.insert("commit".into(), serde_json::Value::Null);
+            summary.insert("mixed_origins".into(), json!(origins));
+        }
+    }
     summary.insert("complete".into(), json!(true));
     write_json(&args.out.join("summary.json"), &summary)?;
     report.paragraph(&format!("Wall time: {wall_seconds:.0} s."));
-    document(args.quick, &claims, report).write(&report_path)?;
+    document(args.quick, code, &claims, report).write(&report_path)?;
     println!(
         "wrote {} and {}",
         report_path.display(),
@@ -375,18 +454,32 @@ fn assemble(
     Ok(())
 }
 
-/// An experiment's summary with its own run time, `wall_seconds`, beside its figures.
-fn with_wall_seconds(mut result: serde_json::Value, began: Instant) -> serde_json::Value {
+/// An experiment's summary with its own run time (`wall_seconds`), the code, machine and day
+/// it ran on (`provenance`) and its full settings (`settings`) beside its figures.
+fn with_run_record(
+    mut result: serde_json::Value,
+    began: Instant,
+    provenance: &Provenance,
+    settings: &serde_json::Value,
+) -> serde_json::Value {
     if let Some(object) = result.as_object_mut() {
         object.insert("wall_seconds".into(), json!(began.elapsed().as_secs_f64()));
+        object.insert("provenance".into(), json!(provenance));
+        object.insert("settings".into(), settings.clone());
     }
     result
 }
 
 /// The report: a title, the table of the dissertation's claims against ours, then every
 /// experiment's section with its figures.
-fn document(quick: bool, claims: &[Claim], sections: Report) -> Report {
+fn document(quick: bool, code: &CodeOrigin, claims: &[Claim], sections: Report) -> Report {
     let mut document = Report::default();
+    if let CodeOrigin::Mixed(origins) = code {
+        document.paragraph(&format!(
+            "**Assembled from experiments of different code (`--allow-mixed`): {}.**",
+            origins.join("; ")
+        ));
+    }
     let scale = if quick {
         "the quick scale (`--quick`)"
     } else {
@@ -402,6 +495,9 @@ fn document(quick: bool, claims: &[Claim], sections: Report) -> Report {
          after it give each experiment's protocol, tables and figures, with the dissertation's \
          figure numbers in the captions."
     ));
+    if let CodeOrigin::One(provenance) = code {
+        document.paragraph(&format!("Run from {}.", provenance.shown()));
+    }
     document.heading(2, "Claims");
     write_claims(claims, &mut document);
     document.append(sections);
@@ -424,6 +520,8 @@ struct Chapters<'a> {
     /// Whether experiments keep the units of work a run before finished in the directory
     /// (`--resume`, `--unit`), not only whole experiments.
     resume_units: bool,
+    /// The code, machine and day of this process, recorded in each experiment it runs.
+    provenance: &'a Provenance,
 }
 
 impl Chapters<'_> {
@@ -453,9 +551,10 @@ impl Chapters<'_> {
                 let mut ctx = RunContext::new(self.out, self.device);
                 ctx.resume = self.resume_units;
                 let result = serde_json::to_value(run(experiment, &mut ctx)?)?;
+                let config = json!(experiment);
                 let done = FinishedExperiment {
-                    config: json!(experiment),
-                    summary: with_wall_seconds(result, began),
+                    summary: with_run_record(result, began, self.provenance, &config),
+                    config,
                     report: ctx.report.text().to_string(),
                 };
                 self.finished.record(name, &done)?;

@@ -738,7 +738,9 @@ pub struct RegimeFigures {
     pub step1_seconds_per_epoch: Option<f64>,
     /// Each seed's latent usage on the demonstrations.
     pub latent_usage: Vec<LatentUsage>,
-    /// `ilpo`, `bco` and `ilpo_mean_100_1000`, seed by seed, with their intervals.
+    /// `ilpo`, `bco`, `ilpo_mean_100_1000` and each method's curve averaged over its points
+    /// from t = 0 to 1000 (`ilpo_auc_0_1000`, `bco_auc_0_1000`), seed by seed, with their
+    /// intervals.
     #[serde(flatten)]
     pub seeds: SeedFigures,
 }
@@ -807,10 +809,14 @@ fn write_setting(
     // Each seed's own level over t = 100..1000, for the claims' intervals.
     let mean_100_1000_per_seed: Vec<f64> = ilpo_curves
         .iter()
-        .filter_map(|run| {
-            mean_over_100_1000(run.iter().map(|p| (p.env_steps as f64, p.eval_return_mean)))
-        })
+        .filter_map(|run| mean_over_100_1000(points_of(run)))
         .collect();
+    // Each seed's whole curve from t = 0 to 1000 (the area under it, Fig. 26's comparison).
+    let auc_0_1000 = |runs: &[Vec<CurvePoint>]| -> Vec<f64> {
+        runs.iter()
+            .filter_map(|run| mean_over(points_of(run), 0.0..=1000.0))
+            .collect()
+    };
     let figures = RegimeFigures {
         ilpo,
         ilpo_mean_100_1000: mean_100_1000,
@@ -829,19 +835,35 @@ fn write_setting(
         seeds: SeedFigures::default()
             .with("ilpo", final_returns(&ilpo_curves))
             .with("bco", final_returns(bco_runs))
-            .with("ilpo_mean_100_1000", mean_100_1000_per_seed),
+            .with("ilpo_mean_100_1000", mean_100_1000_per_seed)
+            .with("ilpo_auc_0_1000", auc_0_1000(&ilpo_curves))
+            .with("bco_auc_0_1000", auc_0_1000(bco_runs)),
     };
     Ok((row, figures))
+}
+
+/// A run's curve as `(env_steps, return)` points.
+fn points_of(run: &[CurvePoint]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    run.iter().map(|p| (p.env_steps as f64, p.eval_return_mean))
 }
 
 /// The mean return of a curve's `(env_steps, return)` points from t = 100 to 1000 (`None`
 /// without any).
 fn mean_over_100_1000(points: impl Iterator<Item = (f64, f64)>) -> Option<f64> {
-    let late: Vec<f64> = points
-        .filter(|(steps, _)| (100.0..=1000.0).contains(steps))
+    mean_over(points, 100.0..=1000.0)
+}
+
+/// The mean return of a curve's `(env_steps, return)` points with env steps in `steps`
+/// (`None` without any).
+fn mean_over(
+    points: impl Iterator<Item = (f64, f64)>,
+    steps: std::ops::RangeInclusive<f64>,
+) -> Option<f64> {
+    let inside: Vec<f64> = points
+        .filter(|(at, _)| steps.contains(at))
         .map(|(_, value)| value)
         .collect();
-    (!late.is_empty()).then(|| late.iter().sum::<f64>() / late.len() as f64)
+    (!inside.is_empty()).then(|| inside.iter().sum::<f64>() / inside.len() as f64)
 }
 
 /// The |Z| sweep's figure and summary (final mean return per |Z|).

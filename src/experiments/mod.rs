@@ -8,16 +8,18 @@ mod parallel;
 pub mod platformer;
 pub mod prf;
 pub mod pvo;
+mod readme_table;
 mod report;
 pub mod split;
 pub mod units;
 
-pub use claims::{Claim, check_claims, write_claims};
+pub use claims::{CLAIMS_RULE, Claim, Verdict, check_claims, claims_table, write_claims};
 pub use parallel::parallel_map;
+pub use readme_table::readme_table;
 pub use report::Report;
 
 use crate::rl::evaluation::CurvePoint;
-use crate::stats::statistics::{SeedFigures, mean, normal_half_width};
+use crate::stats::statistics::{SeedFigures, mean, t_half_width};
 use crate::train::learner::{Dashboard, TrainingPlan};
 use burn::prelude::Device;
 use serde::Serialize;
@@ -110,7 +112,7 @@ pub fn success_curve(run: &[CurvePoint], success_of: impl Fn(f64) -> f64) -> Vec
 }
 
 /// Mean over runs at each evaluation point (runs share their evaluation steps), with the
-/// half-width of a normal 95% confidence band.
+/// half-width of a Student-t 95% confidence band.
 pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
     let Some(first) = runs.first() else {
         return Vec::new();
@@ -125,7 +127,7 @@ pub fn mean_curve(runs: &[Vec<CurvePoint>]) -> Vec<(f64, f64, f64)> {
             (
                 first[i].env_steps as f64,
                 mean(&values),
-                normal_half_width(&values),
+                t_half_width(&values),
             )
         })
         .collect()
@@ -167,8 +169,8 @@ mod tests {
         assert_eq!(curve[0].0, 0.0);
         assert!((curve[0].1 - 2.0).abs() < 1e-12);
         assert!(
-            (curve[0].2 - 1.96).abs() < 1e-9,
-            "std 1.414 / sqrt 2 = 1 -> 1.96"
+            (curve[0].2 - 12.706_204_736).abs() < 1e-6,
+            "s 1.414 / sqrt 2 = 1 -> t(0.975, 1 df) = 12.706"
         );
         assert_eq!((curve[1].1, curve[1].2), (10.0, 0.0));
     }

@@ -5,4 +5,5 @@ pub mod atomic;
 pub mod config_file;
 pub mod csv_table;
 pub mod module_file;
+pub mod provenance;
 pub mod run_output;

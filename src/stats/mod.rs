@@ -1,5 +1,6 @@
-//! Statistics over seeds and states: 95% bootstrap intervals, the interquartile mean and
-//! Spearman's rank correlation.
+//! Statistics over seeds and states: 95% Student-t and Welch intervals, the interquartile mean
+//! and Spearman's rank correlation.
 
 pub mod rank_correlation;
 pub mod statistics;
+mod student_t;
