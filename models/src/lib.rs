@@ -11,7 +11,8 @@
 //! - `pvo/`: PVO's value network and its value-iteration planner;
 //! - `imitation/`: BC, BCO and ILPO (the latent policy, its picture generator, the remapping);
 //! - `observations/`: the observation batch and the state embeddings the networks share;
-//! - `conv/`: the convolutions on the CPU devices, as matrix products over the batch.
+//! - `conv/`: the convolutions on the CPU devices, as matrix products over the batch;
+//! - `ensemble/`: S copies of a network as one module, so S seeds train as one computation.
 //!
 //! At the top, what belongs to no one family: `glorot` (TF-slim's initialisation, which most
 //! networks use), `hog` (the hand-defined descriptor a perceptual reward compares) and
@@ -19,6 +20,7 @@
 
 mod cdpr;
 mod conv;
+mod ensemble;
 mod freed_memory;
 mod glorot;
 mod hog;
@@ -27,6 +29,8 @@ mod observations;
 mod pvo;
 mod q_networks;
 
+pub use ensemble::ensemble_linear::EnsembleLinear;
+pub use ensemble::ensemble_mlp_q_network::EnsembleMlpQNetwork;
 pub use freed_memory::keep_freed_memory;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};

@@ -18,9 +18,9 @@ pub struct MlpQNetworkConfig {
 /// `Q(s, .) = W_L relu(... relu(W_1 s + b_1) ...) + b_L`: one output per action.
 #[derive(Module, Debug)]
 pub struct MlpQNetwork {
-    hidden: Vec<Linear>,
-    output: Linear,
-    activation: Relu,
+    pub(crate) hidden: Vec<Linear>,
+    pub(crate) output: Linear,
+    pub(crate) activation: Relu,
 }
 
 impl MlpQNetworkConfig {
