@@ -4,3 +4,4 @@
 
 pub(crate) mod ensemble_linear;
 pub(crate) mod ensemble_mlp_q_network;
+pub(crate) mod member_gradient_clipping;

@@ -31,6 +31,7 @@ mod q_networks;
 
 pub use ensemble::ensemble_linear::EnsembleLinear;
 pub use ensemble::ensemble_mlp_q_network::EnsembleMlpQNetwork;
+pub use ensemble::member_gradient_clipping::clip_member_gradients;
 pub use freed_memory::keep_freed_memory;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};

@@ -69,7 +69,8 @@ impl EnsembleMlpQNetwork {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::MlpQNetworkConfig;
+    use crate::{MlpQNetworkConfig, clip_member_gradients};
+    use burn::grad_clipping::GradientClippingConfig;
     use burn::module::{ModuleVisitor, Param};
     use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
@@ -139,10 +140,25 @@ mod tests {
         (taken - targets).powf_scalar(2.0).mean()
     }
 
+    /// How the ensemble's gradients are clipped when the separate networks' are clipped to a
+    /// norm of `CLIP` by burn.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Clipping {
+        /// Neither is clipped.
+        None,
+        /// Each member's slice by its own norm ([`clip_member_gradients`]).
+        PerMember,
+        /// The ensemble's whole tensors, as burn's clipping would.
+        WholeTensors,
+    }
+
+    /// Small enough that the TD errors' gradients are clipped at every step.
+    const CLIP: f32 = 0.05;
+
     /// Trains `MEMBERS` separate networks and one ensemble stacked from `ensemble_members` on
     /// the same batches for `STEPS` Adam steps; returns the largest relative difference of any
     /// loss and of any member's parameters against its separate network's.
-    fn train_side_by_side(ensemble_members: &[u64]) -> (f32, f32) {
+    fn train_side_by_side(ensemble_members: &[u64], clipping: Clipping) -> (f32, f32) {
         #[allow(deprecated)]
         let device = Device::ndarray().autodiff();
         let mut separate: Vec<MlpQNetwork> =
@@ -152,8 +168,14 @@ mod tests {
             .map(|&s| network(s, &device))
             .collect();
         let mut ensemble = EnsembleMlpQNetwork::stack(&stacked);
-        let mut optimizers: Vec<_> = (0..MEMBERS).map(|_| AdamConfig::new().init()).collect();
-        let mut ensemble_optimizer = AdamConfig::new().init();
+        let clipped = (clipping != Clipping::None).then_some(GradientClippingConfig::Norm(CLIP));
+        let mut optimizers: Vec<_> = (0..MEMBERS)
+            .map(|_| AdamConfig::new().with_grad_clipping(clipped.clone()).init())
+            .collect();
+        let whole_tensors = clipping == Clipping::WholeTensors;
+        let mut ensemble_optimizer = AdamConfig::new()
+            .with_grad_clipping(whole_tensors.then_some(GradientClippingConfig::Norm(CLIP)))
+            .init();
         let mut loss_difference = 0.0f32;
         for step in 0..STEPS {
             let batches: Vec<_> = (0..MEMBERS).map(|s| batch(s, step, &device)).collect();
@@ -184,7 +206,10 @@ mod tests {
             }
             // The members' losses summed: each member's gradient is its own loss's.
             let total = Tensor::cat(losses, 0).sum();
-            let grads = GradientsParams::from_grads(total.backward(), &ensemble);
+            let mut grads = GradientsParams::from_grads(total.backward(), &ensemble);
+            if clipping == Clipping::PerMember {
+                clip_member_gradients(&ensemble, &mut grads, CLIP);
+            }
             ensemble = ensemble_optimizer.step(1e-3, ensemble, grads);
         }
         let parameter_difference = (0..MEMBERS)
@@ -195,14 +220,25 @@ mod tests {
 
     #[test]
     fn each_member_trains_exactly_as_its_separate_network_would() {
-        let (losses, parameters) = train_side_by_side(&[0, 1, 2, 3]);
-        assert!(losses < 1e-5, "losses differ by {losses}");
-        assert!(parameters < 1e-5, "parameters differ by {parameters}");
+        for clipping in [Clipping::None, Clipping::PerMember] {
+            let (losses, parameters) = train_side_by_side(&[0, 1, 2, 3], clipping);
+            assert!(losses < 1e-5, "losses differ by {losses}");
+            assert!(parameters < 1e-5, "parameters differ by {parameters}");
+        }
+    }
+
+    #[test]
+    fn clipping_the_ensembles_whole_tensors_would_mix_the_members() {
+        let (_, parameters) = train_side_by_side(&[0, 1, 2, 3], Clipping::WholeTensors);
+        assert!(
+            parameters > 1e-3,
+            "whole-tensor clipping went unnoticed: {parameters}"
+        );
     }
 
     #[test]
     fn a_member_stacked_from_another_seed_is_caught() {
-        let (losses, parameters) = train_side_by_side(&[0, 2, 1, 3]);
+        let (losses, parameters) = train_side_by_side(&[0, 2, 1, 3], Clipping::None);
         assert!(
             losses > 1e-3 && parameters > 1e-3,
             "swapped seeds went unnoticed: {losses}, {parameters}"

@@ -1,0 +1,44 @@
+//! Gradient-norm clipping member by member. burn's `GradientClipping::Norm` scales each
+//! parameter tensor by that tensor's own norm; on an ensemble's `[S, ...]` tensor that norm
+//! mixes the members, so one member's large gradient would shrink every other member's step.
+//! Clipping each member's slice by the slice's norm gives every member the step it would take
+//! alone with burn's clipping.
+
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::GradientsParams;
+use burn::prelude::*;
+
+/// Scales each member's slice of every gradient in `grads` (those of `module`'s parameters,
+/// whose first dimension is the member) to a norm of at most `max_norm`, exactly as burn's
+/// `GradientClipping::Norm(max_norm)` scales a separate network's parameter tensor.
+pub fn clip_member_gradients<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f32) {
+    module.visit(&mut MemberClipping { grads, max_norm });
+}
+
+struct MemberClipping<'a> {
+    grads: &'a mut GradientsParams,
+    max_norm: f32,
+}
+
+impl ModuleVisitor for MemberClipping<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let Some(gradient) = self.grads.remove::<D>(param.id) else {
+            return;
+        };
+        let dims = gradient.dims();
+        let members = dims[0];
+        let norms: Tensor<2> = gradient
+            .clone()
+            .reshape([members as i32, -1])
+            .square()
+            .sum_dim(1)
+            .sqrt();
+        // burn's coefficient: threshold / (norm + the smallest positive float), at most 1.
+        let coefficients =
+            (norms.add_scalar(f32::MIN_POSITIVE).recip() * self.max_norm).clamp_max(1.0);
+        let mut broadcast = [1i32; D];
+        broadcast[0] = members as i32;
+        let clipped = gradient * coefficients.reshape(broadcast);
+        self.grads.register(param.id, clipped);
+    }
+}
