@@ -7,7 +7,8 @@ use clap::{Args, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
 use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::experiments::{
-    Claim, Report, RunContext, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
+    Claim, Report, RunContext, Summaries, cdpr, check_claims, ilpo, platformer, prf, pvo,
+    write_claims,
 };
 use perceptual_goals::io::atomic::write_json;
 use perceptual_goals::io::config_file;
@@ -427,7 +428,7 @@ fn assemble(
     code: &CodeOrigin,
 ) -> anyhow::Result<()> {
     let report_path = args.out.join("report.md");
-    let claims = check_claims(&json!(summary));
+    let claims = check_claims(&Summaries::from_json(&json!(summary)));
     summary.insert("claims".into(), json!(claims));
     summary.insert("wall_seconds".into(), json!(wall_seconds));
     match code {

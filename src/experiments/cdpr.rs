@@ -5,7 +5,8 @@
 use super::split::EvalSplit;
 use super::units::{UnitStore, seeded_name};
 use super::{
-    RunContext, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map, success_curve,
+    RunContext, SuccessSeeds, final_mean, final_returns, mean_curve, one_epoch_plan, parallel_map,
+    success_curve,
 };
 use crate::cdpr::{
     Cdpr, CdprConfig, GoalBank, GoalDomain, GoalMaze, GoalReward, GoalRewardSource, Ifo, Start,
@@ -22,7 +23,8 @@ use crate::io::atomic::write_png;
 use crate::io::module_file::save_module;
 use crate::rl::evaluation::CurvePoint;
 use crate::rl::schedule::LinearSchedule;
-use crate::stats::statistics::{SeedFigures, mean, mean_interval};
+use crate::stats::named_seed_figures;
+use crate::stats::statistics::{mean, mean_interval};
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::Rgb;
@@ -35,16 +37,19 @@ use std::collections::BTreeMap;
 /// One reward's DQN figures (`summary.json`'s `cdpr.rl.<reward>`): the final greedy success
 /// rate over seeds and goals, per goal, and per seed over the goals (`success_per_seed`,
 /// `success_ci`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RlSuccess {
     pub success: f64,
     pub success_per_goal: Vec<f64>,
     #[serde(flatten)]
-    pub seeds: SeedFigures,
+    pub seeds: SuccessSeeds,
 }
 
+/// The name of the environment's own reward in [`CdprSummary::rl`].
+pub const STANDARD_REWARD: &str = "standard";
+
 /// The chapter's figures: `summary.json`'s `cdpr` object.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CdprSummary {
     /// The split every figure comes from: its unseen mazes, goal samples and seeds.
     pub split: EvalSplit,
@@ -55,10 +60,15 @@ pub struct CdprSummary {
     pub ifo_room_accuracy: BTreeMap<String, f64>,
     /// Per goal domain, each training's `room_accuracy` and their mean with its 95% interval:
     /// `cdpr_per_seed`, `cdpr_ci`, `ifo_per_seed`, `ifo_ci`.
-    pub room_accuracy_seeds: BTreeMap<String, SeedFigures>,
+    pub room_accuracy_seeds: BTreeMap<String, RoomAccuracySeeds>,
     /// Per reward (`standard`, each domain's, each domain's IFO).
     pub rl: BTreeMap<String, RlSuccess>,
 }
+
+named_seed_figures!(
+    /// Each training's `room_accuracy` for one goal domain: the CDPR's and the IFO translator's.
+    RoomAccuracySeeds { cdpr, ifo }
+);
 
 /// The two evaluation goals of Fig. 15: a goal colour on an unseen maze with all three rooms.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -488,7 +498,7 @@ pub fn rl_experiment(
         .chain((0..rewards.len()).map(RewardChoice::Learned))
         .collect();
     let name = |choice: RewardChoice| match choice {
-        RewardChoice::Standard => "standard".to_string(),
+        RewardChoice::Standard => STANDARD_REWARD.to_string(),
         RewardChoice::Learned(i) => rewards[i].0.clone(),
     };
     let (jobs, runs) = rl_runs(experiment, rewards, &choices, &name, units, device)?;
@@ -522,7 +532,7 @@ pub fn rl_experiment(
             RlSuccess {
                 success: overall,
                 success_per_goal: per_goal.clone(),
-                seeds: SeedFigures::default().with("success", per_seed),
+                seeds: SuccessSeeds { success: per_seed },
             },
         );
         rows.push(
@@ -668,7 +678,7 @@ pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSumm
         room_accuracy_seeds: per_seed
             .into_iter()
             .map(|(domain, (cdpr, ifo))| {
-                let figures = SeedFigures::default().with("cdpr", cdpr).with("ifo", ifo);
+                let figures = RoomAccuracySeeds { cdpr, ifo };
                 (domain, figures)
             })
             .collect(),

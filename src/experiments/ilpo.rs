@@ -17,7 +17,7 @@ use crate::imitation::ilpo::{
 use crate::io::csv_table::write_csv;
 use crate::rl::evaluation::{CurvePoint, evaluate};
 use crate::rl::policy::{Greedy, RandomPolicy};
-use crate::stats::statistics::SeedFigures;
+use crate::stats::named_seed_figures;
 use crate::train::learner::{Dashboard, StepProgress, TrainingPlan, last_checkpoint_epoch};
 use crate::{Error, Result};
 use burn::prelude::*;
@@ -717,7 +717,7 @@ fn plot_setting(
 /// One regime's figures (`summary.json`'s `ilpo.<env>.<regime>`): ILPO's and BCO's final
 /// greedy returns (means over seeds, `None` without evaluations) against the reference lines,
 /// and the settings they were measured with.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RegimeFigures {
     pub ilpo: Option<f64>,
     /// ILPO's mean curve averaged over t = 100..1000: the remapping's level, not one point.
@@ -738,16 +738,28 @@ pub struct RegimeFigures {
     pub step1_seconds_per_epoch: Option<f64>,
     /// Each seed's latent usage on the demonstrations.
     pub latent_usage: Vec<LatentUsage>,
-    /// `ilpo`, `bco`, `ilpo_mean_100_1000` and each method's curve averaged over its points
-    /// from t = 0 to 1000 (`ilpo_auc_0_1000`, `bco_auc_0_1000`), seed by seed, with their
-    /// intervals.
+    /// Seed by seed, with their intervals.
     #[serde(flatten)]
-    pub seeds: SeedFigures,
+    pub seeds: RegimeSeeds,
 }
+
+named_seed_figures!(
+    /// One regime's figures seed by seed.
+    RegimeSeeds {
+        /// Each method's final greedy return.
+        ilpo,
+        bco,
+        /// ILPO's curve averaged over t = 100..1000.
+        ilpo_mean_100_1000,
+        /// Each method's curve averaged over its points from t = 0 to 1000: the area under it.
+        ilpo_auc_0_1000,
+        bco_auc_0_1000,
+    }
+);
 
 /// One environment's figures (`summary.json`'s `ilpo.<env>`): each regime's, by name, and the
 /// |Z| sweep's final mean return per number of latents.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnvFigures {
     #[serde(flatten)]
     pub regimes: BTreeMap<String, RegimeFigures>,
@@ -757,7 +769,7 @@ pub struct EnvFigures {
 
 /// The chapter's figures (`summary.json`'s `ilpo`): the split they come from, and each
 /// environment's by name.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IlpoSummary {
     pub split: EvalSplit,
     #[serde(flatten)]
@@ -832,12 +844,13 @@ fn write_setting(
         step1_epochs: experiment.main_epochs(&setting.env_name),
         step1_seconds_per_epoch,
         latent_usage: ilpo_runs.iter().map(|r| r.usage.clone()).collect(),
-        seeds: SeedFigures::default()
-            .with("ilpo", final_returns(&ilpo_curves))
-            .with("bco", final_returns(bco_runs))
-            .with("ilpo_mean_100_1000", mean_100_1000_per_seed)
-            .with("ilpo_auc_0_1000", auc_0_1000(&ilpo_curves))
-            .with("bco_auc_0_1000", auc_0_1000(bco_runs)),
+        seeds: RegimeSeeds {
+            ilpo: final_returns(&ilpo_curves),
+            bco: final_returns(bco_runs),
+            ilpo_mean_100_1000: mean_100_1000_per_seed,
+            ilpo_auc_0_1000: auc_0_1000(&ilpo_curves),
+            bco_auc_0_1000: auc_0_1000(bco_runs),
+        },
     };
     Ok((row, figures))
 }

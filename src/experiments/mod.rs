@@ -11,18 +11,21 @@ pub mod pvo;
 mod readme_table;
 mod report;
 pub mod split;
+mod summaries;
 pub mod units;
 
 pub use claims::{CLAIMS_RULE, Claim, Verdict, check_claims, claims_table, write_claims};
 pub use parallel::parallel_map;
 pub use readme_table::readme_table;
 pub use report::Report;
+pub use summaries::Summaries;
 
 use crate::rl::evaluation::CurvePoint;
-use crate::stats::statistics::{SeedFigures, mean, t_half_width};
+use crate::stats::named_seed_figures;
+use crate::stats::statistics::{mean, t_half_width};
 use crate::train::learner::{Dashboard, TrainingPlan};
 use burn::prelude::Device;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// What an experiment writes to and computes on: its output directory, the device, and the
@@ -57,14 +60,24 @@ impl<'a> RunContext<'a> {
 
 /// A DQN comparison's figures for one method: the mean curve's last and average points, and
 /// each seed's final return with their interval (`final_return_per_seed`, `final_return_ci`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct ReturnFigures {
     pub final_return: Option<f64>,
     /// The mean of the mean return curve over its evaluations: the area under it.
     pub mean_return: f64,
     #[serde(flatten)]
-    pub seeds: SeedFigures,
+    pub seeds: FinalReturnSeeds,
 }
+
+named_seed_figures!(
+    /// Each seed's final greedy return.
+    FinalReturnSeeds { final_return }
+);
+
+named_seed_figures!(
+    /// Each seed's final greedy success rate.
+    SuccessSeeds { success }
+);
 
 impl ReturnFigures {
     /// The figures of `runs`, learning curves that share their evaluation steps.
@@ -73,7 +86,9 @@ impl ReturnFigures {
         Self {
             final_return: curve.last().map(|p| p.1),
             mean_return: mean(&curve.iter().map(|p| p.1).collect::<Vec<_>>()),
-            seeds: SeedFigures::default().with("final_return", final_returns(runs)),
+            seeds: FinalReturnSeeds {
+                final_return: final_returns(runs),
+            },
         }
     }
 }

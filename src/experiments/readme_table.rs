@@ -3,6 +3,7 @@
 //! README holds exactly what [`readme_table`] prints for `docs/results/quick`, so its figures
 //! are one run's and carry no history.
 
+use super::Summaries;
 use super::claims::{CLAIMS_RULE, check_claims, claims_table};
 use crate::io::provenance::Cpu;
 use crate::{Error, Result};
@@ -29,7 +30,7 @@ pub fn readme_table(dir: &Path) -> Result<String> {
     Ok(format!(
         "{}\n\n{CLAIMS_RULE}\n\n{}",
         origin_line(&summary),
-        claims_table(&check_claims(&summary)).trim_end()
+        claims_table(&check_claims(&Summaries::from_json(&summary))).trim_end()
     ))
 }
 
@@ -113,6 +114,8 @@ mod tests {
                      "cores": 2 },
             "date": "2026-12-25T07:45:14Z", "wall_seconds": 7200.0,
             "platformer": { "wall_seconds": 1.0, "split": "test",
+                "env_steps_per_second": 9000.0, "expert_success_easy": 1.0,
+                "pvo": { "value_spearman": { "mean": 0.9, "per_level": [] } },
                 "ilpo": { "easy": { "success": 0.8,
                                     "success_per_seed": [0.8, 0.9, 0.7, 0.8, 0.8] } },
                 "bco": { "easy": { "success": 0.1,

@@ -176,6 +176,47 @@ impl SeedFigures {
         self.0.push((name.to_string(), values));
         self
     }
+
+    /// `name`'s value of every seed, if these figures hold it.
+    pub fn per_seed(&self, name: &str) -> Option<&[f64]> {
+        self.0
+            .iter()
+            .find(|(figure, _)| figure == name)
+            .map(|(_, values)| values.as_slice())
+    }
+}
+
+/// Reads back what [`Serialize`] wrote: every `<name>_per_seed` entry of the map (the
+/// intervals and interquartile means beside them are recomputed from those, never read).
+impl<'de> Deserialize<'de> for SeedFigures {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Entries;
+        impl<'de> serde::de::Visitor<'de> for Entries {
+            type Value = SeedFigures;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a map of `<figure>_per_seed` arrays and their intervals")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<SeedFigures, A::Error> {
+                let mut figures = SeedFigures::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.strip_suffix("_per_seed") {
+                        Some(name) => {
+                            let values: Vec<f64> = map.next_value()?;
+                            figures = figures.with(name, values);
+                        }
+                        None => {
+                            map.next_value::<serde::de::IgnoredAny>()?;
+                        }
+                    }
+                }
+                Ok(figures)
+            }
+        }
+        deserializer.deserialize_map(Entries)
+    }
 }
 
 impl Serialize for SeedFigures {
@@ -274,6 +315,18 @@ mod tests {
             3.5
         );
         assert_eq!(interquartile_mean(&[1.0, 3.0]), 2.0);
+    }
+
+    #[test]
+    fn seed_figures_read_back_their_values_and_ignore_what_is_derived_from_them() {
+        let figures = SeedFigures::default()
+            .with("ilpo", vec![1.0, 2.0])
+            .with("bco", vec![3.0]);
+        let json = serde_json::to_value(&figures).unwrap();
+        let back: SeedFigures = serde_json::from_value(json).unwrap();
+        assert_eq!(back.per_seed("ilpo"), Some([1.0, 2.0].as_slice()));
+        assert_eq!(back.per_seed("bco"), Some([3.0].as_slice()));
+        assert_eq!(back.per_seed("expert"), None);
     }
 
     #[test]

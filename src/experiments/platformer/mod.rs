@@ -6,7 +6,9 @@ pub mod pvo_runs;
 
 use super::split::EvalSplit;
 use super::units::UnitStore;
-use super::{Report, RunContext, final_returns, mean_curve, parallel_map, success_curve};
+use super::{
+    Report, RunContext, SuccessSeeds, final_returns, mean_curve, parallel_map, success_curve,
+};
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::figures::plot::{Curve, Reference, learning_curves};
 use crate::imitation::bco::{BcoConfig, train_bco};
@@ -17,7 +19,6 @@ use crate::pvo::PvoRlMethod;
 use crate::rl::evaluation::{CurvePoint, evaluate};
 use crate::rl::observations::stack;
 use crate::rl::policy::RandomPolicy;
-use crate::stats::statistics::SeedFigures;
 use crate::train::learner::{Dashboard, StepProgress, TrainingPlan};
 use crate::{Error, Result};
 use burn::prelude::*;
@@ -298,15 +299,15 @@ impl Training {
 
 /// One method's success on one level (`summary.json`'s `platformer.<method>.<level>`): the
 /// mean curve's last point, and each seed's with their interval.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SuccessFigures {
     pub success: Option<f64>,
     #[serde(flatten)]
-    pub seeds: SeedFigures,
+    pub seeds: SuccessSeeds,
 }
 
 /// The platformer's figures: `summary.json`'s `platformer` object.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlatformerSummary {
     /// The split every figure comes from: its levels and seeds.
     pub split: EvalSplit,
@@ -315,8 +316,8 @@ pub struct PlatformerSummary {
     /// The planning expert's success on unseen easy levels.
     pub expert_success_easy: f64,
     /// Per level (`easy`, `hard`).
-    pub ilpo: BTreeMap<&'static str, SuccessFigures>,
-    pub bco: BTreeMap<&'static str, SuccessFigures>,
+    pub ilpo: BTreeMap<String, SuccessFigures>,
+    pub bco: BTreeMap<String, SuccessFigures>,
     pub pvo: pvo_runs::PlatformerPvoFigures,
 }
 
@@ -403,8 +404,8 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
             .map(|(_, lines)| *lines)
             .expect("stage 1 scores every level");
         let level = level_figures(setting, &runs_of(true), &runs_of(false), lines, ctx)?;
-        ilpo.insert(setting.difficulty.name(), level.ilpo);
-        bco.insert(setting.difficulty.name(), level.bco);
+        ilpo.insert(setting.difficulty.name().to_string(), level.ilpo);
+        bco.insert(setting.difficulty.name().to_string(), level.bco);
         rows.push(level.row);
     }
     write_level_table(experiment, &settings, rows, &mut ctx.report);
@@ -451,7 +452,9 @@ fn level_figures(
     };
     let figures = |curve: &[(f64, f64, f64)], runs: &[Vec<CurvePoint>]| SuccessFigures {
         success: final_of(curve),
-        seeds: SeedFigures::default().with("success", final_returns(runs)),
+        seeds: SuccessSeeds {
+            success: final_returns(runs),
+        },
     };
     let (ilpo, bco) = (
         figures(&ilpo_curve, ilpo_runs),

@@ -197,7 +197,7 @@ pub fn dqn_run(
 }
 
 /// How well the values follow time along the expert's path on the unseen levels.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct AlongExpert {
     /// The mean Spearman correlation, an undefined one counted as 0.
     pub mean: f64,
@@ -205,12 +205,12 @@ pub struct AlongExpert {
 }
 
 /// The platformer's PVO figures: `summary.json`'s `platformer.pvo` object.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlatformerPvoFigures {
     pub value_spearman: AlongExpert,
     /// Per method (`sparse`, `shaping`, ...), its return figures.
     #[serde(flatten)]
-    pub methods: BTreeMap<&'static str, ReturnFigures>,
+    pub methods: BTreeMap<String, ReturnFigures>,
 }
 
 /// Trains the value network, runs every method on every unseen level of `game`'s kind in
@@ -271,7 +271,7 @@ pub fn summarize(
             label: method.name().into(),
             points: mean_curve(&runs),
         });
-        methods.insert(method.name(), figures);
+        methods.insert(method.name().to_string(), figures);
     }
     let figure = "platformer/pvo_return.png";
     learning_curves(

@@ -130,10 +130,10 @@ fn jobs(experiment: &PrfExperiment) -> Vec<Job> {
 }
 
 /// One training run's figures (`summary.json`'s `prf.runs`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FaceRunFigures {
-    pub expression: &'static str,
-    pub reward: &'static str,
+    pub expression: String,
+    pub reward: String,
     pub seed: u64,
     pub env_steps: usize,
     /// The distance of the greedy policy's final face to the goal's internal variables.
@@ -142,25 +142,28 @@ pub struct FaceRunFigures {
     pub final_eval_return: Option<f64>,
 }
 
+/// The label of the untouched face's distance in [`PrfSummary::goal_state_distance`].
+pub const UNTOUCHED_FACE: &str = "neutral";
+
 /// The chapter's figures: `summary.json`'s `prf` object.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PrfSummary {
     /// The split every figure comes from (its seeds).
     pub split: EvalSplit,
     /// Per expression, per reward (and `neutral`, the untrained face): the mean over seeds of
     /// `goal_state_distance`.
-    pub goal_state_distance: BTreeMap<&'static str, BTreeMap<&'static str, f64>>,
+    pub goal_state_distance: BTreeMap<String, BTreeMap<String, f64>>,
     /// Per expression, each reward's distances, seed by seed, with their interval.
-    pub goal_state_distance_seeds: BTreeMap<&'static str, SeedFigures>,
+    pub goal_state_distance_seeds: BTreeMap<String, SeedFigures>,
     /// How the motion template's `delta` is counted (`frames` or `tau`).
-    pub motion_template_delta_units: &'static str,
+    pub motion_template_delta_units: String,
     pub runs: Vec<FaceRunFigures>,
     pub config: PrfExperiment,
 }
 
 /// One expression's figures, and its rows of the report's table.
 struct ExpressionFigures {
-    distances: BTreeMap<&'static str, f64>,
+    distances: BTreeMap<String, f64>,
     seeds: SeedFigures,
     rows: Vec<Vec<String>>,
 }
@@ -199,8 +202,8 @@ pub fn run(experiment: &PrfExperiment, ctx: &mut RunContext) -> Result<PrfSummar
             .collect();
         let goal = &goals[expression_index(expression)];
         let figures = expression_figures(expression, goal, &of_expression, experiment, ctx)?;
-        goal_state_distance.insert(expression.name(), figures.distances);
-        goal_state_distance_seeds.insert(expression.name(), figures.seeds);
+        goal_state_distance.insert(expression.name().to_string(), figures.distances);
+        goal_state_distance_seeds.insert(expression.name().to_string(), figures.seeds);
         rows.extend(figures.rows);
     }
     ctx.report.table(
@@ -217,13 +220,18 @@ pub fn run(experiment: &PrfExperiment, ctx: &mut RunContext) -> Result<PrfSummar
         split: experiment.split,
         goal_state_distance,
         goal_state_distance_seeds,
-        motion_template_delta_units: experiment.task.agent_template.duration_units.name(),
+        motion_template_delta_units: experiment
+            .task
+            .agent_template
+            .duration_units
+            .name()
+            .to_string(),
         runs: runs
             .iter()
             .zip(&jobs)
             .map(|(r, j)| FaceRunFigures {
-                expression: j.expression.name(),
-                reward: j.label,
+                expression: j.expression.name().to_string(),
+                reward: j.label.to_string(),
                 seed: j.seed,
                 env_steps: r.env_steps,
                 goal_state_distance: r.goal_state_distance,
@@ -253,7 +261,10 @@ fn expression_figures(
 ) -> Result<ExpressionFigures> {
     let (out, device, report) = ctx.parts();
     let labels: Vec<&'static str> = unique(of_expression.iter().map(|(j, _)| j.label));
-    let mut distances = BTreeMap::from([("neutral", FaceState::NEUTRAL.distance(&goal.standard))]);
+    let mut distances = BTreeMap::from([(
+        UNTOUCHED_FACE.to_string(),
+        FaceState::NEUTRAL.distance(&goal.standard),
+    )]);
     let mut seeds = SeedFigures::default();
     let mut rows = Vec::new();
     let mut best_rows = Vec::new();
@@ -264,7 +275,7 @@ fn expression_figures(
             .filter(|(j, _)| j.label == *label)
             .collect();
         let finals: Vec<f64> = group.iter().map(|(_, r)| r.goal_state_distance).collect();
-        distances.insert(label, mean(&finals));
+        distances.insert(label.to_string(), mean(&finals));
         let first = group[0];
         rows.push(vec![
             expression.name().to_string(),

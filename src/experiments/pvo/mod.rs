@@ -20,8 +20,9 @@ use crate::pvo::{
     PvoConfig, load_value_network, mean_spearman, save_value_network, train_value_network,
     videos_values,
 };
+use crate::stats::named_seed_figures;
 use crate::stats::rank_correlation::mean_rho;
-use crate::stats::statistics::{SeedFigures, mean, mean_interval};
+use crate::stats::statistics::{mean, mean_interval};
 use crate::{Error, Result};
 use heat_map::heat_map;
 use maze_rl::{MazeRlConfig, maze_dqn};
@@ -34,7 +35,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One maze value network's figures (`summary.json`'s `pvo.mazes.<setting>`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct MazeValueFigures {
     /// The mean Spearman correlation of the values with the true distances over unseen mazes.
     pub value_spearman: f64,
@@ -46,7 +47,7 @@ pub struct MazeValueFigures {
 }
 
 /// A video value network's figures (`summary.json`'s `pvo.pouring`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct VideoValueFigures {
     /// The mean Spearman correlation of the values with time over the unseen videos.
     pub value_spearman: f64,
@@ -55,7 +56,7 @@ pub struct VideoValueFigures {
 }
 
 /// The four maze value networks.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct MazeSettings<T> {
     pub empty: T,
     pub obstacles: T,
@@ -63,19 +64,24 @@ pub struct MazeSettings<T> {
     pub obstacles_convolutional: T,
 }
 
+named_seed_figures!(
+    /// Each value network's Spearman correlation of its values with progress.
+    ValueSpearmanSeeds { value_spearman }
+);
+
 /// The chapter's figures: `summary.json`'s `pvo` object.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PvoSummary {
     /// The split every figure comes from: its unseen mazes, videos and seeds.
     pub split: EvalSplit,
     /// The headline correlations: `empty`, `obstacles` (the planner) and `pouring`, each the
     /// mean over [`PvoExperiment::value_seeds`] networks.
-    pub value_spearman: BTreeMap<&'static str, f64>,
+    pub value_spearman: BTreeMap<String, f64>,
     /// The same per setting, each network's (`value_spearman_per_seed`) and their mean with its
     /// 95% interval (`value_spearman_ci`).
-    pub value_spearman_seeds: BTreeMap<&'static str, SeedFigures>,
+    pub value_spearman_seeds: BTreeMap<String, ValueSpearmanSeeds>,
     /// A.3's network on obstacle mazes, beside the planner: `obstacles`.
-    pub value_spearman_convolutional: BTreeMap<&'static str, f64>,
+    pub value_spearman_convolutional: BTreeMap<String, f64>,
     pub rl: BTreeMap<String, rl::MethodFigures>,
     pub rl_suboptimal: Option<Robustness>,
     pub mazes: MazeSettings<MazeValueFigures>,
@@ -635,13 +641,19 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
     write_value_table(&mut ctx.report, &per_seed, &obstacles_convolutional);
     Ok(PvoSummary {
         split: experiment.split,
-        value_spearman: per_seed.iter().map(|(&k, v)| (k, mean(v))).collect(),
+        value_spearman: per_seed
+            .iter()
+            .map(|(&k, v)| (k.to_string(), mean(v)))
+            .collect(),
         value_spearman_seeds: per_seed
             .into_iter()
-            .map(|(k, v)| (k, SeedFigures::default().with("value_spearman", v)))
+            .map(|(k, v)| {
+                let figures = ValueSpearmanSeeds { value_spearman: v };
+                (k.to_string(), figures)
+            })
             .collect(),
         value_spearman_convolutional: BTreeMap::from([(
-            "obstacles",
+            "obstacles".to_string(),
             obstacles_convolutional.value_spearman,
         )]),
         rl: rl.rl,

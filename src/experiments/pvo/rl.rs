@@ -4,6 +4,7 @@
 
 use super::maze_rl::{MazeLevel, MazeRlConfig, maze_rl_run};
 use crate::Result;
+use crate::experiments::FinalReturnSeeds;
 use crate::experiments::units::UnitStore;
 use crate::experiments::{
     ReturnFigures, RunContext, final_returns, mean_curve, parallel_map, success_curve,
@@ -11,7 +12,6 @@ use crate::experiments::{
 use crate::figures::plot::{Curve, learning_curves};
 use crate::pvo::PvoRlMethod;
 use crate::rl::evaluation::CurvePoint;
-use crate::stats::statistics::SeedFigures;
 use burn::prelude::Device;
 use perceptual_goals_envs::maze::MazeSplit;
 use perceptual_goals_models::ValueNetwork;
@@ -32,26 +32,26 @@ type Run = Vec<CurvePoint>;
 
 /// One method's figures (`summary.json`'s `pvo.rl.<method>`): means over seeds, and each seed's
 /// final return with their 95% interval.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct MethodFigures {
     /// Environment steps at which the mean success curve first reaches 90% (`None`: never).
     pub steps_to_90: Option<f64>,
     pub final_success: Option<f64>,
     pub final_return: Option<f64>,
     #[serde(flatten)]
-    pub seeds: SeedFigures,
+    pub seeds: FinalReturnSeeds,
 }
 
 /// Sparse DQN against shaping with the sub-optimal expert's values
 /// (`summary.json`'s `pvo.rl_suboptimal`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Robustness {
     pub sparse: ReturnFigures,
     pub shaping: ReturnFigures,
 }
 
 /// The RL comparison's figures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RlFigures {
     /// Per method: `sparse`, `value`, `shaping`.
     pub rl: BTreeMap<String, MethodFigures>,
@@ -101,7 +101,9 @@ pub fn run(
             steps_to_90: steps_to(&success, 0.9),
             final_success: success.last().map(|p| p.1),
             final_return: returns.last().map(|p| p.1),
-            seeds: SeedFigures::default().with("final_return", final_returns(of_method)),
+            seeds: FinalReturnSeeds {
+                final_return: final_returns(of_method),
+            },
         };
         let shown =
             |v: Option<f64>, digits: usize| v.map_or("never".into(), |v| format!("{v:.digits$}"));
