@@ -12,6 +12,10 @@ use perceptual_goals_models::{
     ContextTranslatorConfig, EmbeddingTowerConfig, GoalPairs, TwinTowersConfig,
 };
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The experiments' picture side: 15 cells of 3 pixels.
 const SIDE: usize = 45;
 

@@ -17,9 +17,13 @@ use perceptual_goals::train::HostAdam;
 use perceptual_goals_models::{
     ConvEncoderConfig, ConvImplementation, EmbeddingTowerConfig, GoalPairs,
     LatentPolicyNetworkConfig, NatureCnnConfig, TwinTowersConfig, ValueNetworkConfig,
-    keep_freed_memory, set_conv_implementation,
+    set_conv_implementation,
 };
 use std::time::Duration;
+
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 const BATCH: usize = 32;
 
@@ -31,7 +35,6 @@ const ALL: &[(&str, ConvImplementation)] = &[
 ];
 
 fn device() -> Device {
-    keep_freed_memory();
     let device = Device::flex().autodiff();
     device.seed(0);
     device

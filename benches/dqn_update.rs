@@ -6,6 +6,10 @@ use perceptual_goals::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
 use perceptual_goals::envs::{Observation, make};
 use perceptual_goals::rl::replay::Transition;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn trainer(device: &Device) -> DqnTrainer {
     let spec = make("cartpole").unwrap().spec();
     let mut trainer = DqnTrainer::new(DqnConfig::cartpole(), spec, 0, device).unwrap();

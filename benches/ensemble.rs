@@ -9,6 +9,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use perceptual_goals::train::HostAdam;
 use perceptual_goals_models::{EnsembleMlpQNetwork, MlpQNetwork, MlpQNetworkConfig};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const BATCH: usize = 64;
 const LEARNING_RATE: f64 = 2.3e-3;
 

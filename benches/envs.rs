@@ -5,6 +5,10 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use perceptual_goals::envs::make;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn env_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("env_steps");
     const STEPS: u64 = 1_000;

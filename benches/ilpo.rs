@@ -20,6 +20,10 @@ use perceptual_goals_models::{
 };
 use rand::SeedableRng;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn batch(device: &Device, rows: usize) -> (Tensor<2>, Tensor<2>) {
     let s = Tensor::<2>::random([rows, 6], burn::tensor::Distribution::Default, device);
     (s.clone(), s + 0.1)

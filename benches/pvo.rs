@@ -12,6 +12,10 @@ use perceptual_goals::experiments::pvo::maze_setting::{CANVAS_CELLS, maze_config
 use perceptual_goals::rl::observations::stack;
 use perceptual_goals_models::{ObservationBatch, ValueNetworkConfig, ValuePlannerConfig};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const FILTERS: [usize; 5] = [16, 32, 32, 32, 32];
 
 /// The start pictures of the first `n` unseen 25x25 obstacle mazes.

@@ -6,6 +6,10 @@ use perceptual_goals::rl::replay::{ReplayBuffer, Transition};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn filled(space: ObservationSpace, observation: &Observation, n: usize) -> ReplayBuffer {
     let mut buffer = ReplayBuffer::new(space, n).unwrap();
     for i in 0..n {

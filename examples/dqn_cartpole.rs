@@ -16,6 +16,10 @@ use perceptual_goals::rl::evaluation::evaluate;
 use perceptual_goals::rl::policy::{Greedy, RandomPolicy};
 use rand::SeedableRng;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> perceptual_goals::Result<()> {
     // Any burn device: Flex or NdArray on the CPU, a wgpu device on a GPU.
     let device = Device::flex();

@@ -20,6 +20,10 @@ use perceptual_goals::imitation::ilpo::{
 use perceptual_goals::rl::policy::Policy;
 use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Push the cart towards where the pole is falling: a weighted sum of the state (cart position
 /// and velocity, pole angle and angular velocity) decides left (0) or right (1).
 struct Balancer;

@@ -15,6 +15,10 @@ use perceptual_goals::imitation::ilpo::{
 };
 use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> perceptual_goals::Result<()> {
     let device = burn::prelude::Device::flex();
     let level = PlatformerConfig {

@@ -25,6 +25,10 @@ use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Seconds per step.
 const DT: f32 = 0.1;
 /// The share of its velocity the mass keeps over a step; friction takes the rest.

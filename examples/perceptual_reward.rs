@@ -19,6 +19,10 @@ use perceptual_goals::envs::face::{
 };
 use perceptual_goals::prf::{PerceptualReward, Template};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const SIDE: usize = 64;
 
 fn robot(state: &FaceState) -> Template {

@@ -19,6 +19,10 @@ use perceptual_goals::models::ValuePlannerConfig;
 use perceptual_goals::pvo::{PvoConfig, mean_spearman, train_value_network, value_map};
 use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> perceptual_goals::Result<()> {
     let device = Device::flex();
     // Obstacle mazes drawn one pixel per cell, as the planner reads them, each at a random

@@ -2,9 +2,11 @@
 
 mod cli;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> std::process::ExitCode {
-    // Before any other thread allocates: threads keep the glibc arenas they started with.
-    perceptual_goals_models::keep_freed_memory();
     match cli::run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(error) => {

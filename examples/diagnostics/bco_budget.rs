@@ -39,6 +39,10 @@ use perceptual_goals::train::learner::{
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Measures BCO's return per gradient-step budget and BC's per epoch count.
 #[derive(Parser)]
 struct Args {

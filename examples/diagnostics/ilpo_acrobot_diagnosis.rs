@@ -29,6 +29,10 @@ use perceptual_goals::rl::evaluation::evaluate;
 use perceptual_goals::rl::policy::Policy;
 use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const DIM: usize = 6;
 const ACTIONS: usize = 3;
 

@@ -35,6 +35,10 @@ use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Scores ILPO step 1 and step 2 settings on recorded demonstrations, over several seeds.
 #[derive(Parser)]
 struct Args {

@@ -30,6 +30,10 @@ use perceptual_goals::rl::observations::stack;
 use perceptual_goals::rl::policy::Policy;
 use perceptual_goals::train::learner::{Dashboard, StepProgress, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const ACTIONS: usize = 7;
 
 /// The prior's latent, then a fixed action per latent.

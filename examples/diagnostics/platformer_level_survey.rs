@@ -16,6 +16,10 @@ use perceptual_goals::envs::platformer::{
 };
 use perceptual_goals::envs::{Difficulty, Platformer, PlatformerConfig};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Surveys the expert's success on the first training levels of a difficulty.
 #[derive(Parser)]
 struct Args {

@@ -19,6 +19,10 @@ use perceptual_goals::experiments::platformer::pvo_runs;
 use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::pvo::PvoRlMethod;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Runs the platformer's PVO comparison (value network, then DQN on unseen easy levels) alone.
 #[derive(Parser)]
 struct Args {

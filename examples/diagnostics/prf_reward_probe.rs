@@ -18,6 +18,10 @@ use perceptual_goals::experiments::prf::face_task::{
     FaceGoals, FaceTaskConfig, RewardKind, face_env, replay,
 };
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Scores action sequences of the robot face with the motion PRF against a rendered human video.
 #[derive(Parser)]
 struct Args {

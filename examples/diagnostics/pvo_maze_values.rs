@@ -28,6 +28,10 @@ use perceptual_goals::pvo::{
 use perceptual_goals::stats::rank_correlation::spearman;
 use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Trains a PVO value network on A* maze demonstrations and scores it on unseen mazes.
 #[derive(Parser)]
 struct Args {

@@ -27,6 +27,10 @@ use perceptual_goals::experiments::cdpr::CdprExperiment;
 use perceptual_goals::io::config_file::with_overrides;
 use perceptual_goals::rl::observations::stack;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Trains DQN on a rooms validation maze with the standard reward and prints its greedy policy.
 #[derive(Parser)]
 struct Args {

@@ -15,13 +15,11 @@
 //! - `ensemble/`: S copies of a network as one module, so S seeds train as one computation.
 //!
 //! At the top, what belongs to no one family: `glorot` (TF-slim's initialisation, which most
-//! networks use), `hog` (the hand-defined descriptor a perceptual reward compares) and
-//! `freed_memory` (glibc's allocator kept from handing memory back between training steps).
+//! networks use) and `hog` (the hand-defined descriptor a perceptual reward compares).
 
 mod cdpr;
 mod conv;
 mod ensemble;
-mod freed_memory;
 mod glorot;
 mod hog;
 mod imitation;
@@ -32,7 +30,6 @@ mod q_networks;
 pub use ensemble::ensemble_linear::EnsembleLinear;
 pub use ensemble::ensemble_mlp_q_network::EnsembleMlpQNetwork;
 pub use ensemble::member_gradient_clipping::clip_member_gradients;
-pub use freed_memory::keep_freed_memory;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};
 

@@ -30,10 +30,8 @@
 //!
 //! So every timing can be taken each way on one build; benchmarks that time them in one
 //! process use [`set_conv_implementation`]. Either way the parameters stay in burn's `Conv2d`
-//! and `ConvTranspose2d`, so saved models load unchanged. The first convolution on a CPU device
-//! also keeps freed memory in the process (`crate::freed_memory`), whichever code runs it.
+//! and `ConvTranspose2d`, so saved models load unchanged.
 
-use crate::freed_memory::keep_freed_memory;
 use burn::prelude::*;
 use std::sync::atomic::{AtomicU8, Ordering};
 
@@ -121,7 +119,6 @@ pub(crate) fn route(device: &Device) -> Route {
     if !is_cpu(device) {
         return Route::Burn;
     }
-    keep_freed_memory();
     match conv_implementation() {
         ConvImplementation::Burn => Route::Burn,
         ConvImplementation::Fastest => Route::Gemm,
