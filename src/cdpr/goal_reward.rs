@@ -10,8 +10,14 @@ use perceptual_goals_models::TwinTowers;
 /// A reward of agent states for a goal picture from another domain. The goal is encoded once;
 /// states are then scored against it in batch.
 pub trait GoalReward {
-    /// `(height, width)` of the pictures it takes, states and goals alike.
+    /// `(height, width)` of the state (and context) pictures it takes.
     fn picture_size(&self) -> (usize, usize);
+
+    /// `(height, width)` of the goal pictures it takes: the states' unless goals come from a
+    /// source of another size.
+    fn goal_picture_size(&self) -> (usize, usize) {
+        self.picture_size()
+    }
 
     /// The goal's `[1, features]` encoding, from the goal picture and the context (the agent's
     /// maze at its start), each a `[1, 3, height, width]` batch. CDPR ignores the context; IFO
@@ -29,8 +35,10 @@ pub trait GoalReward {
         context: &RgbImage,
         device: &Device,
     ) -> Result<Tensor<2>> {
-        let (height, width) = self.picture_size();
-        for (name, picture) in [("goal", goal), ("context", context)] {
+        for (name, picture, (height, width)) in [
+            ("goal", goal, self.goal_picture_size()),
+            ("context", context, self.picture_size()),
+        ] {
             if picture.dimensions() != (width as u32, height as u32) {
                 let (w, h) = picture.dimensions();
                 return Err(Error::Config(format!(
@@ -46,6 +54,10 @@ pub trait GoalReward {
 impl<R: GoalReward + ?Sized> GoalReward for &R {
     fn picture_size(&self) -> (usize, usize) {
         (**self).picture_size()
+    }
+
+    fn goal_picture_size(&self) -> (usize, usize) {
+        (**self).goal_picture_size()
     }
 
     fn encode_goal_batch(&self, goal: Tensor<4>, context: Tensor<4>) -> Tensor<2> {
@@ -79,6 +91,11 @@ impl Cdpr {
 impl GoalReward for Cdpr {
     fn picture_size(&self) -> (usize, usize) {
         let config = self.towers.tower_config();
+        (config.height, config.width)
+    }
+
+    fn goal_picture_size(&self) -> (usize, usize) {
+        let config = self.towers.goal_tower_config();
         (config.height, config.width)
     }
 

@@ -9,10 +9,14 @@ use burn::tensor::activation::relu;
 /// The margin of eq. 29: a matching pair must out-reward a mismatched one by at least 1.
 const MARGIN: f64 = 1.0;
 
-/// Configuration of [`TwinTowers`]: both towers are built from `tower`.
+/// Configuration of [`TwinTowers`]: both towers are built from `tower`, unless goal pictures
+/// come in another size than states (a user's drawings beside an environment's frames), when
+/// the goal tower is the same architecture on `goal_tower`'s pictures.
 #[derive(Config, Debug)]
 pub struct TwinTowersConfig {
     pub tower: EmbeddingTowerConfig,
+    /// The goal tower's own configuration (`None`: `tower`).
+    pub goal_tower: Option<EmbeddingTowerConfig>,
 }
 
 /// `R(G, Ĝ) = Φ_state(G)ᵀ Φ_goal(Ĝ)`.
@@ -37,15 +41,24 @@ impl TwinTowersConfig {
     pub fn try_init(&self, device: &Device) -> Result<TwinTowers, String> {
         Ok(TwinTowers {
             state_tower: self.tower.try_init(device)?,
-            goal_tower: self.tower.try_init(device)?,
+            goal_tower: self
+                .goal_tower
+                .as_ref()
+                .unwrap_or(&self.tower)
+                .try_init(device)?,
         })
     }
 }
 
 impl TwinTowers {
-    /// The architecture both towers share.
+    /// The state tower's configuration (the goal tower's too, unless goals have their own size).
     pub fn tower_config(&self) -> &EmbeddingTowerConfig {
         self.state_tower.config()
+    }
+
+    /// The goal tower's configuration.
+    pub fn goal_tower_config(&self) -> &EmbeddingTowerConfig {
+        self.goal_tower.config()
     }
 
     /// `[batch, embedding]` embeddings of agent states.
@@ -176,6 +189,30 @@ mod tests {
         let goals = towers.embed_goals(images);
         let difference: f32 = (states - goals).abs().sum().into_scalar();
         assert!(difference > 1e-3, "the towers embed an image alike");
+    }
+
+    #[test]
+    fn goals_may_come_in_their_own_size() {
+        let device = device();
+        let small = small_config(16);
+        let goal_tower = EmbeddingTowerConfig {
+            height: 12,
+            width: 20,
+            ..small.tower.clone()
+        };
+        let towers = small
+            .with_goal_tower(Some(goal_tower))
+            .try_init(&device)
+            .unwrap();
+        assert_eq!(towers.goal_tower_config().width, 20);
+        assert_eq!(towers.tower_config().width, 16);
+        let goals = Tensor::random(
+            [3, 1, 12, 20],
+            burn::tensor::Distribution::Uniform(0.0, 1.0),
+            &device,
+        );
+        let rewards = towers.reward(random_images(3, 16, &device), goals);
+        assert_eq!(rewards.dims(), [3]);
     }
 
     /// A one-row batch whose embeddings are fixed by hand, to check eq. 29 itself: the hinge
