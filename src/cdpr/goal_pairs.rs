@@ -4,6 +4,7 @@
 //! reward too) and a goal picture of another colour.
 
 use super::GoalBank;
+use super::training::PairSource;
 use crate::Result;
 use crate::rl::observations::rgb_batch;
 use burn::data::dataloader::batcher::Batcher;
@@ -87,6 +88,12 @@ pub(super) struct PairBatcher {
     pub mazes: Arc<Vec<RoomsMaze>>,
     pub goals: Arc<GoalBank>,
     pub cell_pixels: usize,
+}
+
+impl PairSource<PairSample> for PairBatcher {
+    fn draw(&self, count: usize, seed: u64) -> Vec<PairSample> {
+        sample_pairs(&self.mazes, self.goals.per_colour(), count, seed)
+    }
 }
 
 impl Batcher<PairSample, GoalPairs> for PairBatcher {
