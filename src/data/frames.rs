@@ -1,6 +1,7 @@
 //! Episodes as folders of PNG frames (one folder per episode, frames in name order), the way a
 //! real video split into frames arrives.
 
+use super::pictures::read_png_pictures;
 use super::{Demonstrations, Episode, sorted_entries};
 use crate::{Error, Result};
 use perceptual_goals_envs::{Frame, Observation};
@@ -8,16 +9,10 @@ use std::path::{Path, PathBuf};
 
 /// Reads one episode folder: every `.png` in name order, all of one size, as RGB frames.
 pub fn read_episode(dir: &Path) -> Result<Vec<Observation>> {
-    let files: Vec<PathBuf> = sorted_entries(dir)?
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")))
-        .collect();
-    let mut frames = Vec::with_capacity(files.len());
-    for file in &files {
-        let image = image::open(file)
-            .map_err(|e| Error::data(file, format!("unreadable image: {e}")))?
-            .to_rgb8();
-        let frame = Frame::from_rgb(&image);
+    let pictures = read_png_pictures(dir)?;
+    let mut frames = Vec::with_capacity(pictures.len());
+    for (file, image) in &pictures {
+        let frame = Frame::from_rgb(image);
         if let Some(Observation::Image(first)) = frames.first()
             && (first.height, first.width) != (frame.height, frame.width)
         {

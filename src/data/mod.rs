@@ -7,12 +7,15 @@
 //! - a folder of per-episode `.npy` arrays of vector states ([`npy`]);
 //! - a folder of episodes, each a folder of PNG frames in name order ([`frames`]); any real video
 //!   split into frames works.
+//!
+//! [`pictures`] reads single pictures (PNG folders, `.npy` arrays), for data that is not episodes.
 
 pub mod dataset_dir;
 mod demonstrations;
 pub mod frames;
 mod maze_expert;
 pub mod npy;
+pub mod pictures;
 mod platformer_expert;
 mod record;
 
