@@ -9,7 +9,7 @@ use crate::rl::replay::TransitionBatch;
 use crate::{Error, Result};
 use burn::prelude::*;
 use image::RgbImage;
-use perceptual_goals_envs::Env;
+use perceptual_goals_envs::{Env, Observation, ObservationSpace};
 use perceptual_goals_models::ObservationBatch;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -58,20 +58,53 @@ impl<R: GoalReward> GoalRewardSource<R> {
         })
     }
 
+    /// For an environment of one's own that shows RGB pictures, of the reward's state size or a
+    /// whole fraction of it (see [`GoalRewardSource::for_states`]): the context is the picture
+    /// `env.reset(seed)` shows. An error naming the environment when its observations are not
+    /// RGB pictures, and both sizes when they do not fit the reward's.
+    pub fn for_env(
+        reward: R,
+        goal: &RgbImage,
+        env: &mut dyn Env,
+        seed: u64,
+        device: &Device,
+    ) -> Result<Self> {
+        let spec = env.spec();
+        let not_rgb = || {
+            Error::Config(format!(
+                "{} does not show RGB pictures ({:?}), and a learned goal reward scores pictures",
+                spec.name, spec.observation
+            ))
+        };
+        let ObservationSpace::Image {
+            height,
+            width,
+            channels: 3,
+        } = spec.observation
+        else {
+            return Err(not_rgb());
+        };
+        let factor = whole_factor(reward.picture_size(), height, width)?;
+        let start = match env.reset(seed) {
+            Observation::Image(frame) => {
+                RgbImage::from_raw(width as u32, height as u32, frame.pixels)
+            }
+            Observation::Vector(_) => None,
+        }
+        .ok_or_else(not_rgb)?;
+        let f = factor as u32;
+        let context = RgbImage::from_fn(start.width() * f, start.height() * f, |x, y| {
+            *start.get_pixel(x / f, y / f)
+        });
+        Self::new(reward, goal, &context, device)?.for_states(height, width)
+    }
+
     /// For states of `height x width` pixels, a whole fraction of the reward's picture size:
     /// each state pixel is repeated into a block first, which turns a maze drawn one pixel per
     /// cell into exactly the maze drawn at the reward's pixels per cell. An error naming both
     /// sizes otherwise. Call it before [`GoalRewardSource::standardised`].
     pub fn for_states(mut self, height: usize, width: usize) -> Result<Self> {
-        let (reward_height, reward_width) = self.reward.picture_size();
-        let factor = reward_height.checked_div(height).unwrap_or(0);
-        if factor == 0 || height * factor != reward_height || width * factor != reward_width {
-            return Err(Error::Config(format!(
-                "states of {width}x{height} pixels do not enlarge by a whole factor to the \
-                 {reward_width}x{reward_height} pictures this reward takes"
-            )));
-        }
-        self.enlargement = factor;
+        self.enlargement = whole_factor(self.reward.picture_size(), height, width)?;
         Ok(self)
     }
 
@@ -135,6 +168,23 @@ impl<R: GoalReward> GoalRewardSource<R> {
     }
 }
 
+/// The factor that enlarges `height x width` states to the reward's `(height, width)` pictures;
+/// an error naming both sizes when there is no whole one.
+fn whole_factor(
+    (reward_height, reward_width): (usize, usize),
+    height: usize,
+    width: usize,
+) -> Result<usize> {
+    let factor = reward_height.checked_div(height).unwrap_or(0);
+    if factor == 0 || height * factor != reward_height || width * factor != reward_width {
+        return Err(Error::Config(format!(
+            "states of {width}x{height} pixels do not enlarge by a whole factor to the \
+             {reward_width}x{reward_height} pictures this reward takes"
+        )));
+    }
+    Ok(factor)
+}
+
 /// The pictures of `steps` uniformly random moves in `env` (a new episode from seed
 /// `seed + k` whenever one ends), as `[steps, 3, height, width]`: the states an agent reaches by
 /// chance, to standardise a learned reward on. An error if `env` does not show RGB pictures.
@@ -171,7 +221,9 @@ impl<R: GoalReward> RewardSource for GoalRewardSource<R> {
         match &batch.next_observations {
             ObservationBatch::Image(states) => self.of(states.clone()),
             ObservationBatch::Vector(_) => {
-                unreachable!("the rooms experiments store image observations")
+                unreachable!(
+                    "a learned goal reward scores pictures; for_env refuses other observations"
+                )
             }
         }
     }
