@@ -5,7 +5,12 @@
 //! product is the reward (eq. 28), trained with a hinge ranking loss on (state, goal) pairs
 //! (eq. 29, [`train_cdpr`]). The trained reward then replaces the hand-written one in the
 //! foundation's DQN, on mazes and goal samples it never saw.
+//!
+//! The same towers train on a user's own data ([`UserGoalData`], [`load_user_goals`],
+//! [`train_user_cdpr`]), are scored on held-out goals and states ([`goal_accuracy`]), and reward
+//! DQN in an environment of one's own ([`GoalRewardSource::for_env`]).
 
+mod goal_accuracy;
 mod goal_bank;
 mod goal_domain;
 mod goal_maze;
@@ -18,7 +23,12 @@ mod reward_cache;
 mod reward_map;
 mod room_accuracy;
 mod training;
+mod user_goal_data;
+mod user_goal_files;
+mod user_pairs;
+mod user_training;
 
+pub use goal_accuracy::{GoalAccuracy, goal_accuracy};
 pub use goal_bank::GoalBank;
 pub use goal_domain::GoalDomain;
 pub use goal_maze::{GoalMaze, Start};
@@ -30,6 +40,9 @@ pub use ifo_training::{ifo_translator, train_ifo};
 pub use reward_map::{RewardMap, reward_map};
 pub use room_accuracy::room_accuracy;
 pub use training::{cdpr_towers, train_cdpr};
+pub use user_goal_data::{UserGoalData, UserGoalSplits};
+pub use user_goal_files::load_user_goals;
+pub use user_training::{UserCdprConfig, train_user_cdpr, user_cdpr_towers};
 
 use crate::{Error, Result};
 use perceptual_goals_envs::rooms::RoomsConfig;
