@@ -636,6 +636,75 @@ fn cdpr_train_then_rl_write_their_outputs_and_name_a_missing_reward() {
 }
 
 #[test]
+fn cdpr_train_learns_goal_pictures_of_one_s_own_and_names_a_corrupt_one() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two goals drawn as dark or light 8x8 pictures; 10x10 states in one sub-folder per goal.
+    for (goal, shade) in [("dark", 40), ("light", 220)] {
+        let (goals, states) = (
+            dir.path().join("goals").join(goal),
+            dir.path().join("states").join(goal),
+        );
+        std::fs::create_dir_all(&goals).unwrap();
+        std::fs::create_dir_all(&states).unwrap();
+        for k in 0..3u8 {
+            image::RgbImage::from_pixel(8, 8, image::Rgb([shade + k, shade, shade]))
+                .save(goals.join(format!("{k}.png")))
+                .unwrap();
+        }
+        for k in 0..10u8 {
+            image::RgbImage::from_pixel(10, 10, image::Rgb([shade, shade + k, 0]))
+                .save(states.join(format!("{k}.png")))
+                .unwrap();
+        }
+    }
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, "steps = 3\nbatch_size = 4\nvalidation_pairs = 4\n").unwrap();
+    let out = dir.path().join("run");
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let train = |goals: &str| {
+        pgs(&[
+            "cdpr",
+            "train",
+            "--goals",
+            goals,
+            "--states",
+            &path("states"),
+            "--device",
+            "ndarray",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let run = train(&path("goals"));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["env"], "user");
+    assert_eq!(summary["goal_accuracy_chance"], 0.5);
+    let accuracy = summary["goal_accuracy"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&accuracy), "{accuracy}");
+    assert!(out.join("cdpr/user/towers.bpk").exists());
+    assert_eq!(json(&out.join("config.json"))["goal_ids"][1], "light");
+
+    std::fs::write(dir.path().join("goals/light/1.png"), b"not a png").unwrap();
+    let run = train(&path("goals"));
+    assert!(!run.status.success());
+    let error = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        error.contains("light/1.png") && error.contains("unreadable image"),
+        "{error}"
+    );
+
+    let neither = pgs(&["cdpr", "train", "--out", out.to_str().unwrap()]);
+    assert!(!neither.status.success());
+}
+
+#[test]
 fn pvo_rl_runs_with_saved_values_and_names_missing_ones() {
     let dir = tempfile::tempdir().unwrap();
     let trained = dir.path().join("values");

@@ -1,20 +1,26 @@
 //! `pgs cdpr train`: learn a cross-domain perceptual reward for handshape or speech goals and score
-//! it on unseen mazes; `pgs cdpr rl`: DQN on an unseen maze with that reward or the standard one.
+//! it on unseen mazes, or for one's own goal and state pictures and score it on held-out ones;
+//! `pgs cdpr rl`: DQN on an unseen maze with a built-in reward or the standard one.
 
 use super::common::RunArgs;
 use super::dqn::{METRICS_HEADER, metrics_row};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use perceptual_goals::cdpr::{Cdpr, CdprConfig, GoalDomain, GoalReward, cdpr_towers};
+use perceptual_goals::cdpr::{
+    Cdpr, CdprConfig, GoalDomain, GoalReward, UserCdprConfig, cdpr_towers, goal_accuracy,
+    load_user_goals, train_user_cdpr,
+};
 use perceptual_goals::experiments::RunContext;
 use perceptual_goals::experiments::cdpr::{CdprExperiment, domain_reward, rl_run, success};
 use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::experiments::units::UnitStore;
 use perceptual_goals::io::config_file;
 use perceptual_goals::io::module_file::load_module;
+use perceptual_goals::io::module_file::save_module;
 use perceptual_goals::io::run_output::{RunDir, Summary};
+use perceptual_goals::train::learner::{Dashboard, TrainingPlan};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args)]
@@ -31,6 +37,11 @@ enum CdprCommand {
     /// Writes the towers, config.json, summary.json, report.md and heat maps into --out. The
     /// --config file overrides the quick reproduction's settings: `[cdpr]` for the training
     /// (`[cdpr.rooms]` for the mazes), `accuracy_mazes` and `accuracy_samples` for the scoring.
+    ///
+    /// With --goals and --states instead of --domain, the towers learn one's own goal and state
+    /// pictures; a share of each is held out and scored (`goal_accuracy`). It writes
+    /// cdpr/user/towers.bpk, config.json and summary.json; the --config file's keys are those of
+    /// config.json's `cdpr`.
     Train(TrainArgs),
     /// DQN on one of the two unseen evaluation mazes, with a learned or the standard reward.
     ///
@@ -58,8 +69,27 @@ impl DomainArg {
 
 #[derive(Args)]
 struct TrainArgs {
-    #[arg(long, value_enum)]
-    domain: DomainArg,
+    /// A built-in goal domain, on rooms mazes.
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present = "goals",
+        conflicts_with = "goals"
+    )]
+    domain: Option<DomainArg>,
+    /// One's own goal pictures: a folder with one sub-folder of PNG pictures, or one
+    /// `<goal id>.npy` array of pictures, per goal, named by the goal's id.
+    #[arg(long, requires = "states")]
+    goals: Option<PathBuf>,
+    /// One's own state pictures: a folder with one sub-folder of PNG pictures per goal id (each
+    /// satisfies its folder's goal), or with --satisfies a folder of PNG pictures or a `.npy`
+    /// array of pictures.
+    #[arg(long, requires = "goals")]
+    states: Option<PathBuf>,
+    /// CSV file `state,goals`: a row per state (its PNG's file name, or its row in the array
+    /// from 0) with the ids of the goals it satisfies, separated by `;` (none: empty).
+    #[arg(long, requires = "states")]
+    satisfies: Option<PathBuf>,
     /// Gradient steps (overrides the config).
     #[arg(long)]
     steps: Option<usize>,
@@ -91,9 +121,16 @@ pub fn run(args: CdprArgs) -> anyhow::Result<()> {
 }
 
 fn train(args: TrainArgs) -> anyhow::Result<()> {
+    match (&args.goals, &args.states, args.domain) {
+        (Some(goals), Some(states), _) => train_own(&args, goals, states),
+        (_, _, Some(domain)) => train_domain(args, domain.domain()),
+        _ => anyhow::bail!("pgs cdpr train needs --domain, or --goals and --states"),
+    }
+}
+
+fn train_domain(args: TrainArgs, domain: GoalDomain) -> anyhow::Result<()> {
     let started = Instant::now();
     let device = super::common::device(args.run.device)?;
-    let domain = args.domain.domain();
     // Scored on the validation split: the test split is for `pgs reproduce`.
     let mut experiment = CdprExperiment {
         split: EvalSplit::Validation,
@@ -137,6 +174,80 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     println!(
         "room_accuracy for {domain} goals on unseen mazes: CDPR {:.3}, IFO {:.3}",
         result.room_accuracy, result.ifo_room_accuracy
+    );
+    Ok(())
+}
+
+/// A CDPR of one's own goal and state pictures, scored on the share of each held out.
+fn train_own(args: &TrainArgs, goals: &Path, states: &Path) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let device = super::common::device(args.run.device)?;
+    let mut config =
+        config_file::with_overrides(&UserCdprConfig::default(), args.run.config.as_deref())?;
+    if let Some(steps) = args.steps {
+        config.steps = steps;
+    }
+    config.validate()?;
+    let data = load_user_goals(goals, states, args.satisfies.as_deref())?;
+    let splits = data.split(config.validation_share, config.test_share, args.run.seed)?;
+    let out = RunDir::create(&args.run.out)?;
+    out.write_config(&json!({
+        "method": "cdpr", "goals": goals, "states": states, "satisfies": args.satisfies,
+        "seed": args.run.seed, "device": args.run.device, "cdpr": config,
+        "goal_ids": data.goal_ids(), "goal_size": data.goal_size(), "state_size": data.state_size(),
+    }))?;
+    let dir = out.path("cdpr").join("user");
+    let plan = TrainingPlan {
+        dir: dir.join("learner"),
+        epochs: 1,
+        dashboard: Dashboard::detect(args.run.no_tui),
+        checkpoints: false,
+        resume: false,
+    };
+    let towers = train_user_cdpr(
+        &splits.train,
+        &splits.validation,
+        &config,
+        &plan,
+        args.run.seed,
+        &device,
+    )?;
+    save_module(&towers, &dir.join("towers.bpk"))?;
+    let score = goal_accuracy(&Cdpr::new(&towers), &splits.test, &device)?;
+    out.write_summary(&Summary {
+        method: "cdpr".into(),
+        env: "user".into(),
+        seed: args.run.seed,
+        env_steps: 0,
+        demo_transitions: 0,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        eval_return_mean: None,
+        eval_return_std: None,
+        eval_episodes: 0,
+        extra: serde_json::Map::from_iter([
+            ("split".to_string(), json!("test")),
+            ("goal_accuracy".to_string(), json!(score.goal_accuracy)),
+            ("goal_accuracy_chance".to_string(), json!(score.chance)),
+            (
+                "ranking_accuracy".to_string(),
+                json!(score.ranking_accuracy),
+            ),
+            ("held_out_goals".to_string(), json!(score.goals)),
+            (
+                "held_out_goal_pictures".to_string(),
+                json!(score.goal_pictures),
+            ),
+            ("held_out_states".to_string(), json!(score.states)),
+        ]),
+    })?;
+    println!(
+        "goal_accuracy on {} held-out goal pictures and {} states: {:.3} (chance {:.3}); \
+         ranking_accuracy {:.3} (chance 0.5)",
+        score.goal_pictures,
+        score.states,
+        score.goal_accuracy,
+        score.chance,
+        score.ranking_accuracy
     );
     Ok(())
 }
