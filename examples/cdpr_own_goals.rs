@@ -31,6 +31,10 @@ use rand::{RngExt, SeedableRng};
 use std::collections::BTreeSet;
 use std::path::Path;
 
+/// The allocator of the crate's programs (docs/benchmarks.md, "Allocator").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The goal ids: the quadrants, in the order of [`quadrant`].
 pub const GOALS: [&str; 4] = ["north-west", "north-east", "south-west", "south-east"];
 /// The scene's grid, its cells' pixels and its side; the symbols' side.
