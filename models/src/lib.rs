@@ -8,7 +8,7 @@
 //!
 //! - `q_networks/`: the Q-networks a DQN trains and the soft update of its target network;
 //! - `cdpr/`: CDPR's twin towers, and IFO's context translator that it is compared with;
-//! - `pvo/`: PVO's value network and its value-iteration planner;
+//! - `pvo/`: PVO's value network, its value-iteration planner and its MLP for vector states;
 //! - `imitation/`: BC, BCO and ILPO (the latent policy, its picture generator, the remapping);
 //! - `observations/`: the observation batch and the state embeddings the networks share;
 //! - `conv/`: the convolutions on the CPU devices, as matrix products over the batch;
@@ -46,6 +46,7 @@ pub use cdpr::context_translator::{ContextTranslator, ContextTranslatorConfig, T
 pub use cdpr::embedding_tower::{EmbeddingTower, EmbeddingTowerConfig};
 pub use cdpr::twin_towers::{GoalPairs, TwinTowers, TwinTowersConfig};
 
+pub use pvo::value_mlp::{ValueMlp, ValueMlpConfig};
 pub use pvo::value_network::{ValueNetwork, ValueNetworkConfig};
 pub use pvo::value_planner::{Perception, ValuePlanner, ValuePlannerConfig};
 

@@ -30,6 +30,14 @@ impl ObservationBatch {
         }
     }
 
+    /// The same values off the autodiff device, for inference.
+    pub fn inner(self) -> Self {
+        match self {
+            ObservationBatch::Vector(t) => ObservationBatch::Vector(t.inner()),
+            ObservationBatch::Image(t) => ObservationBatch::Image(t.inner()),
+        }
+    }
+
     /// Every observation as one row `[batch, dim]`; pictures channel by channel (`C * H * W`),
     /// the layout [`crate::ConvEncoder::forward`] reads.
     pub fn flatten(self) -> Tensor<2> {

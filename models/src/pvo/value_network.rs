@@ -1,9 +1,11 @@
-//! PVO's value network (dissertation §6.3, appendix A.3): the value of an image observation,
-//! learned from expert observations alone. Its body is A.3's convolutions, or for grid mazes
-//! a value-iteration planner ([`crate::ValuePlanner`]).
+//! PVO's value network (dissertation §6.3, appendix A.3): the value of an observation,
+//! learned from expert observations alone. Its body is A.3's convolutions, for grid mazes a
+//! value-iteration planner ([`crate::ValuePlanner`]), or for vector states an MLP
+//! ([`crate::ValueMlp`]).
 
+use super::value_mlp::{ValueMlp, ValueMlpConfig};
 use super::value_planner::{ValuePlanner, ValuePlannerConfig};
-use crate::MatmulConv;
+use crate::{MatmulConv, ObservationBatch};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Initializer, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
@@ -42,9 +44,13 @@ pub struct ValueNetworkConfig {
     /// A value-iteration planner in place of the convolutions and fully-connected layers.
     #[config(default = "None")]
     pub planner: Option<ValuePlannerConfig>,
+    /// An MLP on vector observations in place of every image body; the image size is then 0
+    /// (see [`ValueNetworkConfig::for_vectors`]).
+    #[config(default = "None")]
+    pub mlp: Option<ValueMlpConfig>,
 }
 
-/// The value of a picture, from A.3's convolutions or from a planner.
+/// The value of an observation, from A.3's convolutions, a planner or an MLP.
 #[derive(Module, Debug)]
 pub struct ValueNetwork {
     body: ValueBody,
@@ -59,6 +65,7 @@ pub struct ValueNetwork {
 enum ValueBody {
     Convolutional(ConvolutionalValue),
     Planner(ValuePlanner),
+    Mlp(ValueMlp),
 }
 
 /// `FC_1(lrelu(FC_32(lrelu(FC_32(lrelu(FC_32(flatten(conv5(...conv1(s)))))))))`, every
@@ -73,6 +80,11 @@ struct ConvolutionalValue {
 }
 
 impl ValueNetworkConfig {
+    /// A value network on vector observations: `mlp`'s layers, no image.
+    pub fn for_vectors(mlp: ValueMlpConfig) -> Self {
+        Self::new(0, 0, 0).with_mlp(Some(mlp))
+    }
+
     /// He initialisation for leaky ReLUs: each layer keeps its input's variance. burn's default
     /// shrinks it about sixfold a layer, so through nine layers the value barely depends on the
     /// image and regression stalls at the targets' mean.
@@ -85,6 +97,19 @@ impl ValueNetworkConfig {
 
     /// The network; a config with an empty image or a zero width is an error naming it.
     pub fn try_init(&self, device: &Device) -> Result<ValueNetwork, String> {
+        if let Some(mlp) = &self.mlp {
+            if self.channels != 0 || self.height != 0 || self.width != 0 || self.planner.is_some() {
+                return Err(
+                    "a value network takes vectors (an MLP) or images, not both: an MLP's \
+                     image size is 0 and it has no planner"
+                        .into(),
+                );
+            }
+            return Ok(ValueNetwork {
+                body: ValueBody::Mlp(mlp.try_init(device)?),
+                config: self.clone(),
+            });
+        }
         if self.channels == 0 || self.height == 0 || self.width == 0 {
             return Err(format!(
                 "the value network needs a non-empty image, got {}x{}x{}",
@@ -146,17 +171,22 @@ impl ValueNetworkConfig {
 }
 
 impl ValueNetwork {
-    /// The image size it was built for: `(channels, height, width)`.
+    /// The image size it was built for: `(channels, height, width)`; zeros for vectors.
     pub fn input_size(&self) -> (usize, usize, usize) {
         let config = &self.config;
         (config.channels, config.height, config.width)
+    }
+
+    /// The size of the vector observations it takes; `None` for images.
+    pub fn vector_dim(&self) -> Option<usize> {
+        self.config.mlp.as_ref().map(|mlp| mlp.input_dim)
     }
 
     /// The planner body, if it has one.
     pub fn planner(&self) -> Option<&ValuePlanner> {
         match &self.body {
             ValueBody::Planner(planner) => Some(planner),
-            ValueBody::Convolutional(_) => None,
+            ValueBody::Convolutional(_) | ValueBody::Mlp(_) => None,
         }
     }
 
@@ -167,9 +197,22 @@ impl ValueNetwork {
 
     /// `[batch, channels, height, width]` images in [0, 1] to `[batch]` values.
     pub fn forward(&self, images: Tensor<4>) -> Tensor<1> {
-        let standardised = match &self.body {
-            ValueBody::Convolutional(body) => body.forward(images),
-            ValueBody::Planner(planner) => planner.forward(images),
+        self.forward_observations(ObservationBatch::Image(images))
+    }
+
+    /// Observations to `[batch]` values. Panics if they are vectors for an image network or
+    /// images for an MLP, which callers rule out up front.
+    pub fn forward_observations(&self, observations: ObservationBatch) -> Tensor<1> {
+        let standardised = match (&self.body, observations) {
+            (ValueBody::Convolutional(body), ObservationBatch::Image(x)) => body.forward(x),
+            (ValueBody::Planner(planner), ObservationBatch::Image(x)) => planner.forward(x),
+            (ValueBody::Mlp(mlp), ObservationBatch::Vector(x)) => mlp.forward(x),
+            (ValueBody::Mlp(_), ObservationBatch::Image(_)) => {
+                panic!("the value MLP takes vector observations, got images")
+            }
+            (_, ObservationBatch::Vector(_)) => {
+                panic!("the value network takes images, got vector observations")
+            }
         };
         standardised
             .mul_scalar(self.config.value_scale)
@@ -281,6 +324,45 @@ mod tests {
             .load_record(plain.into_record());
         let value: f32 = scaled.forward(image).into_scalar();
         assert!((value - (0.5 + 2.0 * raw)).abs() < 1e-5, "{raw} -> {value}");
+    }
+
+    #[test]
+    fn a_vector_network_maps_states_through_its_mlp_with_offset_and_scale() {
+        let device = device();
+        let mlp = ValueMlpConfig::new(4).with_hidden(vec![8]);
+        let plain = ValueNetworkConfig::for_vectors(mlp.clone())
+            .try_init(&device)
+            .unwrap();
+        assert_eq!(plain.vector_dim(), Some(4));
+        assert_eq!(plain.input_size(), (0, 0, 0));
+        let states = Tensor::<2>::from_floats([[0.1, -0.2, 0.3, 0.4]], &device);
+        let raw: f32 = plain
+            .forward_observations(ObservationBatch::Vector(states.clone()))
+            .into_scalar();
+        let scaled = ValueNetworkConfig::for_vectors(mlp)
+            .with_value_offset(0.5)
+            .with_value_scale(2.0)
+            .try_init(&device)
+            .unwrap()
+            .load_record(plain.into_record());
+        let value: f32 = scaled
+            .forward_observations(ObservationBatch::Vector(states))
+            .into_scalar();
+        assert!((value - (0.5 + 2.0 * raw)).abs() < 1e-5, "{raw} -> {value}");
+        let image_net = ValueNetworkConfig::new(3, 8, 8).try_init(&device).unwrap();
+        assert_eq!(image_net.vector_dim(), None);
+    }
+
+    #[test]
+    fn an_mlp_with_an_image_size_or_a_planner_is_an_error() {
+        let mlp = Some(ValueMlpConfig::new(4));
+        let with_image = ValueNetworkConfig::new(3, 8, 8).with_mlp(mlp.clone());
+        let with_planner = ValueNetworkConfig::for_vectors(ValueMlpConfig::new(4))
+            .with_planner(Some(ValuePlannerConfig::new()));
+        for config in [with_image, with_planner] {
+            let error = config.try_init(&device()).unwrap_err();
+            assert!(error.contains("not both"), "{error}");
+        }
     }
 
     #[test]
