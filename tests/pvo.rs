@@ -163,16 +163,15 @@ fn bad_inputs_are_clear_errors() {
     )
     .unwrap();
     assert_eq!(vectors.space, ObservationSpace::Vector { dim: 1 });
-    let error = train_value_network(
-        &vectors,
-        &PvoConfig::default(),
-        &plan(dir.path()),
-        0,
-        &device,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(error.contains("image"), "{error}");
+    // Vectors train an MLP (tests/pvo_vectors.rs), on which the picture augmentations mean nothing.
+    let shifted = PvoConfig {
+        shift_augmentation: true,
+        ..PvoConfig::default()
+    };
+    let error = train_value_network(&vectors, &shifted, &plan(dir.path()), 0, &device)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("shift_augmentation"), "{error}");
 }
 
 #[test]

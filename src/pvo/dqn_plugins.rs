@@ -2,7 +2,7 @@
 //! Both compute values in batch on the device: the target from the sampled replay batch, the
 //! shaping once per stored transition.
 
-use super::network_values::input_space;
+use super::network_values::{describe, input_space};
 use crate::dqn::{BootstrapTarget, RewardSource};
 use crate::rl::replay::TransitionBatch;
 use crate::{Error, Result};
@@ -10,7 +10,7 @@ use burn::prelude::*;
 use perceptual_goals_envs::ObservationSpace;
 use perceptual_goals_models::{ObservationBatch, QNetwork, ValueNetwork};
 
-/// An inference copy of a value network, checked against the environment's images.
+/// An inference copy of a value network, checked against the environment's observations.
 #[derive(Debug, Clone)]
 struct Values {
     network: ValueNetwork,
@@ -18,10 +18,12 @@ struct Values {
 
 impl Values {
     fn new(network: &ValueNetwork, space: ObservationSpace) -> Result<Self> {
-        if space != input_space(network) {
-            let (channels, height, width) = network.input_size();
+        let takes = input_space(network);
+        if space != takes {
             return Err(Error::Config(format!(
-                "the value network takes {height}x{width}x{channels} images, the environment gives {space:?}"
+                "the value network takes {}, the environment gives {}",
+                describe(takes),
+                describe(space)
             )));
         }
         Ok(Self {
@@ -29,11 +31,10 @@ impl Values {
         })
     }
 
+    /// Their values; the replay buffer holds the environment's observations, checked on
+    /// construction to be what the network takes.
     fn of(&self, observations: &ObservationBatch) -> Tensor<1> {
-        match observations {
-            ObservationBatch::Image(images) => self.network.forward(images.clone()),
-            ObservationBatch::Vector(_) => unreachable!("checked to be images on construction"),
-        }
+        self.network.forward_observations(observations.clone())
     }
 }
 
@@ -57,7 +58,7 @@ pub struct PvoValueTarget {
 }
 
 impl PvoValueTarget {
-    /// An error if `value` was built for other images than the environment's `space`.
+    /// An error if `value` was built for other observations than the environment's `space`.
     pub fn new(value: &ValueNetwork, space: ObservationSpace) -> Result<Self> {
         Ok(Self {
             values: Values::new(value, space)?,

@@ -67,10 +67,18 @@ pub struct PvoConfig {
     /// discount is set to `gamma`.
     #[serde(default)]
     pub planner: Option<ValuePlannerConfig>,
+    /// Hidden widths of the value MLP that takes the place of the convolutions when the
+    /// demonstrations are vectors (the image settings above then go unused).
+    #[serde(default = "mlp_widths")]
+    pub mlp_hidden: Vec<usize>,
 }
 
 fn two_thousand() -> usize {
     2_000
+}
+
+fn mlp_widths() -> Vec<usize> {
+    vec![64, 64]
 }
 
 fn appendix_kernels() -> [usize; 5] {
@@ -91,6 +99,7 @@ impl Default for PvoConfig {
             shift_augmentation: false,
             symmetry_augmentation: false,
             planner: None,
+            mlp_hidden: mlp_widths(),
         }
     }
 }

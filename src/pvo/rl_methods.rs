@@ -1,6 +1,6 @@
 //! PVO step 2 as DQN (§6.3.2): the sparse task reward, the learned value as the bootstrap
 //! target (PVO value), or the value as a potential-based shaping reward (PVO shaping), in any
-//! environment with image observations.
+//! environment whose observations the value network takes (images or vectors).
 
 use super::{PvoShaping, PvoValueTarget, value_spread};
 use crate::Result;

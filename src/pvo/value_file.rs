@@ -30,6 +30,8 @@ pub fn load_value_network(dir: &Path, device: &Device) -> Result<ValueNetwork> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use burn::tensor::Distribution;
+    use perceptual_goals_models::{ObservationBatch, ValueMlpConfig};
 
     #[test]
     fn a_saved_network_reloads_with_the_same_values() {
@@ -41,23 +43,58 @@ mod tests {
         let planner = convolutional
             .clone()
             .with_planner(Some(perceptual_goals_models::ValuePlannerConfig::new()));
+        let mlp = ValueNetworkConfig::for_vectors(ValueMlpConfig::new(6).with_hidden(vec![5, 7]))
+            .with_value_offset(0.7)
+            .with_value_scale(0.1);
         let images =
-            Tensor::<4>::random([2, 3, 9, 9], burn::tensor::Distribution::Default, &device);
+            ObservationBatch::Image(Tensor::random([2, 3, 9, 9], Distribution::Default, &device));
+        let vectors =
+            ObservationBatch::Vector(Tensor::random([2, 6], Distribution::Default, &device));
         let dir = tempfile::tempdir().unwrap();
-        for config in [convolutional, planner] {
+        for (config, observations) in [
+            (convolutional, images.clone()),
+            (planner.clone(), images),
+            (mlp.clone(), vectors),
+        ] {
             let network = config.try_init(&device).unwrap();
-            let before: Vec<f32> = network.forward(images.clone()).into_data().iter().collect();
+            let values = |network: &ValueNetwork| -> Vec<f32> {
+                let values = network.forward_observations(observations.clone());
+                values.into_data().iter().collect()
+            };
+            let before = values(&network);
             save_value_network(&network, dir.path()).unwrap();
             let loaded = load_value_network(dir.path(), &device).unwrap();
             assert_eq!(loaded.planner().is_some(), config.planner.is_some());
-            let after: Vec<f32> = loaded.forward(images.clone()).into_data().iter().collect();
-            assert_eq!(before, after);
+            assert_eq!(
+                loaded.vector_dim(),
+                config.mlp.as_ref().map(|m| m.input_dim)
+            );
+            assert_eq!(before, values(&loaded));
         }
+
+        // The parameters of one kind of network do not load into another.
+        let planner_dir = tempfile::tempdir().unwrap();
+        save_value_network(&planner.try_init(&device).unwrap(), planner_dir.path()).unwrap();
+        std::fs::copy(
+            dir.path().join(CONFIG_FILE),
+            planner_dir.path().join(CONFIG_FILE),
+        )
+        .unwrap();
+        assert!(load_value_network(planner_dir.path(), &device).is_err());
 
         std::fs::write(dir.path().join(CONFIG_FILE), "{}").unwrap();
         let error = load_value_network(dir.path(), &device)
             .unwrap_err()
             .to_string();
         assert!(error.contains(CONFIG_FILE), "{error}");
+    }
+
+    #[test]
+    fn a_configuration_saved_before_vector_networks_loads_as_an_image_network() {
+        let saved = r#"{"channels":3,"height":9,"width":9,"filters":[4,4,4,4,4],
+            "kernels":[16,8,4,2,1],"hidden":32,"negative_slope":0.2,"value_offset":0.0,
+            "value_scale":1.0,"planner":null}"#;
+        let config: ValueNetworkConfig = serde_json::from_str(saved).unwrap();
+        assert_eq!(config.mlp, None);
     }
 }

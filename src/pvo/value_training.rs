@@ -17,7 +17,7 @@ use burn::data::dataloader::batcher::Batcher;
 use burn::prelude::*;
 use burn::train::Learner;
 use perceptual_goals_envs::{Observation, ObservationSpace};
-use perceptual_goals_models::{ObservationBatch, ValueNetwork, ValueNetworkConfig};
+use perceptual_goals_models::{ObservationBatch, ValueMlpConfig, ValueNetwork, ValueNetworkConfig};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use std::borrow::Cow;
@@ -34,10 +34,10 @@ struct ValueSample {
     symmetry: Option<u8>,
 }
 
-/// A batch of images `[batch, channels, height, width]` and their targets `[batch]`.
+/// A batch of observations (vectors or images) and their targets `[batch]`.
 #[derive(Debug, Clone)]
 pub struct ValueBatch {
-    pub images: Tensor<4>,
+    pub observations: ObservationBatch,
     pub targets: Tensor<1>,
 }
 
@@ -72,15 +72,14 @@ impl ValueBatcher {
 impl Batcher<ValueSample, ValueBatch> for ValueBatcher {
     fn batch(&self, items: Vec<ValueSample>, device: &Device) -> ValueBatch {
         let observations: Vec<_> = items.iter().map(|i| self.observation(i)).collect();
-        let Some(ObservationBatch::Image(images)) =
-            stack(observations.iter().map(|o| &**o), self.space, device)
+        let Some(observations) = stack(observations.iter().map(|o| &**o), self.space, device)
         else {
-            unreachable!("every observation was checked to be an image of one size");
+            unreachable!("the demonstrations were checked to share one observation space");
         };
         let targets: Vec<f32> = items.iter().map(|i| i.target).collect();
         let n = targets.len();
         ValueBatch {
-            images,
+            observations,
             targets: Tensor::from_data(TensorData::new(targets, [n]), device),
         }
     }
@@ -96,7 +95,7 @@ impl ValueModel {
     /// Mean squared error in units of the targets' spread, so its scale is the same for any
     /// gamma and episode length.
     fn loss(&self, batch: ValueBatch) -> Tensor<1> {
-        (self.network.forward(batch.images) - batch.targets)
+        (self.network.forward_observations(batch.observations) - batch.targets)
             .div_scalar(self.network.config().value_scale)
             .powf_scalar(2.0)
             .mean()
@@ -173,7 +172,7 @@ fn probe_spearman(network: &ValueNetwork, probe: &ValueBatch) -> f64 {
     let targets: Vec<f64> = probe.targets.clone().into_data().iter::<f64>().collect();
     let values: Vec<f64> = network
         .valid()
-        .forward(probe.images.clone().inner())
+        .forward_observations(probe.observations.clone().inner())
         .into_data()
         .iter::<f64>()
         .collect();
@@ -205,8 +204,45 @@ fn ranked_initial_planners(
     Ok(scored.into_iter().map(|(_, network)| network).collect())
 }
 
-/// Trains a value network on observation-only image demonstrations (each episode's last
-/// observation taken as its goal) for `config.steps` gradient steps; returns it for inference.
+/// The value network for observations of `space`, before its targets' offset and scale: the
+/// MLP for vectors, on which the picture augmentations and the planner mean nothing.
+fn network_config(space: ObservationSpace, config: &PvoConfig) -> Result<ValueNetworkConfig> {
+    match space {
+        ObservationSpace::Vector { dim } => {
+            let picture_only = [
+                ("shift_augmentation", config.shift_augmentation),
+                ("symmetry_augmentation", config.symmetry_augmentation),
+                ("planner", config.planner.is_some()),
+            ];
+            if let Some((name, _)) = picture_only.iter().find(|(_, on)| *on) {
+                return Err(Error::Config(format!(
+                    "PVO's {name} is for pictures; the demonstrations are vectors of {dim} values"
+                )));
+            }
+            Ok(ValueNetworkConfig::for_vectors(
+                ValueMlpConfig::new(dim).with_hidden(config.mlp_hidden.clone()),
+            ))
+        }
+        ObservationSpace::Image {
+            height,
+            width,
+            channels,
+        } => Ok(ValueNetworkConfig::new(channels, height, width)
+            .with_filters(config.filters)
+            .with_kernels(config.kernels)
+            .with_planner(
+                config
+                    .planner
+                    .clone()
+                    .map(|planner| planner.with_discount(config.gamma as f32)),
+            )),
+    }
+}
+
+/// Trains a value network on observation-only demonstrations (each episode's last observation
+/// taken as its goal) for `config.steps` gradient steps; returns it for inference. Images train
+/// A.3's network (or the planner), vectors an MLP of `config.mlp_hidden` widths; the picture
+/// augmentations and the planner are errors on vectors.
 ///
 /// The steps are one pass over samples drawn up front, cut into epochs of at most
 /// `config.steps_per_epoch`: with checkpoints in `plan`, a resumed training continues after its last
@@ -219,16 +255,7 @@ pub fn train_value_network(
     device: &Device,
 ) -> Result<ValueNetwork> {
     config.validate()?;
-    let ObservationSpace::Image {
-        height,
-        width,
-        channels,
-    } = demos.space
-    else {
-        return Err(Error::Config(
-            "PVO's value network takes image observations".into(),
-        ));
-    };
+    let network_config = network_config(demos.space, config)?;
     let targets = demos
         .episodes
         .iter()
@@ -263,17 +290,9 @@ pub fn train_value_network(
         space: demos.space,
     };
     let device = device.clone().autodiff();
-    let network_config = ValueNetworkConfig::new(channels, height, width)
-        .with_filters(config.filters)
-        .with_kernels(config.kernels)
+    let network_config = network_config
         .with_value_offset(offset)
-        .with_value_scale(scale)
-        .with_planner(
-            config
-                .planner
-                .clone()
-                .map(|planner| planner.with_discount(config.gamma as f32)),
-        );
+        .with_value_scale(scale);
     // The samples already are Algorithm 2's random draws: one pass over them in order is
     // `steps` steps.
     let fit = |network: ValueNetwork, plan: &TrainingPlan| -> Result<ValueNetwork> {
