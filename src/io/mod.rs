@@ -1,5 +1,6 @@
 //! Files a run reads and writes: atomic writes (a crash leaves the old file or the new one),
-//! saved networks, run outputs (metrics, configs) and TOML configuration files.
+//! saved networks, run outputs (metrics, configs), TOML configuration files, and where a run's
+//! code came from.
 
 pub mod atomic;
 pub mod config_file;
@@ -7,3 +8,4 @@ pub mod csv_table;
 pub mod module_file;
 pub mod provenance;
 pub mod run_output;
+pub mod same_code;

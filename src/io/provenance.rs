@@ -97,7 +97,7 @@ impl Provenance {
             commit,
             dirty,
             cpu: Cpu::detect(),
-            date: utc_timestamp(std::time::SystemTime::now()),
+            date: utc_now(),
         }
     }
 
@@ -122,6 +122,11 @@ impl Provenance {
 
 fn short(commit: &str) -> &str {
     &commit[..commit.len().min(10)]
+}
+
+/// The UTC day and time now, `2026-12-25T07:45:14Z`.
+pub fn utc_now() -> String {
+    utc_timestamp(std::time::SystemTime::now())
 }
 
 /// `time` as an ISO-8601 UTC timestamp to the second.
