@@ -21,6 +21,10 @@ pub enum Error {
     Diverged(String),
     #[error("{0}")]
     Model(String),
+    /// A unit of a full run was not started because its estimate passes the stretch's time
+    /// budget: the run stops here, every finished unit recorded.
+    #[error("unit {unit} would end past the time budget")]
+    OutOfBudget { unit: String },
 }
 
 impl Error {

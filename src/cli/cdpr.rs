@@ -112,7 +112,7 @@ fn train(args: TrainArgs) -> anyhow::Result<()> {
     }))?;
     let mut ctx = RunContext::new(out.dir(), &device);
     ctx.report.heading(1, &format!("CDPR for {domain} goals"));
-    let units = UnitStore::open(out.path("units"), false)?;
+    let units = UnitStore::open(out.path("units"), &ctx, &experiment)?;
     let result = domain_reward(&experiment, domain, experiment.seed, &units, &mut ctx)?;
     ctx.report.write(&out.path("report.md"))?;
     out.write_summary(&Summary {

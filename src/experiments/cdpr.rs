@@ -2,6 +2,8 @@
 //! mazes and goal samples, scored on unseen ones (`room_accuracy`, Fig. 16's heat maps), then
 //! DQN on two unseen mazes with the learned rewards against the standard one (Fig. 17).
 
+use super::estimates;
+use super::plan::PlannedUnit;
 use super::split::EvalSplit;
 use super::units::{UnitStore, seeded_name};
 use super::{
@@ -266,16 +268,7 @@ pub fn domain_reward(
     save_module(&translator, &dir.join("ifo_translator.bpk"))?;
     let (cdpr, ifo) = (Cdpr::new(&towers), Ifo::new(&translator));
     report.heading(3, &format!("{domain} goals"));
-    let split = experiment.split.levels();
-    let unseen = Unseen {
-        goals: GoalBank::new(
-            domain,
-            split,
-            experiment.accuracy_samples,
-            config.rooms.image_side(),
-        ),
-        mazes: level_mazes(&config.rooms, split, experiment.accuracy_mazes)?,
-    };
+    let unseen = Unseen::of(experiment, domain)?;
     let heat_maps = seed == experiment.first_seed();
     let room_accuracy = score_reward("CDPR", &cdpr, &unseen, experiment, domain, heat_maps, ctx)?;
     let ifo_room_accuracy = score_reward("IFO", &ifo, &unseen, experiment, domain, heat_maps, ctx)?;
@@ -288,10 +281,70 @@ pub fn domain_reward(
     })
 }
 
+/// `room_accuracy` of `domain`'s CDPR and IFO trained with a seed other than the experiment's
+/// first: each training is a unit that records its accuracy and keeps no network, since only
+/// the first seed's rewards serve the DQN runs (and a full run commits only their networks).
+fn further_seed_accuracies(
+    experiment: &CdprExperiment,
+    domain: GoalDomain,
+    seed: u64,
+    units: &UnitStore,
+    ctx: &mut RunContext,
+) -> Result<(f64, f64)> {
+    let (out, device, _) = ctx.parts();
+    let seeded = |name: String| seeded_name(&name, seed, experiment.first_seed());
+    let dir = out.join("cdpr").join(seeded(domain.name().to_string()));
+    let config = &experiment.cdpr;
+    let unseen = Unseen::of(experiment, domain)?;
+    let cdpr = units.once(&seeded(format!("towers_{domain}")), || {
+        let plan = one_epoch_plan(&dir.join("learner"));
+        let towers = train_cdpr(domain, config, &plan, seed, device)?;
+        score_reward(
+            "CDPR",
+            &Cdpr::new(&towers),
+            &unseen,
+            experiment,
+            domain,
+            false,
+            ctx,
+        )
+    })?;
+    let ifo = units.once(&seeded(format!("ifo_translator_{domain}")), || {
+        let plan = one_epoch_plan(&dir.join("ifo_learner"));
+        let translator = train_ifo(domain, config, &plan, seed, device)?;
+        score_reward(
+            "IFO",
+            &Ifo::new(&translator),
+            &unseen,
+            experiment,
+            domain,
+            false,
+            ctx,
+        )
+    })?;
+    Ok((cdpr, ifo))
+}
+
 /// The unseen mazes and goal samples both rewards of a domain are scored on.
 struct Unseen {
     goals: GoalBank,
     mazes: Vec<RoomsMaze>,
+}
+
+impl Unseen {
+    /// Those of `domain` in the experiment's split.
+    fn of(experiment: &CdprExperiment, domain: GoalDomain) -> Result<Self> {
+        let (rooms, split) = (&experiment.cdpr.rooms, experiment.split.levels());
+        Ok(Self {
+            goals: GoalBank::new(
+                domain,
+                split,
+                experiment.accuracy_samples,
+                rooms.image_side(),
+            ),
+            mazes: level_mazes(rooms, split, experiment.accuracy_mazes)?,
+        })
+    }
 }
 
 /// `room_accuracy` of `reward`, and with `heat_maps` its heat maps of the evaluation goals,
@@ -582,12 +635,7 @@ fn rl_runs(
             RewardChoice::Standard => None,
             RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
         };
-        let id = format!(
-            "rl_{}_goal{}_seed{}",
-            name(job.reward),
-            job.goal + 1,
-            job.seed
-        );
+        let id = rl_unit(&name(job.reward), job.goal, job.seed);
         units.once(&id, || {
             let outcome = rl_run(
                 experiment,
@@ -603,36 +651,95 @@ fn rl_runs(
     Ok((jobs, runs))
 }
 
+/// Every (domain, seed) the rewards train with, the first seed's first.
+fn reward_jobs(experiment: &CdprExperiment) -> Vec<(GoalDomain, u64)> {
+    let first = experiment.first_seed();
+    (first..first + experiment.reward_seeds as u64)
+        .flat_map(|seed| GoalDomain::ALL.map(|domain| (domain, seed)))
+        .collect()
+}
+
+/// The unit of a DQN run with the reward named `reward` on goal `goal` (counted from 0).
+fn rl_unit(reward: &str, goal: usize, seed: u64) -> String {
+    format!("rl_{reward}_goal{}_seed{seed}", goal + 1)
+}
+
+/// The units of a run, in the order it runs them: each (seed, domain)'s towers then IFO
+/// translator, then the DQN runs goal by goal, reward by reward, with the first seed's rewards.
+pub fn planned_units(experiment: &CdprExperiment) -> Vec<PlannedUnit> {
+    let seconds = estimates::cdpr_training(experiment.cdpr.steps);
+    let mut units = Vec::new();
+    for (domain, seed) in reward_jobs(experiment) {
+        let seeded = |name: String| seeded_name(&name, seed, experiment.first_seed());
+        units.push(PlannedUnit::new(
+            seeded(format!("towers_{domain}")),
+            "CDPR towers",
+            Vec::new(),
+            seconds,
+        ));
+        units.push(PlannedUnit::new(
+            seeded(format!("ifo_translator_{domain}")),
+            "IFO translator",
+            Vec::new(),
+            seconds,
+        ));
+    }
+    let mut rewards = vec![("standard".to_string(), Vec::new())];
+    for domain in GoalDomain::ALL {
+        rewards.push((domain.name().to_string(), vec![format!("towers_{domain}")]));
+        rewards.push((
+            format!("ifo_{domain}"),
+            vec![format!("ifo_translator_{domain}")],
+        ));
+    }
+    let seconds = estimates::rooms_dqn(experiment.dqn.total_env_steps);
+    for goal in 0..experiment.goals.len() {
+        for (reward, needs) in &rewards {
+            for i in 0..experiment.seeds as u64 {
+                let id = rl_unit(reward, goal, experiment.first_seed() + i);
+                units.push(PlannedUnit::new(
+                    id,
+                    "DQN on a rooms maze",
+                    needs.clone(),
+                    seconds,
+                ));
+            }
+        }
+    }
+    units
+}
+
 /// The whole chapter: both domains' rewards, then RL with them; `summary.json`'s `cdpr` object.
 pub fn run(experiment: &CdprExperiment, ctx: &mut RunContext) -> Result<CdprSummary> {
     if experiment.reward_seeds == 0 {
         return Err(Error::Config("CDPR needs reward_seeds >= 1".into()));
     }
-    let resume = ctx.resume;
+    // Each training and each DQN run is a unit: a resumed reproduction keeps those that finished.
+    let units = UnitStore::open(ctx.out.join("cdpr").join("units"), ctx, experiment)?;
     let (out, device, report) = ctx.parts();
     report.heading(2, "CDPR: cross-domain perceptual rewards (chapter 5)");
     // The trainings share nothing, so they run side by side: one CDPR's steps keep only about
     // 1.2 of the two cores busy. The first seed's come first: the report shows them.
-    // Each training and each DQN run is a unit: a resumed reproduction keeps those that finished.
-    let units = UnitStore::open(out.join("cdpr").join("units"), resume)?;
     let first = experiment.first_seed();
-    let jobs: Vec<(GoalDomain, u64)> = (first..first + experiment.reward_seeds as u64)
-        .flat_map(|seed| GoalDomain::ALL.map(|domain| (domain, seed)))
-        .collect();
+    let jobs = reward_jobs(experiment);
     let domains = parallel_map(&jobs, experiment.workers, |&(domain, seed)| {
         let mut worker = RunContext::new(out, device);
+        if seed != first {
+            let accuracies =
+                further_seed_accuracies(experiment, domain, seed, &units, &mut worker)?;
+            return Ok((accuracies, None));
+        }
         let result = domain_reward(experiment, domain, seed, &units, &mut worker)?;
-        Ok((result, worker.report))
+        let accuracies = (result.room_accuracy, result.ifo_room_accuracy);
+        Ok((accuracies, Some((result, worker.report))))
     })?;
     let mut per_seed: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut trained = Vec::new();
-    for ((_, seed), (result, section)) in jobs.iter().zip(domains) {
-        let (cdpr, ifo) = per_seed
-            .entry(result.domain.name().to_string())
-            .or_default();
-        cdpr.push(result.room_accuracy);
-        ifo.push(result.ifo_room_accuracy);
-        if *seed == first {
+    for ((domain, _), ((cdpr_accuracy, ifo_accuracy), first_seed)) in jobs.iter().zip(domains) {
+        let (cdpr, ifo) = per_seed.entry(domain.name().to_string()).or_default();
+        cdpr.push(cdpr_accuracy);
+        ifo.push(ifo_accuracy);
+        if let Some((result, section)) = first_seed {
             report.append(section);
             trained.push(result);
         }
@@ -741,12 +848,15 @@ mod tests {
     fn a_resumed_run_keeps_its_finished_units_and_gives_the_same_figures() {
         let experiment = tiny();
         // A trained reward is recomputed alone; the DQN runs that used it are kept.
-        let recorded =
-            assert_a_resume_redoes_only_a_dropped_unit("cdpr/units", "towers_speech", |ctx| {
-                run(&experiment, ctx)
-            });
-        // Per domain and reward seed the towers and IFO's translator (a record and a network
-        // each); a DQN run per goal and reward (standard, 2 CDPRs, 2 IFOs).
-        assert_eq!(recorded, 2 * 2 * 2 * 2 + 2 * 5);
+        let recorded = assert_a_resume_redoes_only_a_dropped_unit(
+            "cdpr/units",
+            "towers_speech",
+            &planned_units(&experiment),
+            |ctx| run(&experiment, ctx),
+        );
+        // Per domain the first seed's towers and IFO translator (a record and a network each)
+        // and the second seed's (a record each, their accuracy); a DQN run per goal and reward
+        // (standard, 2 CDPRs, 2 IFOs).
+        assert_eq!(recorded, 2 * (2 * 2 + 2) + 2 * 5);
     }
 }

@@ -2,12 +2,14 @@
 //! CartPole-v1 and Acrobot-v1, from a noisy (25% random actions) and a near-optimal expert
 //! (Fig. 26), and the |Z| sweep (Fig. 27).
 
+use super::estimates;
+use super::plan::PlannedUnit;
 use super::report::cell;
 use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, final_mean, final_returns, mean_curve, parallel_map};
 use crate::data::{Demonstrations, dataset_dir, record_demonstrations};
-use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ};
+use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ, build_network};
 use crate::figures::plot::{Curve, Reference, bars, learning_curves};
 use crate::imitation::bc::{BcConfig, train_bc};
 use crate::imitation::bco::{BcoConfig, train_bco};
@@ -22,7 +24,7 @@ use crate::train::learner::{Dashboard, StepProgress, TrainingPlan, last_checkpoi
 use crate::{Error, Result};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, make};
-use perceptual_goals_models::LatentPolicyNetwork;
+use perceptual_goals_models::{LatentPolicyNetwork, QNetwork};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -167,14 +169,14 @@ fn env_factory(name: &str) -> impl Fn() -> Box<dyn Env> + Sync + '_ {
     move || make(name).expect("the environment was made once already")
 }
 
-/// A DQN expert with the environment's default configuration, trained with `seed` to its
-/// solved return (CartPole: to its maximum).
+/// A DQN expert's network with the environment's default configuration, trained with `seed`
+/// to its solved return (CartPole: to its maximum).
 fn train_expert(
     env_name: &str,
     env_steps: Option<usize>,
     seed: u64,
     device: &Device,
-) -> Result<Greedy<perceptual_goals_models::QNetwork>> {
+) -> Result<QNetwork> {
     let make_env = env_factory(env_name);
     let mut env = make_env();
     let spec = env.spec();
@@ -204,7 +206,41 @@ fn train_expert(
         "  expert for {env_name}: greedy return {:.1} after {} env steps",
         point.eval_return_mean, point.env_steps
     );
-    Ok(Greedy::new(&network, spec.observation, device))
+    Ok(network)
+}
+
+/// An untrained network of the expert's configuration, to load a kept expert into.
+fn fresh_expert(env_name: &str, device: &Device) -> Result<QNetwork> {
+    let spec = make(env_name)?.spec();
+    build_network(&DqnConfig::for_env(env_name)?.network, &spec, device)
+}
+
+/// A regime's demonstrations: `demo_transitions` or more from `expert` with `share` random
+/// actions, saved into `dir/demos`. The same expert gives the same demonstrations.
+fn record_regime(
+    experiment: &IlpoExperiment,
+    env_name: &str,
+    expert: &QNetwork,
+    share: f64,
+    dir: &Path,
+    device: &Device,
+) -> Result<Demonstrations> {
+    let mut env = make(env_name)?;
+    let mut policy = Greedy::new(expert, env.spec().observation, device);
+    let demos = record_demonstrations(
+        env.as_mut(),
+        &mut policy,
+        1,
+        experiment.demo_transitions,
+        share,
+        experiment.split.seed(1),
+    )?;
+    dataset_dir::save(
+        &demos,
+        &dir.join("demos"),
+        json!({"policy": "dqn expert", "random_action_share": share}),
+    )?;
+    Ok(demos)
 }
 
 /// A trained step-1 network, how it uses its latents on the demonstrations, and its training's
@@ -330,8 +366,14 @@ struct References {
     random: f64,
 }
 
-/// [`prepare`], or what it recorded for `env_name` before: the demonstrations on disk and the
-/// reference lines.
+/// The unit of `env_name`'s expert, demonstrations and reference lines.
+fn references_unit(env_name: &str) -> String {
+    format!("{env_name}_references")
+}
+
+/// [`prepare`], or what it recorded for `env_name` before: the expert, the reference lines and
+/// the demonstrations, recorded again from the expert where they are not on disk (a full run
+/// commits the expert, not its demonstrations).
 fn prepare_once(
     experiment: &IlpoExperiment,
     env_name: &str,
@@ -339,13 +381,16 @@ fn prepare_once(
     units: &UnitStore,
     device: &Device,
 ) -> Result<Vec<Setting>> {
-    let id = format!("{env_name}_references");
-    if let Some(recorded) = units.finished::<Vec<References>>(&id)? {
+    let id = references_unit(env_name);
+    let fresh = fresh_expert(env_name, device)?;
+    if let Some((recorded, expert)) =
+        units.finished_with_network::<Vec<References>, _>(&id, fresh)?
+    {
         return recorded
             .into_iter()
             .map(|r| {
                 let dir = root.join("ilpo").join(env_name).join(&r.regime);
-                let demos = dataset_dir::load_with_actions(&dir.join("demos"))?;
+                let demos = kept_demonstrations(experiment, env_name, &r, &dir, &expert, device)?;
                 Ok(Setting {
                     env_name: env_name.to_string(),
                     regime: r.regime,
@@ -360,7 +405,8 @@ fn prepare_once(
             })
             .collect();
     }
-    let settings = prepare(experiment, env_name, root, device)?;
+    let started = units.begin(&id)?;
+    let (settings, expert) = prepare(experiment, env_name, root, device)?;
     let references: Vec<References> = settings
         .iter()
         .map(|s| References {
@@ -371,22 +417,66 @@ fn prepare_once(
             random: s.random,
         })
         .collect();
-    units.record(&id, &references)?;
+    units.record_with_network(started, &references, &expert)?;
     Ok(settings)
 }
 
+/// A kept regime's demonstrations: those in `dir/demos`, or else the ones `expert` records
+/// again, which must have the mean return the unit recorded.
+fn kept_demonstrations(
+    experiment: &IlpoExperiment,
+    env_name: &str,
+    references: &References,
+    dir: &Path,
+    expert: &QNetwork,
+    device: &Device,
+) -> Result<Demonstrations> {
+    if dir.join("demos").exists() {
+        return dataset_dir::load_with_actions(&dir.join("demos"));
+    }
+    let share = experiment
+        .regimes
+        .iter()
+        .find(|(regime, _)| *regime == references.regime)
+        .map(|(_, share)| *share)
+        .ok_or_else(|| {
+            Error::Config(format!(
+                "{env_name}'s references name regime {}, which the settings do not",
+                references.regime
+            ))
+        })?;
+    let demos = record_regime(experiment, env_name, expert, share, dir, device)?;
+    let demo = demos.mean_return();
+    if demo != Some(references.demo) {
+        return Err(Error::data(
+            dir.join("demos"),
+            format!(
+                "recorded again from the kept expert, the demonstrations' mean return is {demo:?}, \
+                 not the {} recorded with them: the expert or the environment changed",
+                references.demo
+            ),
+        ));
+    }
+    println!(
+        "  {env_name} {}: demonstrations recorded again from the kept expert",
+        references.regime
+    );
+    Ok(demos)
+}
+
 /// Trains the environment's expert, records each regime's demonstrations and measures the
-/// demonstration, BC and random reference lines.
+/// demonstration, BC and random reference lines; returns them with the expert.
 fn prepare(
     experiment: &IlpoExperiment,
     env_name: &str,
     root: &Path,
     device: &Device,
-) -> Result<Vec<Setting>> {
+) -> Result<(Vec<Setting>, QNetwork)> {
     // The fixed seeds of the validation split, moved with it.
     let seed = |validation_seed| experiment.split.seed(validation_seed);
-    let mut expert = train_expert(env_name, experiment.expert_env_steps, seed(0), device)?;
+    let network = train_expert(env_name, experiment.expert_env_steps, seed(0), device)?;
     let make_env = env_factory(env_name);
+    let mut expert = Greedy::new(&network, make_env().spec().observation, device);
     let expert_return = evaluate(
         &make_env,
         &mut expert,
@@ -398,20 +488,7 @@ fn prepare(
     let mut settings = Vec::new();
     for (regime, share) in &experiment.regimes {
         let dir = root.join("ilpo").join(env_name).join(regime);
-        let mut env = make_env();
-        let demos = record_demonstrations(
-            env.as_mut(),
-            &mut expert,
-            1,
-            experiment.demo_transitions,
-            *share,
-            seed(1),
-        )?;
-        dataset_dir::save(
-            &demos,
-            &dir.join("demos"),
-            json!({"policy": "dqn expert", "random_action_share": share}),
-        )?;
+        let demos = record_regime(experiment, env_name, &network, *share, &dir, device)?;
         let demo = demos
             .mean_return()
             .expect("recorded episodes carry returns");
@@ -453,7 +530,7 @@ fn prepare(
             random,
         });
     }
-    Ok(settings)
+    Ok((settings, network))
 }
 
 /// One ILPO run, and the step-1 training it uses: `latents: None` is the main configuration's
@@ -597,6 +674,7 @@ fn run_pool(
                 seconds_per_epoch: record.seconds_per_epoch,
             });
         }
+        let started = units.begin(&id)?;
         let model = train_latent_model(
             s,
             &config,
@@ -609,7 +687,7 @@ fn run_pool(
             usage: model.usage.clone(),
             seconds_per_epoch: model.seconds_per_epoch,
         };
-        units.record_with_network(&id, &record, &model.network)?;
+        units.record_with_network(started, &record, &model.network)?;
         Ok(model)
     })?;
     let mut jobs: Vec<Job> = runs
@@ -645,7 +723,7 @@ fn run_pool(
         }
         Job::Bco { setting, seed } => {
             let s = &settings[setting];
-            let id = format!("{}_bco_setting{setting}_seed{seed}", s.env_name);
+            let id = bco_unit(&s.env_name, setting, seed);
             let curve = units.once(&id, || {
                 let make_env = env_factory(&s.env_name);
                 let mut env = make_env();
@@ -664,6 +742,72 @@ fn run_pool(
         }
     })?;
     Ok((jobs, results))
+}
+
+/// The unit of a BCO run.
+fn bco_unit(env_name: &str, setting: usize, seed: u64) -> String {
+    format!("{env_name}_bco_setting{setting}_seed{seed}")
+}
+
+/// The units of a run, in the order it runs them: each environment's expert, demonstrations
+/// and reference lines (side by side), then environment by environment its step-1 networks,
+/// its BCO runs and its remappings.
+pub fn planned_units(experiment: &IlpoExperiment) -> Result<Vec<PlannedUnit>> {
+    let regimes = experiment.regimes.len();
+    let mut units: Vec<PlannedUnit> = experiment
+        .envs
+        .iter()
+        .map(|env| {
+            let bc = estimates::bc(experiment.bc.epochs, experiment.demo_transitions);
+            PlannedUnit::new(
+                references_unit(env),
+                "ILPO expert, demonstrations, BC and reference lines",
+                Vec::new(),
+                estimates::dqn_expert(env) + regimes as f64 * bc,
+            )
+        })
+        .collect();
+    let bco_iterations = experiment.bco.env_steps / experiment.bco.steps_per_iteration.max(1);
+    for env in &experiment.envs {
+        let runs = ilpo_runs(experiment, make(env)?.spec().num_actions(), regimes);
+        let references = vec![references_unit(env)];
+        let mut latent_jobs: Vec<IlpoRunKey> = Vec::new();
+        for run in &runs {
+            let job = latent_job_of(experiment, *run);
+            if !latent_jobs.contains(&job) {
+                latent_jobs.push(job);
+                let epochs = ilpo_config(experiment, env, job.latents).epochs;
+                let seconds = estimates::ilpo_step1(epochs, experiment.demo_transitions);
+                units.push(
+                    PlannedUnit::new(job.unit("step1", env), "ILPO step 1, vector", references.clone(), seconds)
+                        .whole("a cut training continues from its last epoch's checkpoint, but stops at no slice's end"),
+                );
+            }
+        }
+        for setting in 0..regimes {
+            for i in 0..experiment.seeds as u64 {
+                let seconds = estimates::bco(experiment.bco.gradient_steps, bco_iterations);
+                let id = bco_unit(env, setting, experiment.first_seed() + i);
+                units.push(PlannedUnit::new(
+                    id,
+                    "BCO run, vector",
+                    references.clone(),
+                    seconds,
+                ));
+            }
+        }
+        for run in &runs {
+            let step1 = latent_job_of(experiment, *run).unit("step1", env);
+            let seconds = estimates::ilpo_remap(experiment.ilpo.remap_env_steps);
+            units.push(PlannedUnit::new(
+                run.unit("ilpo", env),
+                "ILPO remapping, vector",
+                vec![step1],
+                seconds,
+            ));
+        }
+    }
+    Ok(units)
 }
 
 /// One regime's latent-usage histograms, curves (`curves.csv`) and return figure.
@@ -922,7 +1066,7 @@ pub fn run(
     ctx: &mut RunContext,
     finished: &mut dyn FnMut(&IlpoSummary) -> Result<()>,
 ) -> Result<IlpoSummary> {
-    let units = UnitStore::open(ctx.out.join("ilpo").join("units"), ctx.resume)?;
+    let units = UnitStore::open(ctx.out.join("ilpo").join("units"), ctx, experiment)?;
     let (root, device, report) = ctx.parts();
     let mut summary = IlpoSummary {
         split: experiment.split,
@@ -1176,6 +1320,10 @@ mod tests {
                 "missing {file}"
             );
         }
+        crate::experiments::plan::assert_recorded_units_are_planned(
+            &root.path().join("ilpo/units"),
+            &planned_units(&experiment).unwrap(),
+        );
         let curves =
             std::fs::read_to_string(root.path().join("ilpo/cartpole/noisy/curves.csv")).unwrap();
         assert_eq!(

@@ -1,16 +1,22 @@
 //! The dissertation's experiments, regenerated: each writes figures (PNG), a Markdown report
 //! section and the figures its issue names into a summary (`null` where a figure was not reached).
 
+pub mod budget;
 pub mod cdpr;
 mod claims;
+mod estimates;
+pub mod full_run;
 pub mod ilpo;
 mod parallel;
+pub mod pin;
+pub mod plan;
 pub mod platformer;
 pub mod prf;
 pub mod pvo;
 mod readme_table;
 mod report;
 pub mod split;
+pub mod unit_record;
 pub mod units;
 
 pub use claims::{CLAIMS_RULE, Claim, Verdict, check_claims, claims_table, write_claims};
@@ -36,6 +42,11 @@ pub struct RunContext<'a> {
     /// Whether the experiment continues a run in `out`, keeping the units of work it finished
     /// ([`units::UnitStore`]).
     pub resume: bool,
+    /// The full run, unit by unit, this run is a stretch of: its pin and time budget.
+    pub full: Option<std::sync::Arc<full_run::FullRun>>,
+    /// The slices the training about to run in this context may be cut into by the budget
+    /// ([`full_run::train_in_slices`]).
+    pub slices: Option<full_run::UnitSlices>,
 }
 
 impl<'a> RunContext<'a> {
@@ -46,6 +57,8 @@ impl<'a> RunContext<'a> {
             device,
             report: Report::default(),
             resume: false,
+            full: None,
+            slices: None,
         }
     }
 

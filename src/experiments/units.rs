@@ -1,15 +1,22 @@
 //! Units of an experiment's work (an expert and its demonstrations, a step-1 network, one seed's
 //! run) kept in its output directory as they finish, so that a resumed reproduction skips what
 //! was done instead of starting the experiment again. Each unit's files are written atomically,
-//! its record last: a unit is finished exactly when its record exists.
+//! its record last: a unit is finished exactly when its record exists. A record says how the
+//! unit ran ([`UnitRun`]): one with other settings, or a stale one in a full run, runs again.
 
+use super::RunContext;
+use super::full_run::{FullRun, UnitSlices};
+use super::unit_record::{UnitFile, UnitRun, read_unit_file, settings_hash};
 use crate::io::atomic::write_json;
 use crate::io::module_file::{load_module, save_module};
+use crate::io::provenance::{Provenance, utc_now};
 use crate::{Error, Result};
 use burn::module::Module;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
 
 /// `name` for an experiment's first seed `first`, `<name>_seed<N>` for another seed: the unit ids
 /// and folders of a training repeated over seeds, the first keeping the name it had alone.
@@ -25,18 +32,39 @@ pub fn seeded_name(name: &str, seed: u64, first: u64) -> String {
 pub struct UnitStore {
     dir: PathBuf,
     reuse: bool,
+    /// [`settings_hash`] of the experiment's settings, which every record carries.
+    settings: String,
+    /// The code and machine this process runs on.
+    provenance: Provenance,
+    full: Option<Arc<FullRun>>,
+}
+
+/// A unit that was let start: the start of its wall time.
+pub struct Started {
+    id: String,
+    at: Instant,
 }
 
 impl UnitStore {
-    /// The units under `dir`. With `reuse`, units recorded there before are taken as finished;
-    /// without it the directory is emptied first, so that no unit of an earlier run with other
-    /// settings can be mistaken for one of this run when it is resumed.
-    pub fn open(dir: PathBuf, reuse: bool) -> Result<Self> {
+    /// The units under `dir` of an experiment run with `settings` in `ctx`. When `ctx`
+    /// resumes, units recorded there before are taken as finished; otherwise the directory is
+    /// emptied first, so that no unit of an earlier run with other settings can be mistaken for
+    /// one of this run when it is resumed. In a full run (`ctx.full`) units start only as its
+    /// budget lets them.
+    pub fn open(dir: PathBuf, ctx: &RunContext, settings: &impl Serialize) -> Result<Self> {
+        let reuse = ctx.resume;
         if !reuse && dir.exists() {
             std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
         }
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        Ok(Self { dir, reuse })
+        let settings = serde_json::to_value(settings).map_err(|e| Error::Config(e.to_string()))?;
+        Ok(Self {
+            dir,
+            reuse,
+            settings: settings_hash(&settings),
+            provenance: Provenance::of_this_build(),
+            full: ctx.full.clone(),
+        })
     }
 
     fn record_path(&self, id: &str) -> PathBuf {
@@ -48,19 +76,47 @@ impl UnitStore {
         self.dir.join(format!("{id}.bpk"))
     }
 
-    /// Unit `id`'s record, if it finished before and this run reuses finished units.
+    /// Unit `id`'s record, if it finished before with these settings (and, in a full run, is
+    /// not stale) and this run reuses finished units.
     pub fn finished<T: DeserializeOwned>(&self, id: &str) -> Result<Option<T>> {
         if !self.reuse {
             return Ok(None);
         }
-        let path = self.record_path(id);
-        let Ok(text) = std::fs::read_to_string(&path) else {
+        let Some(file) = read_unit_file::<T>(&self.record_path(id))? else {
             return Ok(None);
         };
-        let record = serde_json::from_str(&text)
-            .map_err(|e| Error::data(&path, format!("not a finished unit's record: {e}")))?;
+        if file.run.settings != self.settings {
+            println!("unit {id}: recorded with other settings, runs again");
+            return Ok(None);
+        }
+        if let Some(stale) = self
+            .full
+            .as_ref()
+            .and_then(|full| full.rerun_because(&file.run.provenance))
+        {
+            println!("unit {id}: stale ({stale}), runs again");
+            return Ok(None);
+        }
         println!("unit {id}: finished before, kept");
-        Ok(Some(record))
+        Ok(Some(file.record))
+    }
+
+    /// Lets unit `id` start: in a full run with a budget, only if its estimate ends within it
+    /// ([`Error::OutOfBudget`] otherwise).
+    pub fn begin(&self, id: &str) -> Result<Started> {
+        if let Some(full) = &self.full {
+            full.admit(id)?;
+        }
+        Ok(Started {
+            id: id.to_string(),
+            at: Instant::now(),
+        })
+    }
+
+    /// Unit `id`'s slices, for a training the budget of a full run may cut
+    /// ([`super::full_run::train_in_slices`]).
+    pub fn slices(&self, id: &str) -> Option<UnitSlices> {
+        self.full.as_ref()?.slices(id)
     }
 
     /// Unit `id`'s record: the one a run before left, or else `run`'s, recorded.
@@ -72,8 +128,9 @@ impl UnitStore {
         if let Some(done) = self.finished(id)? {
             return Ok(done);
         }
+        let started = self.begin(id)?;
         let record = run()?;
-        self.record(id, &record)?;
+        self.record(started, &record)?;
         Ok(record)
     }
 
@@ -100,27 +157,41 @@ impl UnitStore {
         if self.finished::<()>(id)?.is_some() {
             return load_module(fresh()?, &self.network_path(id));
         }
+        let started = self.begin(id)?;
         let network = train()?;
-        self.record_with_network(id, &(), &network)?;
+        self.record_with_network(started, &(), &network)?;
         Ok(network)
     }
 
-    /// Records unit `id` as finished with `record`.
-    pub fn record<T: Serialize>(&self, id: &str, record: &T) -> Result<()> {
-        write_json(&self.record_path(id), record)?;
+    /// Records the unit `started` as finished with `record`, its wall time and how it ran.
+    pub fn record<T: Serialize>(&self, started: Started, record: &T) -> Result<()> {
+        let Started { id, at } = started;
+        let run = UnitRun {
+            provenance: Provenance {
+                date: utc_now(),
+                ..self.provenance.clone()
+            },
+            settings: self.settings.clone(),
+            pin: self.full.as_ref().map(|full| full.pin_commit().to_string()),
+            wall_seconds: at.elapsed().as_secs_f64(),
+        };
+        write_json(&self.record_path(&id), &UnitFile { run, record })?;
+        if let Some(full) = &self.full {
+            full.finished(&id);
+        }
         println!("unit {id}: finished");
         Ok(())
     }
 
-    /// Records unit `id` as finished with `record` and `network`, the network first.
+    /// Records the unit `started` as finished with `record` and `network`, the network first.
     pub fn record_with_network<T: Serialize, M: Module>(
         &self,
-        id: &str,
+        started: Started,
         record: &T,
         network: &M,
     ) -> Result<()> {
-        save_module(network, &self.network_path(id))?;
-        self.record(id, record)
+        save_module(network, &self.network_path(&started.id))?;
+        self.record(started, record)
     }
 
     /// Whether this run keeps the units finished before (and continues partly done ones).
@@ -136,11 +207,13 @@ impl UnitStore {
 
 /// Runs an experiment into a fresh directory, drops unit `dropped`'s record and resumes: the
 /// resumed run must compute that unit again, leave every other unit's files as they were, and
-/// give the same summary and report. Returns how many files the first run recorded.
+/// give the same summary and report. The units the first run recorded must be `planned`'s.
+/// Returns how many files the first run recorded.
 #[cfg(test)]
 pub(crate) fn assert_a_resume_redoes_only_a_dropped_unit<S: Serialize>(
     units_under: &str,
     dropped: &str,
+    planned: &[super::plan::PlannedUnit],
     run: impl Fn(&mut super::RunContext) -> Result<S>,
 ) -> usize {
     let device = crate::device::ndarray();
@@ -148,6 +221,7 @@ pub(crate) fn assert_a_resume_redoes_only_a_dropped_unit<S: Serialize>(
     let mut first = super::RunContext::new(out.path(), &device);
     let summary = serde_json::to_value(run(&mut first).unwrap()).unwrap();
     let units = out.path().join(units_under);
+    super::plan::assert_recorded_units_are_planned(&units, planned);
     let written = |name: &std::ffi::OsStr| {
         std::fs::metadata(units.join(name))
             .unwrap()
@@ -188,15 +262,26 @@ pub(crate) fn assert_a_resume_redoes_only_a_dropped_unit<S: Serialize>(
 mod tests {
     use super::*;
 
+    /// The units under `dir/units` of a run with settings `settings`, reusing finished ones
+    /// with `reuse`.
+    fn store(dir: &Path, reuse: bool, settings: &str) -> UnitStore {
+        let device = crate::device::ndarray();
+        let mut ctx = RunContext::new(dir, &device);
+        ctx.resume = reuse;
+        UnitStore::open(dir.join("units"), &ctx, &settings).unwrap()
+    }
+
     #[test]
     fn a_recorded_unit_is_finished_only_for_a_run_that_reuses_units() {
         let dir = tempfile::tempdir().unwrap();
-        let units = UnitStore::open(dir.path().join("units"), false).unwrap();
+        let units = store(dir.path(), false, "s");
         assert_eq!(units.finished::<Vec<f64>>("a").unwrap(), None);
-        units.record("a", &vec![1.5, 2.0]).unwrap();
+        units
+            .record(units.begin("a").unwrap(), &vec![1.5, 2.0])
+            .unwrap();
         assert_eq!(units.finished::<Vec<f64>>("a").unwrap(), None, "not reused");
 
-        let resumed = UnitStore::open(dir.path().join("units"), true).unwrap();
+        let resumed = store(dir.path(), true, "s");
         assert_eq!(
             resumed.finished::<Vec<f64>>("a").unwrap(),
             Some(vec![1.5, 2.0])
@@ -204,24 +289,40 @@ mod tests {
         assert_eq!(resumed.finished::<Vec<f64>>("b").unwrap(), None);
 
         // A run that does not resume starts from no finished units at all.
-        let fresh = UnitStore::open(dir.path().join("units"), false).unwrap();
+        let fresh = store(dir.path(), false, "s");
         assert!(!fresh.dir().join("a.json").exists());
     }
 
     #[test]
     fn once_runs_a_unit_only_when_no_run_before_finished_it() {
         let dir = tempfile::tempdir().unwrap();
-        let units = UnitStore::open(dir.path().join("units"), true).unwrap();
+        let units = store(dir.path(), true, "s");
         assert_eq!(units.once("a", || Ok(1.5)).unwrap(), 1.5);
         let rerun = units.once("a", || -> Result<f64> { panic!("ran again") });
         assert_eq!(rerun.unwrap(), 1.5);
     }
 
     #[test]
+    fn a_record_says_how_its_unit_ran_and_other_settings_run_it_again() {
+        let dir = tempfile::tempdir().unwrap();
+        let units = store(dir.path(), true, "s");
+        units.once("a", || Ok(1.5)).unwrap();
+        let run = crate::experiments::unit_record::read_unit_run(&dir.path().join("units/a.json"))
+            .unwrap()
+            .unwrap();
+        assert_eq!(run.provenance.commit, Provenance::of_this_build().commit);
+        assert_eq!(run.settings, settings_hash(&serde_json::json!("s")));
+        assert_eq!(run.pin, None, "no full run");
+        assert!(run.wall_seconds >= 0.0);
+        let other = store(dir.path(), true, "t");
+        assert_eq!(other.once("a", || Ok(2.5)).unwrap(), 2.5, "ran again");
+    }
+
+    #[test]
     fn a_corrupt_record_is_an_error_naming_its_file() {
         let dir = tempfile::tempdir().unwrap();
-        let units = UnitStore::open(dir.path().to_path_buf(), true).unwrap();
-        std::fs::write(dir.path().join("a.json"), "{ not json").unwrap();
+        let units = store(dir.path(), true, "s");
+        std::fs::write(dir.path().join("units/a.json"), "{ not json").unwrap();
         let error = units.finished::<Vec<f64>>("a").unwrap_err().to_string();
         assert!(error.contains("a.json"), "{error}");
     }

@@ -23,7 +23,7 @@ pub use symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};
 pub use value_map::{ValueMap, mean_spearman, value_map, value_map_with};
-pub use value_training::{ValueBatch, train_value_network};
+pub use value_training::{ValueBatch, train_value_network, train_value_network_until};
 pub use video_values::{VideoValues, video_values, videos_values};
 
 use crate::{Error, Result};

@@ -218,6 +218,21 @@ pub fn train_value_network(
     seed: u64,
     device: &Device,
 ) -> Result<ValueNetwork> {
+    let trained = train_value_network_until(demos, config, plan, None, seed, device)?;
+    Ok(trained.expect("a training without a stop runs to its end"))
+}
+
+/// [`train_value_network`], stopping after epoch `stop_after` when it comes before the last:
+/// then `None`, with that epoch checkpointed if `plan` checkpoints, for a later process to
+/// resume (a slice of a training longer than one stretch of work).
+pub fn train_value_network_until(
+    demos: &Demonstrations,
+    config: &PvoConfig,
+    plan: &TrainingPlan,
+    stop_after: Option<usize>,
+    seed: u64,
+    device: &Device,
+) -> Result<Option<ValueNetwork>> {
     config.validate()?;
     let ObservationSpace::Image {
         height,
@@ -276,7 +291,7 @@ pub fn train_value_network(
         );
     // The samples already are Algorithm 2's random draws: one pass over them in order is
     // `steps` steps.
-    let fit = |network: ValueNetwork, plan: &TrainingPlan| -> Result<ValueNetwork> {
+    let fit = |network: ValueNetwork, plan: &TrainingPlan| -> Result<Option<ValueNetwork>> {
         let valid_loader = valid_loader(batcher.clone(), valid.clone(), config.batch_size, &device);
         let (train_loader, epochs) = one_pass_in_epochs(
             batcher.clone(),
@@ -286,8 +301,9 @@ pub fn train_value_network(
             plan,
             &device,
         );
+        let last = stop_after.map_or(epochs, |stop| stop.min(epochs));
         let in_epochs = TrainingPlan {
-            epochs,
+            epochs: last,
             ..plan.clone()
         };
         let result = supervised_training::<ValueModel>(&in_epochs, train_loader, valid_loader)
@@ -300,7 +316,7 @@ pub fn train_value_network(
             Some(error) => Err(Error::Model(format!(
                 "PVO value training failed: {error:?}"
             ))),
-            None => Ok(result.model.network),
+            None => Ok((last == epochs).then_some(result.model.network)),
         }
     };
     if config.planner.is_none() {
@@ -321,10 +337,12 @@ pub fn train_value_network(
                 ..plan.clone()
             },
         };
-        let network = fit(drawn, &attempt_plan)?;
+        let Some(network) = fit(drawn, &attempt_plan)? else {
+            return Ok(None);
+        };
         let rho = probe_spearman(&network, &probe);
         if rho >= PLANNER_LEARNED_SPEARMAN {
-            return Ok(network);
+            return Ok(Some(network));
         }
         println!(
             "PVO planner: values rank the training samples at Spearman {rho:.3} after training \
@@ -334,7 +352,7 @@ pub fn train_value_network(
             best = Some((rho, network));
         }
     }
-    Ok(best.expect("at least one attempt").1)
+    Ok(Some(best.expect("at least one attempt").1))
 }
 
 #[cfg(test)]

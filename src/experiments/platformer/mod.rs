@@ -4,6 +4,8 @@
 
 pub mod pvo_runs;
 
+use super::estimates;
+use super::plan::PlannedUnit;
 use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, final_returns, mean_curve, parallel_map, success_curve};
@@ -286,14 +288,71 @@ impl Training {
                 level,
                 is_ilpo,
                 seed,
-            } => format!(
-                "{}_{}_seed{seed}",
-                if is_ilpo { "ilpo" } else { "bco" },
-                settings[level].difficulty.name()
-            ),
-            Training::Pvo(method, level) => format!("pvo_{}_level{level}", method.name()),
+            } => imitation_unit(is_ilpo, settings[level].difficulty, seed),
+            Training::Pvo(method, level) => pvo_runs::dqn_unit(method, level),
         }
     }
+}
+
+/// The units of a run, in the order it runs them: the environment's figures; each level's
+/// step-1 network and PVO's value network (side by side); then every remapping, BCO and DQN
+/// run.
+pub fn planned_units(experiment: &PlatformerExperiment) -> Vec<PlannedUnit> {
+    let side = experiment.image_side;
+    let mut units = vec![PlannedUnit::new(
+        "environment",
+        "platformer speed and expert",
+        Vec::new(),
+        estimates::platformer_environment(experiment.speed_steps, experiment.expert_levels),
+    )];
+    for difficulty in [Difficulty::Hard, Difficulty::Easy] {
+        let transitions = experiment.demo_episodes
+            * estimates::platformer_episode(difficulty == Difficulty::Hard);
+        let seconds = estimates::platformer_step1(experiment.ilpo.epochs, transitions, side);
+        units.push(
+            PlannedUnit::new(
+                step1_unit(difficulty),
+                "ILPO step 1, pictures",
+                Vec::new(),
+                seconds,
+            )
+            .whole("its Learner keeps no checkpoints, so a cut training starts again"),
+        );
+    }
+    units.push(pvo_runs::planned_value_unit(&experiment.pvo, side));
+    let first = experiment.first_seed();
+    for difficulty in [Difficulty::Easy, Difficulty::Hard] {
+        for i in 0..experiment.seeds as u64 {
+            for is_ilpo in [true, false] {
+                let (needs, kind, steps) = if is_ilpo {
+                    let needs = vec![step1_unit(difficulty)];
+                    (
+                        needs,
+                        "ILPO remapping, pictures",
+                        experiment.ilpo.remap_env_steps,
+                    )
+                } else {
+                    (Vec::new(), "BCO run, pictures", experiment.bco.env_steps)
+                };
+                let seconds = estimates::platformer_imitation(steps, side);
+                let id = imitation_unit(is_ilpo, difficulty, first + i);
+                units.push(PlannedUnit::new(id, kind, needs, seconds));
+            }
+        }
+    }
+    units.extend(pvo_runs::planned_dqn_units(&experiment.pvo));
+    units
+}
+
+/// The unit of a level's step-1 network.
+fn step1_unit(difficulty: Difficulty) -> String {
+    format!("step1_{}", difficulty.name())
+}
+
+/// The unit of an ILPO remapping (`is_ilpo`) or a BCO run: `ilpo_easy_seed0`.
+fn imitation_unit(is_ilpo: bool, difficulty: Difficulty, seed: u64) -> String {
+    let method = if is_ilpo { "ilpo" } else { "bco" };
+    format!("{method}_{}_seed{seed}", difficulty.name())
 }
 
 /// One method's success on one level (`summary.json`'s `platformer.<method>.<level>`): the
@@ -322,13 +381,10 @@ pub struct PlatformerSummary {
 
 /// Runs everything, writes figures under `out/platformer/` and returns the figures.
 pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<PlatformerSummary> {
-    let resume = ctx.resume;
-    let (out, device, report) = ctx.parts();
-    let dir = out.join("platformer");
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     // Each step-1 network, the PVO value network and each run of stage 2 is a unit: a resumed
     // reproduction keeps those that finished.
-    let units = UnitStore::open(dir.join("units"), resume)?;
+    let units = UnitStore::open(ctx.out.join("platformer").join("units"), ctx, experiment)?;
+    let (out, device, report) = ctx.parts();
     let (steps_per_second, expert_success_easy) = units.once("environment", || {
         Ok((
             environment_speed(experiment.speed_steps)?,
@@ -650,7 +706,7 @@ fn level_setting(
     };
     let actions = env.spec().num_actions();
     let latent = units.network_once(
-        &format!("step1_{}", difficulty.name()),
+        &step1_unit(difficulty),
         || Ok(latent_network(demos.space, actions, &experiment.ilpo)?.init(device)),
         || train_latent_policy(&demos, actions, &experiment.ilpo, &plan, seed, device),
     )?;
@@ -1004,10 +1060,12 @@ mod tests {
     fn a_resumed_run_keeps_its_finished_units_and_gives_the_same_figures() {
         let experiment = tiny();
         // A step-1 network is recomputed alone; the runs of stage 2 that used it are kept.
-        let recorded =
-            assert_a_resume_redoes_only_a_dropped_unit("platformer/units", "step1_hard", |ctx| {
-                run(&experiment, ctx)
-            });
+        let recorded = assert_a_resume_redoes_only_a_dropped_unit(
+            "platformer/units",
+            "step1_hard",
+            &planned_units(&experiment),
+            |ctx| run(&experiment, ctx),
+        );
         // The environment's figures, two step-1 networks (a record and a network each), the
         // value network, 2 levels x (ILPO, BCO) and 2 DQN runs.
         assert_eq!(recorded, 1 + 2 * 2 + 1 + 4 + 2);

@@ -5,6 +5,9 @@
 use crate::Result;
 use crate::data::{Demonstrations, record_platformer_demonstrations};
 use crate::dqn::{DqnConfig, NetworkConfig};
+use crate::experiments::estimates;
+use crate::experiments::full_run::train_in_slices;
+use crate::experiments::plan::PlannedUnit;
 use crate::experiments::pvo::maze_rl::maze_dqn;
 use crate::experiments::split::EvalSplit;
 use crate::experiments::units::UnitStore;
@@ -14,7 +17,7 @@ use crate::experiments::{
 use crate::figures::plot::{Curve, learning_curves};
 use crate::pvo::{
     PvoConfig, PvoRlMethod, PvoRlSetup, load_value_network, pvo_dqn_run, save_value_network,
-    train_value_network, videos_values,
+    train_value_network_until, videos_values,
 };
 use crate::rl::evaluation::CurvePoint;
 use crate::stats::rank_correlation::mean_rho;
@@ -119,14 +122,15 @@ pub fn prepare(
     device: &Device,
 ) -> Result<PvoPreparation> {
     let demos = successful_demonstrations(experiment.demo_levels, game)?;
-    let value_dir = out.join("platformer/pvo_value");
-    units.once("pvo_value", || {
-        let value = train_value_network(
-            &demos,
-            &experiment.value,
+    let value_dir = out.join(VALUE_DIR);
+    units.once(VALUE_UNIT, || {
+        let value = train_in_slices(
+            units.slices(VALUE_UNIT).as_ref(),
             &resumable_plan(&value_dir, units.reuses()),
-            split.seed(0),
-            device,
+            |plan, stop| {
+                let seed = split.seed(0);
+                train_value_network_until(&demos, &experiment.value, plan, stop, seed, device)
+            },
         )?;
         save_value_network(&value, &value_dir)
     })?;
@@ -145,6 +149,45 @@ pub fn prepare(
         unseen,
         along_expert,
     })
+}
+
+/// The value network's unit, and its folder (the Learner's too) under the output directory.
+const VALUE_UNIT: &str = "pvo_value";
+const VALUE_DIR: &str = "platformer/pvo_value";
+
+/// The value network's unit, on pictures of `side` pixels, in slices of checkpointed epochs.
+pub fn planned_value_unit(experiment: &PlatformerPvoExperiment, side: usize) -> PlannedUnit {
+    let value = &experiment.value;
+    let seconds = estimates::pvo_value(value.steps, value.batch_size, side);
+    PlannedUnit::new(VALUE_UNIT, "PVO value network (A.3)", Vec::new(), seconds).in_epochs(
+        VALUE_DIR.into(),
+        value.steps.div_ceil(value.steps_per_epoch),
+    )
+}
+
+/// The unit of the DQN run of `method` on unseen level `level`.
+pub fn dqn_unit(method: PvoRlMethod, level: u64) -> String {
+    format!("pvo_{}_level{level}", method.name())
+}
+
+/// The DQN runs' units, in the order of [`runs`]; all but sparse DQN need the value network.
+pub fn planned_dqn_units(experiment: &PlatformerPvoExperiment) -> Vec<PlannedUnit> {
+    let seconds = estimates::platformer_dqn(experiment.dqn.total_env_steps);
+    runs(experiment)
+        .into_iter()
+        .map(|(method, level)| {
+            let needs = match method {
+                PvoRlMethod::Sparse => Vec::new(),
+                _ => vec![VALUE_UNIT.to_string()],
+            };
+            PlannedUnit::new(
+                dqn_unit(method, level),
+                "DQN on a platformer level",
+                needs,
+                seconds,
+            )
+        })
+        .collect()
 }
 
 /// Every (method, unseen level) DQN run of the comparison, in the order [`summarize`] takes them.
@@ -223,9 +266,8 @@ pub fn run(
     workers: usize,
     ctx: &mut RunContext,
 ) -> Result<PlatformerPvoFigures> {
-    let resume = ctx.resume;
+    let units = UnitStore::open(ctx.out.join("platformer/units"), ctx, experiment)?;
     let (out, device, report) = ctx.parts();
-    let units = UnitStore::open(out.join("platformer/units"), resume)?;
     let prepared = prepare(experiment, game, split, out, &units, device)?;
     let finished = parallel_map(&runs(experiment), workers, |&(method, level)| {
         dqn_run(

@@ -3,6 +3,8 @@
 
 pub mod face_task;
 
+use super::estimates;
+use super::plan::PlannedUnit;
 use super::split::EvalSplit;
 use super::units::UnitStore;
 use super::{Report, RunContext, mean_curve, parallel_map};
@@ -129,6 +131,17 @@ fn jobs(experiment: &PrfExperiment) -> Vec<Job> {
     jobs
 }
 
+/// The units of a run, in the order it runs them: one training per (seed, variant).
+pub fn planned_units(experiment: &PrfExperiment) -> Vec<PlannedUnit> {
+    jobs(experiment)
+        .iter()
+        .map(|job| {
+            let seconds = estimates::prf_dqn(job.task.dqn.total_env_steps);
+            PlannedUnit::new(job.unit(), "PRF training on the face", Vec::new(), seconds)
+        })
+        .collect()
+}
+
 /// One training run's figures (`summary.json`'s `prf.runs`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FaceRunFigures {
@@ -180,7 +193,7 @@ pub fn run(experiment: &PrfExperiment, ctx: &mut RunContext) -> Result<PrfSummar
     let jobs = jobs(experiment);
     let device = ctx.device;
     // Each training is a unit: a resumed reproduction keeps the runs that finished.
-    let units = UnitStore::open(ctx.out.join("prf").join("units"), ctx.resume)?;
+    let units = UnitStore::open(ctx.out.join("prf").join("units"), ctx, experiment)?;
     let runs = parallel_map(&jobs, experiment.workers, |job| {
         let goal = &goals[expression_index(job.expression)];
         units.once(&job.unit(), || {
@@ -485,6 +498,7 @@ mod tests {
         let recorded = assert_a_resume_redoes_only_a_dropped_unit(
             "prf/units",
             "surprise_motion_fast_decay_seed0",
+            &planned_units(&experiment),
             |ctx| run(&experiment, ctx),
         );
         // Both expressions x 3 rewards, and the faster-decaying motion template.

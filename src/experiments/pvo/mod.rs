@@ -10,6 +10,9 @@ pub mod pouring;
 pub mod rl;
 
 use self::rl::{PvoRlExperiment, RlRuns, RlValues, Robustness};
+use super::estimates;
+use super::full_run::train_in_slices;
+use super::plan::PlannedUnit;
 use super::split::EvalSplit;
 use super::units::{UnitStore, seeded_name};
 use super::{Report, RunContext, parallel_map, resumable_plan};
@@ -17,7 +20,7 @@ use crate::data::Demonstrations;
 use crate::figures::plot::{Curve, learning_curves};
 use crate::io::atomic::write_png;
 use crate::pvo::{
-    PvoConfig, load_value_network, mean_spearman, save_value_network, train_value_network,
+    PvoConfig, load_value_network, mean_spearman, save_value_network, train_value_network_until,
     videos_values,
 };
 use crate::stats::rank_correlation::mean_rho;
@@ -273,7 +276,7 @@ pub fn maze_values(
     seed: u64,
     ctx: &mut RunContext,
 ) -> Result<(MazeValueFigures, ValueNetwork)> {
-    let resume = ctx.resume;
+    let (resume, slices) = (ctx.resume, ctx.slices.clone());
     let (out, device, report) = ctx.parts();
     let name = seeded_name(
         &maze_dir_name(family, expert, network),
@@ -290,12 +293,10 @@ pub fn maze_values(
     };
     let dir = out.join("pvo").join(&name);
     let demos = maze_demonstrations(family, experiment.maze_episodes, options)?;
-    let value = train_value_network(
-        &demos,
-        config,
-        &resumable_plan(&dir.join("learner"), resume),
-        seed,
-        device,
+    let value = train_in_slices(
+        slices.as_ref(),
+        &resumable_plan(&dir.join(LEARNER), resume),
+        |plan, stop| train_value_network_until(&demos, config, plan, stop, seed, device),
     )?;
     save_value_network(&value, &dir)?;
     let maps = unseen_value_maps(
@@ -361,15 +362,13 @@ pub fn video_experiment(
     seed: u64,
     ctx: &mut RunContext,
 ) -> Result<VideoValueFigures> {
-    let resume = ctx.resume;
+    let (resume, slices) = (ctx.resume, ctx.slices.clone());
     let (out, device, report) = ctx.parts();
     let dir = out.join("pvo").join(name);
-    let value = train_value_network(
-        demos,
-        config,
-        &resumable_plan(&dir.join("learner"), resume),
-        seed,
-        device,
+    let value = train_in_slices(
+        slices.as_ref(),
+        &resumable_plan(&dir.join(LEARNER), resume),
+        |plan, stop| train_value_network_until(demos, config, plan, stop, seed, device),
     )?;
     save_value_network(&value, &dir)?;
     let scored = videos_values(&value, unseen, device)?;
@@ -519,6 +518,84 @@ fn value_trainings(experiment: &PvoExperiment) -> Vec<(ValueTraining, u64)> {
     trainings
 }
 
+/// The Learner's folder in a value training's directory.
+const LEARNER: &str = "learner";
+
+/// The unit of value training `training` with `seed`.
+fn value_unit(experiment: &PvoExperiment, training: ValueTraining, seed: u64) -> String {
+    let name = match training {
+        ValueTraining::Maze(family, expert, network) => {
+            format!("{family:?}_{expert:?}_{network:?}").to_lowercase()
+        }
+        ValueTraining::Pouring => "pouring".to_string(),
+    };
+    seeded_name(&name, seed, experiment.first_seed())
+}
+
+/// A value training's unit: its estimate, and as a network trained in checkpointed Learner
+/// epochs, its slices (the planner stays whole: it may train again from another draw, in
+/// folders of its own).
+fn planned_value_training(
+    experiment: &PvoExperiment,
+    training: ValueTraining,
+    seed: u64,
+) -> PlannedUnit {
+    let (config, folder, side) = match training {
+        ValueTraining::Maze(family, expert, network) => {
+            let config = match network {
+                MazeNetwork::Planner => &experiment.obstacle_planner,
+                MazeNetwork::Convolutional => &experiment.maze,
+            };
+            (config, maze_dir_name(family, expert, network), CANVAS_CELLS)
+        }
+        ValueTraining::Pouring => (
+            &experiment.pouring,
+            "pouring".to_string(),
+            experiment
+                .pouring_video
+                .width
+                .max(experiment.pouring_video.height),
+        ),
+    };
+    let id = value_unit(experiment, training, seed);
+    if config.planner.is_some() {
+        let seconds = estimates::pvo_planner(config.steps);
+        return PlannedUnit::new(id, "PVO value planner", Vec::new(), seconds)
+            .whole("a planner that trains again from another draw does so in folders of its own");
+    }
+    let seconds = estimates::pvo_value(config.steps, config.batch_size, side);
+    let learner = format!(
+        "pvo/{}/{LEARNER}",
+        seeded_name(&folder, seed, experiment.first_seed())
+    );
+    PlannedUnit::new(id, "PVO value network (A.3)", Vec::new(), seconds)
+        .in_epochs(learner, config.steps.div_ceil(config.steps_per_epoch))
+}
+
+/// The units of a run, in the order it runs them: the value trainings (two at a time), then
+/// the DQN runs on unseen mazes.
+pub fn planned_units(experiment: &PvoExperiment) -> Vec<PlannedUnit> {
+    use MazeNetwork::{Convolutional, Planner};
+    let mut units: Vec<PlannedUnit> = value_trainings(experiment)
+        .into_iter()
+        .map(|(training, seed)| planned_value_training(experiment, training, seed))
+        .collect();
+    let first = experiment.first_seed();
+    let family = experiment.rl.maze.family;
+    let optimal = match family {
+        MazeFamily::Empty => ValueTraining::Maze(family, MazeExpert::Optimal, Convolutional),
+        MazeFamily::Obstacles => ValueTraining::Maze(family, MazeExpert::Optimal, Planner),
+    };
+    let suboptimal = ValueTraining::Maze(family, MazeExpert::Suboptimal, Convolutional);
+    let needs = |method: &str| match method {
+        "sparse" => Vec::new(),
+        "shaping_suboptimal" => vec![value_unit(experiment, suboptimal, first)],
+        _ => vec![value_unit(experiment, optimal, first)],
+    };
+    units.extend(rl::planned_units(&experiment.rl, first, &needs));
+    units
+}
+
 /// Runs `training` with `seed` as a unit of `units`, or takes it as a run before finished it;
 /// returns its figures and report section.
 fn run_value_training(
@@ -528,12 +605,13 @@ fn run_value_training(
     out: &std::path::Path,
     device: &burn::prelude::Device,
 ) -> Result<(Trained, Report)> {
+    let id = value_unit(experiment, training, seed);
     let mut worker = RunContext::new(out, device);
     worker.resume = units.reuses();
+    worker.slices = units.slices(&id);
     match training {
         ValueTraining::Maze(family, expert, network) => {
-            let id = format!("{family:?}_{expert:?}_{network:?}").to_lowercase();
-            let done = units.once(&seeded_name(&id, seed, experiment.first_seed()), || {
+            let done = units.once(&id, || {
                 let (figures, _) =
                     maze_values(experiment, family, expert, network, seed, &mut worker)?;
                 Ok(SectionOf {
@@ -552,16 +630,13 @@ fn run_value_training(
             Ok((Trained::Maze(done.figures, Box::new(value)), section))
         }
         ValueTraining::Pouring => {
-            let done = units.once(
-                &seeded_name("pouring", seed, experiment.first_seed()),
-                || {
-                    let figures = pouring_values(experiment, seed, &mut worker)?;
-                    Ok(SectionOf {
-                        figures,
-                        report: worker.report.text().to_string(),
-                    })
-                },
-            )?;
+            let done = units.once(&id, || {
+                let figures = pouring_values(experiment, seed, &mut worker)?;
+                Ok(SectionOf {
+                    figures,
+                    report: worker.report.text().to_string(),
+                })
+            })?;
             let section = Report::from_text(done.report);
             Ok((Trained::Pouring(done.figures), section))
         }
@@ -573,7 +648,7 @@ pub fn run(experiment: &PvoExperiment, ctx: &mut RunContext) -> Result<PvoSummar
     if experiment.value_seeds == 0 {
         return Err(Error::Config("PVO needs value_seeds >= 1".into()));
     }
-    let units = UnitStore::open(ctx.out.join("pvo").join("units"), ctx.resume)?;
+    let units = UnitStore::open(ctx.out.join("pvo").join("units"), ctx, experiment)?;
     let (out, device, report) = ctx.parts();
     report.heading(2, "PVO: values from observation (chapter 6)");
     let trainings = value_trainings(experiment);
@@ -726,6 +801,7 @@ mod tests {
         let recorded = assert_a_resume_redoes_only_a_dropped_unit(
             "pvo/units",
             "rl_value_level0_seed0",
+            &planned_units(&experiment),
             |ctx| run(&experiment, ctx),
         );
         assert_eq!(

@@ -4,6 +4,8 @@
 
 use super::maze_rl::{MazeLevel, MazeRlConfig, maze_rl_run};
 use crate::Result;
+use crate::experiments::estimates;
+use crate::experiments::plan::PlannedUnit;
 use crate::experiments::units::UnitStore;
 use crate::experiments::{
     ReturnFigures, RunContext, final_returns, mean_curve, parallel_map, success_curve,
@@ -129,6 +131,30 @@ pub fn run(
     Ok(RlFigures { rl, rl_suboptimal })
 }
 
+/// The unit of the DQN run of method `name` on unseen level `index` with `seed`.
+fn rl_unit(name: &str, index: u64, seed: u64) -> String {
+    format!("rl_{name}_level{index}_seed{seed}")
+}
+
+/// The DQN runs' units in the order they run, method by method (`sparse`, `value`, `shaping`,
+/// `shaping_suboptimal`), each method's needing the value networks `needs(method)` names.
+pub fn planned_units(
+    experiment: &PvoRlExperiment,
+    first_seed: u64,
+    needs: &dyn Fn(&str) -> Vec<String>,
+) -> Vec<PlannedUnit> {
+    let seconds = estimates::maze_dqn(experiment.maze.dqn.total_env_steps);
+    ["sparse", "value", "shaping", "shaping_suboptimal"]
+        .into_iter()
+        .flat_map(|method| {
+            (0..experiment.seeds as u64).map(move |index| {
+                let id = rl_unit(method, index, first_seed + index);
+                PlannedUnit::new(id, "DQN on an unseen maze", needs(method), seconds)
+            })
+        })
+        .collect()
+}
+
 /// Every method's runs, by name (`sparse`, `value`, `shaping`, and `shaping_suboptimal` with
 /// sub-optimal values), each seed's learning curve in seed order.
 fn train_runs(
@@ -156,7 +182,7 @@ fn train_runs(
             split: plan.split,
             index,
         };
-        units.once(&format!("rl_{name}_level{index}_seed{seed}"), || {
+        units.once(&rl_unit(name, index, seed), || {
             let outcome = maze_rl_run(
                 &experiment.maze,
                 method,
