@@ -7,6 +7,7 @@ mod common;
 mod demos;
 mod dqn;
 mod eval;
+mod full_run;
 mod ilpo;
 mod imitation_outputs;
 mod overall_progress;

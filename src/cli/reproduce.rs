@@ -1,10 +1,12 @@
 //! `pgs reproduce <experiment...|all> [--quick]`: regenerate the dissertation's figures, in one
 //! process or as a plan of units for many (`--plan`, `--unit`, `--merge`).
 
+use super::full_run;
 use super::overall_progress::OverallProgress;
 use burn::prelude::Device;
 use clap::{Args, ValueEnum};
 use perceptual_goals::device::DeviceChoice;
+use perceptual_goals::experiments::full_run::FullRun;
 use perceptual_goals::experiments::split::EvalSplit;
 use perceptual_goals::experiments::{
     Claim, Report, RunContext, cdpr, check_claims, ilpo, platformer, prf, pvo, write_claims,
@@ -17,6 +19,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -76,6 +79,8 @@ pub struct ReproduceArgs {
     /// Prepare --out for a reproduction spread over many processes or machines: write its
     /// config.json and print its units as JSON (one per experiment; none needs another). Run
     /// each with `--unit ID` (same flags, same --out), then assemble them with `--merge`.
+    /// With `--full`: print the chapter's own units (each expert, network and seed's run), what
+    /// each needs and its estimated time, and write nothing.
     #[arg(long, conflicts_with_all = ["unit", "merge", "resume"])]
     plan: bool,
     /// Run one unit of the plan in --out (which `--plan` prepared, with the same settings); a
@@ -87,9 +92,29 @@ pub struct ReproduceArgs {
     #[arg(long, conflicts_with = "resume")]
     merge: bool,
     /// With `--merge` or `--resume`: assemble experiments run from different commits (or from
-    /// uncommitted code) instead of refusing; the report's first line then says so.
+    /// uncommitted code) instead of refusing; the report's first line then says so. With
+    /// `--full --merge`: take stale units and units of another pin.
     #[arg(long)]
     allow_mixed: bool,
+    /// One chapter at the dissertation's scale, unit by unit, in an output directory committed
+    /// with the repository (`--out results/full/EXP`): `--plan`, `--status`, `--pin`, `--resume
+    /// --budget-minutes M` for a stretch of work, `--merge` for the report (docs/long-runs.md,
+    /// "Dissertation scale, unit by unit").
+    #[arg(long, conflicts_with_all = ["quick", "unit"])]
+    full: bool,
+    /// With `--full`: each unit's state (done, to do, stale, other settings) and the estimated
+    /// time left.
+    #[arg(long, requires = "full", conflicts_with_all = ["plan", "merge", "resume", "pin"])]
+    status: bool,
+    /// With `--full`: pin the chapter to this checkout's commit and the settings
+    /// (`OUT/pin.json`, committed with the units); its first unit pins it otherwise.
+    #[arg(long, requires = "full", conflicts_with_all = ["plan", "merge", "resume"])]
+    pin: bool,
+    /// With `--full --resume`: run the units in order, keeping the finished ones, and stop
+    /// cleanly before a unit (or a training's next slice) whose estimate would end more than M
+    /// minutes after the start.
+    #[arg(long, value_name = "M", requires_all = ["full", "resume"])]
+    budget_minutes: Option<f64>,
 }
 
 /// What a reproduction does with its experiments.
@@ -115,6 +140,32 @@ impl ReproduceArgs {
                 resume: self.resume,
             },
         }
+    }
+}
+
+impl ReproduceArgs {
+    /// The step a `--full` reproduction was asked for.
+    fn full_step(&self) -> Option<full_run::Step> {
+        use full_run::Step;
+        if !self.full {
+            return None;
+        }
+        Some(if self.plan {
+            Step::Plan
+        } else if self.status {
+            Step::Status
+        } else if self.pin {
+            Step::Pin
+        } else if self.merge {
+            Step::Merge {
+                allow_mixed: self.allow_mixed,
+            }
+        } else {
+            Step::Run {
+                resume: self.resume,
+                budget_minutes: self.budget_minutes,
+            }
+        })
     }
 }
 
@@ -243,6 +294,36 @@ impl Chosen {
         .collect()
     }
 
+    /// The one chapter a `--full` reproduction runs: its settings and planned units.
+    fn chapter(&self) -> anyhow::Result<full_run::Chapter> {
+        let settings = self.settings();
+        let names: Vec<&String> = settings.keys().collect();
+        let [name] = names[..] else {
+            anyhow::bail!(
+                "--full runs one chapter at a time: name one of {}",
+                SECTIONS.join(", ")
+            );
+        };
+        let (name, units) = match name.as_str() {
+            "ilpo" => (
+                "ilpo",
+                self.ilpo.as_ref().map(ilpo::planned_units).transpose()?,
+            ),
+            "pvo" => ("pvo", self.pvo.as_ref().map(pvo::planned_units)),
+            "prf" => ("prf", self.prf.as_ref().map(prf::planned_units)),
+            "cdpr" => ("cdpr", self.cdpr.as_ref().map(cdpr::planned_units)),
+            _ => (
+                "platformer",
+                self.platformer.as_ref().map(platformer::planned_units),
+            ),
+        };
+        Ok(full_run::Chapter {
+            name,
+            settings: settings[name].clone(),
+            units: units.unwrap_or_default(),
+        })
+    }
+
     /// Runs (or, resuming or merging, takes) each experiment for which `runs(name)` holds.
     fn run(
         &self,
@@ -286,8 +367,21 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let device = super::common::device(args.device)?;
     let chosen = Chosen::of(&args)?;
     let settings = chosen.settings();
+    let chapter = args.full.then(|| chosen.chapter()).transpose()?;
+    let full = match (args.full_step(), &chapter) {
+        (Some(step), Some(chapter)) => match full_run::prepare(step, &args.out, chapter)? {
+            full_run::Next::Done => return Ok(()),
+            full_run::Next::Run(full) => Some((chapter, full)),
+        },
+        _ => None,
+    };
     std::fs::create_dir_all(&args.out)?;
-    let mode = args.mode();
+    // A full run runs its chapter, keeping the finished units (a merge finds them all), and
+    // assembles its report from them each time, never from a whole experiment kept before.
+    let mode = match full {
+        Some(_) => Mode::Whole { resume: true },
+        None => args.mode(),
+    };
     if let Mode::Unit(id) = &mode
         && !settings.contains_key(id)
     {
@@ -296,7 +390,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             settings.keys().cloned().collect::<Vec<_>>().join(", ")
         );
     }
-    let keep_finished = mode != Mode::Whole { resume: false };
+    let keep_finished = full.is_none() && mode != Mode::Whole { resume: false };
     let finished =
         FinishedExperiments::open(&args.out, keep_finished, mode == Mode::Plan, &settings)?;
     if matches!(mode, Mode::Whole { .. } | Mode::Plan) {
@@ -335,11 +429,24 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         // Units that run side by side must not write one summary.json; only a whole run's
         // chapters keep it up to date as each one ends.
         partial_summaries: matches!(mode, Mode::Whole { .. }),
-        resume_units: keep_finished,
+        resume_units: keep_finished || full.is_some(),
         provenance: &provenance,
+        full: full.clone(),
     };
-    chosen.run(&mut chapters, &runs, &args.out.join("summary.json"))?;
+    let ran = chosen.run(&mut chapters, &runs, &args.out.join("summary.json"));
     overall.finish();
+    if let (Err(error), Some((chapter, full))) = (&ran, &full)
+        && let Some(perceptual_goals::Error::OutOfBudget { unit }) = error.downcast_ref()
+    {
+        if args.merge {
+            anyhow::bail!(
+                "--merge: unit {unit} is not finished in {}",
+                args.out.display()
+            );
+        }
+        return full_run::stopped(&args.out, chapter, full);
+    }
+    ran?;
     if let Mode::Unit(id) = &mode {
         println!(
             "unit {id} finished in {}; `--merge` assembles the report once every unit is",
@@ -349,6 +456,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     }
     let wall_seconds = match mode {
         // Assembled units ran elsewhere: their time is the sum of theirs.
+        _ if full.is_some() => summary
+            .values()
+            .filter_map(|experiment| experiment["wall_seconds"].as_f64())
+            .sum(),
         Mode::Merge => summary
             .values()
             .filter_map(|experiment| experiment["wall_seconds"].as_f64())
@@ -458,12 +569,12 @@ fn assemble(
 /// it ran on (`provenance`) and its full settings (`settings`) beside its figures.
 fn with_run_record(
     mut result: serde_json::Value,
-    began: Instant,
+    wall_seconds: f64,
     provenance: &Provenance,
     settings: &serde_json::Value,
 ) -> serde_json::Value {
     if let Some(object) = result.as_object_mut() {
-        object.insert("wall_seconds".into(), json!(began.elapsed().as_secs_f64()));
+        object.insert("wall_seconds".into(), json!(wall_seconds));
         object.insert("provenance".into(), json!(provenance));
         object.insert("settings".into(), settings.clone());
     }
@@ -522,6 +633,9 @@ struct Chapters<'a> {
     resume_units: bool,
     /// The code, machine and day of this process, recorded in each experiment it runs.
     provenance: &'a Provenance,
+    /// The chapter a `--full` reproduction runs, unit by unit: it records the pinned commit
+    /// and its units' wall time instead of this process's.
+    full: Option<(&'a full_run::Chapter, Arc<FullRun>)>,
 }
 
 impl Chapters<'_> {
@@ -550,10 +664,15 @@ impl Chapters<'_> {
                 let began = Instant::now();
                 let mut ctx = RunContext::new(self.out, self.device);
                 ctx.resume = self.resume_units;
+                ctx.full = self.full.as_ref().map(|(_, full)| full.clone());
                 let result = serde_json::to_value(run(experiment, &mut ctx)?)?;
+                let (provenance, wall_seconds) = match &self.full {
+                    Some((chapter, full)) => full_run::chapter_record(self.out, chapter, full)?,
+                    None => (self.provenance.clone(), began.elapsed().as_secs_f64()),
+                };
                 let config = json!(experiment);
                 let done = FinishedExperiment {
-                    summary: with_run_record(result, began, self.provenance, &config),
+                    summary: with_run_record(result, wall_seconds, &provenance, &config),
                     config,
                     report: ctx.report.text().to_string(),
                 };
@@ -656,7 +775,12 @@ impl FinishedExperiments {
 }
 
 /// The dotted paths (`ilpo.seeds`, `pvo.rl.env_steps`) at which `a` and `b` differ.
-fn differing_keys(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+pub(super) fn differing_keys(
+    path: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    out: &mut Vec<String>,
+) {
     match (a, b) {
         (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
             let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
