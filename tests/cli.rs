@@ -1094,3 +1094,269 @@ fn a_reproduction_killed_between_experiments_resumes_to_the_uninterrupted_summar
         without_timings(&json(&uninterrupted.join("summary.json")))
     );
 }
+
+/// `pgs reproduce EXPERIMENT --full` with the tiny settings of `config` (on the validation
+/// split, like every reproduction of these tests) and `extra` flags.
+fn full(experiment: &str, out: &Path, config: &Path, extra: &[&str]) -> std::process::Output {
+    reproduce(&[experiment], out, config, &[&["--full"], extra].concat())
+}
+
+/// `output`'s standard output, once it is known to have succeeded.
+fn succeeded(output: std::process::Output) -> String {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// `output`'s standard error, once it is known to have failed.
+fn failed(output: std::process::Output) -> String {
+    assert!(
+        !output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The units of `TINY_ILPO`, in the order the experiment runs them.
+const TINY_ILPO_UNITS: [&str; 6] = [
+    "cartpole_references",
+    "cartpole_step1_setting0_main_seed0",
+    "cartpole_bco_setting0_seed0",
+    "cartpole_bco_setting0_seed1",
+    "cartpole_ilpo_setting0_main_seed0",
+    "cartpole_ilpo_setting0_main_seed1",
+];
+
+#[test]
+fn a_full_plan_lists_the_chapters_units_with_their_needs_and_estimates() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, TINY_ILPO).unwrap();
+    let out = dir.path().join("ilpo");
+    let plan: serde_json::Value =
+        serde_json::from_str(&succeeded(full("ilpo", &out, &config, &["--plan"]))).unwrap();
+    let units = plan["units"].as_array().unwrap();
+    let ids: Vec<&str> = units.iter().map(|u| u["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, TINY_ILPO_UNITS);
+    let needs = |id: &str| units.iter().find(|u| u["id"] == id).unwrap()["needs"].clone();
+    assert_eq!(needs("cartpole_references"), serde_json::json!([]));
+    assert_eq!(
+        needs("cartpole_bco_setting0_seed1"),
+        serde_json::json!(["cartpole_references"])
+    );
+    assert_eq!(
+        needs("cartpole_ilpo_setting0_main_seed1"),
+        serde_json::json!(["cartpole_step1_setting0_main_seed0"]),
+        "a remapping needs its step-1 network"
+    );
+    // Estimates follow the settings: seconds for these, hours for the dissertation's.
+    let estimate = |unit: &serde_json::Value| unit["estimate_seconds"].as_f64().unwrap();
+    assert!(units.iter().all(|unit| estimate(unit) >= 0.0));
+    assert!(estimate(&units[0]) > 0.0, "the expert's");
+    assert!(!out.exists(), "a plan writes nothing");
+
+    // At the dissertation's scale a training longer than a stretch is cut into slices of 90
+    // minutes at most where it checkpoints every epoch, and says why it is one piece where not.
+    let at_full_scale = |experiment: &str| -> Vec<serde_json::Value> {
+        let run = pgs(&[
+            "reproduce",
+            experiment,
+            "--full",
+            "--plan",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let plan: serde_json::Value = serde_json::from_str(&succeeded(run)).unwrap();
+        plan["units"].as_array().unwrap().clone()
+    };
+    let pvo = at_full_scale("pvo");
+    let maze = pvo
+        .iter()
+        .find(|u| u["id"] == "empty_optimal_convolutional")
+        .unwrap();
+    let slices = &maze["slices"];
+    assert_eq!(slices["learner_dir"], "pvo/empty/learner");
+    let ends: Vec<f64> = slices["ends"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_f64().unwrap())
+        .collect();
+    assert_eq!(ends.last(), Some(&50.0), "100,000 steps in epochs of 2,000");
+    let per_epoch = slices["seconds_per_epoch"].as_f64().unwrap();
+    let mut previous = 0.0;
+    for end in &ends {
+        assert!((end - previous) * per_epoch <= 90.0 * 60.0, "{maze}");
+        previous = *end;
+    }
+    let platformer = at_full_scale("platformer");
+    let step1 = platformer.iter().find(|u| u["id"] == "step1_easy").unwrap();
+    assert!(
+        step1["note"].as_str().unwrap().contains("no checkpoints"),
+        "{step1}"
+    );
+    assert!(!out.exists(), "a plan writes nothing");
+
+    let quick = failed(pgs(&["reproduce", "ilpo", "--full", "--quick", "--plan"]));
+    assert!(quick.contains("--quick"), "{quick}");
+    let two = failed(pgs(&["reproduce", "ilpo", "prf", "--full", "--plan"]));
+    assert!(two.contains("one chapter at a time"), "{two}");
+}
+
+#[test]
+fn a_full_run_stops_within_its_budget_and_a_later_process_merges_its_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, TINY_ILPO).unwrap();
+    let out = dir.path().join("ilpo");
+    // Run from uncommitted code, every unit is stale, and a merge takes them only when asked.
+    let clean = perceptual_goals::io::provenance::Provenance::of_this_build().dirty == Some(false);
+    let merge: &[&str] = if clean {
+        &["--merge"]
+    } else {
+        &["--merge", "--allow-mixed"]
+    };
+
+    // A stretch whose budget holds every unit runs them all and assembles the report.
+    succeeded(full(
+        "ilpo",
+        &out,
+        &config,
+        &["--resume", "--budget-minutes", "60"],
+    ));
+    let pin = json(&out.join("pin.json"));
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["ilpo"]["provenance"]["commit"], pin["commit"]);
+    let status = succeeded(full("ilpo", &out, &config, &["--status"]));
+    let counts = if clean {
+        "done 6 of 6, to do 0, stale 0"
+    } else {
+        "done 0 of 6, to do 0, stale 6"
+    };
+    assert!(status.contains(counts), "{status}");
+
+    // With a unit dropped, a stretch without the time for it stops before it, cleanly.
+    let dropped = TINY_ILPO_UNITS[5];
+    std::fs::remove_file(out.join(format!("ilpo/units/{dropped}.json"))).unwrap();
+    let stopped = succeeded(full(
+        "ilpo",
+        &out,
+        &config,
+        &["--resume", "--budget-minutes", "0"],
+    ));
+    assert!(
+        stopped.contains(&format!("stopped before unit {dropped}")),
+        "{stopped}"
+    );
+    assert!(
+        stopped.contains("finished in this stretch, 0: none"),
+        "{stopped}"
+    );
+    assert!(
+        stopped.contains(&format!("left, 1: {dropped}")),
+        "{stopped}"
+    );
+    let status = succeeded(full("ilpo", &out, &config, &["--status"]));
+    let line = status.lines().find(|l| l.ends_with(dropped)).unwrap();
+    assert!(line.trim_start().starts_with("to do"), "{status}");
+    let refused = failed(full("ilpo", &out, &config, merge));
+    assert!(
+        refused.contains(&format!("not finished: {dropped}")),
+        "{refused}"
+    );
+
+    // The next stretch runs it alone; a merge in another process trains nothing and gives the
+    // same figures, recording its demonstrations again from the kept expert.
+    let next = succeeded(full(
+        "ilpo",
+        &out,
+        &config,
+        &["--resume", "--budget-minutes", "60"],
+    ));
+    assert!(
+        next.contains(&format!("unit {dropped}: finished\n")),
+        "{next}"
+    );
+    assert_eq!(next.matches(": finished\n").count(), 1, "{next}");
+    std::fs::remove_dir_all(out.join("ilpo/cartpole/noisy/demos")).unwrap();
+    let merged = succeeded(full("ilpo", &out, &config, merge));
+    assert!(!merged.contains(": finished\n"), "{merged}");
+    assert!(
+        merged.contains("demonstrations recorded again from the kept expert"),
+        "{merged}"
+    );
+    assert_eq!(
+        without_timings(&json(&out.join("summary.json"))),
+        without_timings(&summary)
+    );
+}
+
+#[test]
+fn a_full_merge_refuses_units_of_other_settings_stale_code_or_another_pin() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("tiny.toml");
+    std::fs::write(&config, TINY_ILPO).unwrap();
+    let out = dir.path().join("ilpo");
+    succeeded(full("ilpo", &out, &config, &["--resume"]));
+    let record = |id: &str| out.join(format!("ilpo/units/{id}.json"));
+    let edit = |id: &str, key: &str, value: serde_json::Value| {
+        let mut unit = json(&record(id));
+        let mut slot = &mut unit["run"];
+        for part in key.split('.') {
+            slot = &mut slot[part];
+        }
+        *slot = value;
+        std::fs::write(record(id), unit.to_string()).unwrap();
+    };
+    let [references, step1, bco, ..] = TINY_ILPO_UNITS;
+    edit(references, "settings", serde_json::json!("0".repeat(16)));
+    let unknown = "0".repeat(40);
+    edit(step1, "provenance.commit", serde_json::json!(unknown));
+    edit(step1, "provenance.dirty", serde_json::json!(false));
+    edit(bco, "pin", serde_json::json!("f".repeat(40)));
+
+    let status = succeeded(full("ilpo", &out, &config, &["--status"]));
+    let line = |id: &str| {
+        status
+            .lines()
+            .find(|l| l.ends_with(id) || l.contains(&format!("{id}:")))
+            .unwrap()
+    };
+    assert!(
+        line(references).trim_start().starts_with("other settings"),
+        "{status}"
+    );
+    assert!(line(step1).trim_start().starts_with("stale"), "{status}");
+    assert!(line(step1).contains(&unknown), "{status}");
+    let refused = failed(full("ilpo", &out, &config, &["--merge"]));
+    assert!(
+        refused.contains(&format!(
+            "recorded with other settings than the pin's: {references}"
+        )),
+        "{refused}"
+    );
+    assert!(
+        refused.contains(&format!("{step1} ("))
+            && refused.contains(&format!("cannot compare commits {unknown}")),
+        "{refused}"
+    );
+    assert!(
+        refused.contains(&format!("{bco} (pin {})", "f".repeat(40))),
+        "{refused}"
+    );
+    // --allow-mixed takes stale units and other pins, never other settings.
+    let still = failed(full("ilpo", &out, &config, &["--merge", "--allow-mixed"]));
+    assert!(
+        still.contains(references) && !still.contains(step1),
+        "{still}"
+    );
+
+    // Settings other than the pin's are refused before anything runs, naming the key.
+    std::fs::write(&config, TINY_ILPO.replace("seeds = 2", "seeds = 3")).unwrap();
+    let other = failed(full("ilpo", &out, &config, &["--resume"]));
+    assert!(other.contains("ilpo.seeds"), "{other}");
+}
