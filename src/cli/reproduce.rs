@@ -454,17 +454,15 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
-    let wall_seconds = match mode {
-        // Assembled units ran elsewhere: their time is the sum of theirs.
-        _ if full.is_some() => summary
+    // Assembled units ran elsewhere (a full run's in many stretches): their time is the sum of
+    // theirs.
+    let wall_seconds = if mode == Mode::Merge || full.is_some() {
+        summary
             .values()
             .filter_map(|experiment| experiment["wall_seconds"].as_f64())
-            .sum(),
-        Mode::Merge => summary
-            .values()
-            .filter_map(|experiment| experiment["wall_seconds"].as_f64())
-            .sum(),
-        _ => started.elapsed().as_secs_f64(),
+            .sum()
+    } else {
+        started.elapsed().as_secs_f64()
     };
     let code = CodeOrigin::of(&summary, args.allow_mixed)?;
     assemble(&args, summary, report, wall_seconds, &code)
