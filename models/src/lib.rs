@@ -27,8 +27,10 @@ mod observations;
 mod pvo;
 mod q_networks;
 
+pub use ensemble::ensemble_centred_mlp_q_network::EnsembleCentredMlpQNetwork;
 pub use ensemble::ensemble_linear::EnsembleLinear;
 pub use ensemble::ensemble_mlp_q_network::EnsembleMlpQNetwork;
+pub use ensemble::ensemble_q_network::EnsembleQNetwork;
 pub use ensemble::member_gradient_clipping::clip_member_gradients;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};

@@ -208,7 +208,7 @@ mod tests {
             let total = Tensor::cat(losses, 0).sum();
             let mut grads = GradientsParams::from_grads(total.backward(), &ensemble);
             if clipping == Clipping::PerMember {
-                clip_member_gradients(&ensemble, &mut grads, CLIP);
+                clip_member_gradients(&ensemble, &mut grads, CLIP, MEMBERS);
             }
             ensemble = ensemble_optimizer.step(1e-3, ensemble, grads);
         }

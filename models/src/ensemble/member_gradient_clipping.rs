@@ -9,15 +9,26 @@ use burn::optim::GradientsParams;
 use burn::prelude::*;
 
 /// Scales each member's slice of every gradient in `grads` (those of `module`'s parameters,
-/// whose first dimension is the member) to a norm of at most `max_norm`, exactly as burn's
+/// which hold `members` slices one after the other: `[S, ...]` tensors, or a batch norm's
+/// `[S * features]`) to a norm of at most `max_norm`, exactly as burn's
 /// `GradientClipping::Norm(max_norm)` scales a separate network's parameter tensor.
-pub fn clip_member_gradients<M: Module>(module: &M, grads: &mut GradientsParams, max_norm: f32) {
-    module.visit(&mut MemberClipping { grads, max_norm });
+pub fn clip_member_gradients<M: Module>(
+    module: &M,
+    grads: &mut GradientsParams,
+    max_norm: f32,
+    members: usize,
+) {
+    module.visit(&mut MemberClipping {
+        grads,
+        max_norm,
+        members,
+    });
 }
 
 struct MemberClipping<'a> {
     grads: &'a mut GradientsParams,
     max_norm: f32,
+    members: usize,
 }
 
 impl ModuleVisitor for MemberClipping<'_> {
@@ -26,7 +37,7 @@ impl ModuleVisitor for MemberClipping<'_> {
             return;
         };
         let dims = gradient.dims();
-        let members = dims[0];
+        let members = self.members;
         let norms: Tensor<2> = gradient
             .clone()
             .reshape([members as i32, -1])
@@ -36,9 +47,7 @@ impl ModuleVisitor for MemberClipping<'_> {
         // burn's coefficient: threshold / (norm + the smallest positive float), at most 1.
         let coefficients =
             (norms.add_scalar(f32::MIN_POSITIVE).recip() * self.max_norm).clamp_max(1.0);
-        let mut broadcast = [1i32; D];
-        broadcast[0] = members as i32;
-        let clipped = gradient * coefficients.reshape(broadcast);
+        let clipped = (gradient.reshape([members as i32, -1]) * coefficients).reshape(dims);
         self.grads.register(param.id, clipped);
     }
 }

@@ -31,8 +31,8 @@ pub struct CentredMlpQNetworkConfig {
 /// `Q(s, .) = MLP(batch_norm(s))` on the flattened observation.
 #[derive(Module, Debug)]
 pub struct CentredMlpQNetwork {
-    centring: BatchNorm,
-    head: MlpQNetwork,
+    pub(crate) centring: BatchNorm,
+    pub(crate) head: MlpQNetwork,
 }
 
 impl CentredMlpQNetworkConfig {
