@@ -7,11 +7,13 @@
 mod bootstrap;
 mod checkpoint;
 mod config;
+mod lockstep;
 mod reward;
 mod trainer;
 
 pub use bootstrap::{BootstrapTarget, DoubleQ, MaxTargetQ};
 pub use checkpoint::DqnCheckpoint;
 pub use config::{DqnConfig, NetworkConfig, TargetUpdate};
+pub use lockstep::{LockstepDqn, trains_in_lockstep};
 pub use reward::{EnvReward, RewardSource, ScaledReward, StandardisedReward};
 pub use trainer::{DqnMonitor, DqnOutcome, DqnTrainer, EvalPoint, build_network, td_targets};
