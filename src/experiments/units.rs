@@ -134,6 +134,40 @@ impl UnitStore {
         Ok(record)
     }
 
+    /// The records of units `ids` that run as one computation (seeds trained in lockstep):
+    /// those finished before are kept, and `run` gets the positions in `ids` of the others and
+    /// returns their records in that order. Each is recorded with the group's wall time.
+    pub fn once_together<T: Serialize + DeserializeOwned>(
+        &self,
+        ids: &[String],
+        run: impl FnOnce(&[usize]) -> Result<Vec<T>>,
+    ) -> Result<Vec<T>> {
+        let mut records = ids
+            .iter()
+            .map(|id| self.finished(id))
+            .collect::<Result<Vec<Option<T>>>>()?;
+        let missing: Vec<usize> = (0..ids.len()).filter(|&i| records[i].is_none()).collect();
+        if !missing.is_empty() {
+            let started = missing
+                .iter()
+                .map(|&i| self.begin(&ids[i]))
+                .collect::<Result<Vec<_>>>()?;
+            let fresh = run(&missing)?;
+            if fresh.len() != missing.len() {
+                return Err(Error::Model(format!(
+                    "{} units ran together but {} records came back",
+                    missing.len(),
+                    fresh.len()
+                )));
+            }
+            for ((&i, started), record) in missing.iter().zip(started).zip(fresh) {
+                self.record(started, &record)?;
+                records[i] = Some(record);
+            }
+        }
+        Ok(records.into_iter().flatten().collect())
+    }
+
     /// Unit `id`'s record and its network (loaded into `fresh`, built with the same config).
     pub fn finished_with_network<T: DeserializeOwned, M: Module>(
         &self,
@@ -311,6 +345,34 @@ mod tests {
         assert_eq!(units.once("a", || Ok(1.5)).unwrap(), 1.5);
         let rerun = units.once("a", || -> Result<f64> { panic!("ran again") });
         assert_eq!(rerun.unwrap(), 1.5);
+    }
+
+    #[test]
+    fn units_run_together_run_only_those_not_finished_and_keep_their_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let units = store(dir.path(), true, "s");
+        units.once("b", || Ok(20.0)).unwrap();
+        let ids: Vec<String> = ["a", "b", "c"].map(String::from).to_vec();
+        let records = units
+            .once_together(&ids, |missing| {
+                assert_eq!(missing, [0, 2], "b finished before");
+                Ok(missing.iter().map(|&i| i as f64).collect())
+            })
+            .unwrap();
+        assert_eq!(records, vec![0.0, 20.0, 2.0]);
+        let again = units.once_together(&ids, |_| -> Result<Vec<f64>> { panic!("ran again") });
+        assert_eq!(again.unwrap(), records);
+        let short = units.once_together(&["d".to_string(), "e".to_string()], |_| Ok(vec![1.0]));
+        assert!(
+            short
+                .unwrap_err()
+                .to_string()
+                .contains("2 units ran together but 1")
+        );
+        assert!(
+            !dir.path().join("units/d.json").exists(),
+            "nothing recorded"
+        );
     }
 
     #[test]
