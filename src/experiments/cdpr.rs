@@ -16,8 +16,8 @@ use crate::cdpr::{
     train_cdpr, train_ifo,
 };
 use crate::dqn::{
-    DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, NetworkConfig, RewardSource,
-    TargetUpdate,
+    DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, LockstepDqn, NetworkConfig,
+    RewardSource, TargetUpdate, trains_in_lockstep,
 };
 use crate::figures::heat_map::heat_map;
 use crate::figures::plot::{Curve, learning_curves};
@@ -111,10 +111,18 @@ pub struct CdprExperiment {
     /// the validation split.
     #[serde(default)]
     pub split: EvalSplit,
+    /// The seeds of a (goal, reward) train as one computation ([`LockstepDqn`]); `false` runs
+    /// them one by one, the computation they are checked against.
+    #[serde(default = "lockstep_by_default")]
+    pub lockstep: bool,
 }
 
 fn one_training() -> usize {
     1
+}
+
+fn lockstep_by_default() -> bool {
+    true
 }
 
 impl CdprExperiment {
@@ -154,6 +162,7 @@ impl CdprExperiment {
             workers: 2,
             seed: 0,
             split: EvalSplit::default(),
+            lockstep: true,
         }
     }
 
@@ -481,34 +490,10 @@ pub fn rl_run(
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
-    let (rooms, split) = (&experiment.cdpr.rooms, experiment.split.levels());
-    let small = RoomsConfig {
-        cell_pixels: 1,
-        ..rooms.clone()
-    };
-    let mut env = goal_maze(goal, &small, split, Start::Anywhere)?;
-    goal_maze(goal, &small, split, Start::Evaluation)?;
-    let make_eval_env = || -> Box<dyn Env> {
-        Box::new(goal_maze(goal, &small, split, Start::Evaluation).expect("built above"))
-    };
-    let mut source: Box<dyn RewardSource> = match reward {
-        None => Box::new(EnvReward),
-        Some((learned, domain)) => {
-            let chance_states = random_walk_pictures(&mut env, CALIBRATION_STEPS, seed, device)?;
-            let context = goal_maze(goal, rooms, split, Start::Evaluation)?.context_picture();
-            Box::new(
-                GoalRewardSource::new(
-                    learned,
-                    &goal_picture(domain, goal, rooms, split),
-                    &context,
-                    device,
-                )?
-                .for_states(small.image_side(), small.image_side())?
-                .standardised(chance_states)?
-                .rectified(REWARD_THRESHOLD)?,
-            )
-        }
-    };
+    let mazes = RlMazes::of(experiment, goal)?;
+    let mut env = mazes.training()?;
+    let mut source = reward_source(experiment, &mazes, reward, &mut env, seed, device)?;
+    let make_eval_env = || mazes.evaluation();
     let mut trainer = DqnTrainer::new(experiment.dqn.clone(), env.spec(), seed, device)?;
     trainer.run(
         &mut env,
@@ -517,6 +502,102 @@ pub fn rl_run(
         experiment.dqn.bootstrap_target(),
         monitor,
     )
+}
+
+/// The DQN runs of [`rl_run`] for each of `seeds` in lockstep ([`LockstepDqn`]), each seed
+/// with its own maze episodes and its own calibration of the learned reward: each outcome is
+/// the one [`rl_run`] gives alone, but for float rounding.
+pub fn rl_lockstep(
+    experiment: &CdprExperiment,
+    goal: &EvaluationGoal,
+    reward: Option<(&dyn GoalReward, GoalDomain)>,
+    seeds: &[u64],
+    device: &Device,
+) -> Result<Vec<DqnOutcome>> {
+    let mazes = RlMazes::of(experiment, goal)?;
+    let mut envs: Vec<Box<dyn Env>> = Vec::with_capacity(seeds.len());
+    let mut sources = Vec::with_capacity(seeds.len());
+    for &seed in seeds {
+        let mut env = mazes.training()?;
+        sources.push(reward_source(
+            experiment, &mazes, reward, &mut env, seed, device,
+        )?);
+        envs.push(Box::new(env));
+    }
+    let spec = mazes.training()?.spec();
+    LockstepDqn::new(experiment.dqn.clone(), spec, seeds, device)?.run(
+        &mut envs,
+        &|_| mazes.evaluation(),
+        &mut sources,
+        experiment.dqn.bootstrap_target(),
+    )
+}
+
+/// Where a goal's DQN runs play: its maze drawn one pixel per cell, as they learn on it and
+/// as they are evaluated on it, in the experiment's split.
+struct RlMazes<'a> {
+    goal: &'a EvaluationGoal,
+    small: RoomsConfig,
+    split: MazeSplit,
+}
+
+impl<'a> RlMazes<'a> {
+    /// Builds the evaluation maze once, so that a bad configuration is an error here, not a
+    /// panic in [`RlMazes::evaluation`].
+    fn of(experiment: &CdprExperiment, goal: &'a EvaluationGoal) -> Result<Self> {
+        let small = RoomsConfig {
+            cell_pixels: 1,
+            ..experiment.cdpr.rooms.clone()
+        };
+        let mazes = Self {
+            goal,
+            small,
+            split: experiment.split.levels(),
+        };
+        goal_maze(goal, &mazes.small, mazes.split, Start::Evaluation)?;
+        Ok(mazes)
+    }
+
+    /// The maze a run learns on: every episode from anywhere.
+    fn training(&self) -> Result<GoalMaze> {
+        goal_maze(self.goal, &self.small, self.split, Start::Anywhere)
+    }
+
+    fn evaluation(&self) -> Box<dyn Env> {
+        Box::new(
+            goal_maze(self.goal, &self.small, self.split, Start::Evaluation)
+                .expect("built in RlMazes::of"),
+        )
+    }
+}
+
+/// What a run on `mazes` learns from: the environment's standard reward, or the learned
+/// `reward` of the goal's picture, standardised on `seed`'s random walk in `env` and rectified.
+fn reward_source<'r>(
+    experiment: &CdprExperiment,
+    mazes: &RlMazes,
+    reward: Option<(&'r dyn GoalReward, GoalDomain)>,
+    env: &mut GoalMaze,
+    seed: u64,
+    device: &Device,
+) -> Result<Box<dyn RewardSource + 'r>> {
+    let Some((learned, domain)) = reward else {
+        return Ok(Box::new(EnvReward));
+    };
+    let rooms = &experiment.cdpr.rooms;
+    let chance_states = random_walk_pictures(env, CALIBRATION_STEPS, seed, device)?;
+    let context = goal_maze(mazes.goal, rooms, mazes.split, Start::Evaluation)?.context_picture();
+    Ok(Box::new(
+        GoalRewardSource::new(
+            learned,
+            &goal_picture(domain, mazes.goal, rooms, mazes.split),
+            &context,
+            device,
+        )?
+        .for_states(mazes.small.image_side(), mazes.small.image_side())?
+        .standardised(chance_states)?
+        .rectified(REWARD_THRESHOLD)?,
+    ))
 }
 
 /// DQN gets a learned reward only where it is more than this many standard deviations above
@@ -640,24 +721,48 @@ fn rl_runs(
             })
         })
         .collect();
-    let runs = parallel_map(&jobs, experiment.workers, |job| {
-        let reward = match job.reward {
-            RewardChoice::Standard => None,
-            RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
+    let learned = |choice: RewardChoice| match choice {
+        RewardChoice::Standard => None,
+        RewardChoice::Learned(i) => Some((rewards[i].1 as &dyn GoalReward, rewards[i].2)),
+    };
+    let id = |job: &RlJob| rl_unit(&name(job.reward), job.goal, job.seed);
+    // A (goal, reward)'s seeds as one group where they train in lockstep, else one by one.
+    let groups: Vec<&[RlJob]> =
+        if experiment.lockstep && trains_in_lockstep(&experiment.dqn.network) {
+            jobs.chunks(experiment.seeds.max(1)).collect()
+        } else {
+            jobs.chunks(1).collect()
         };
-        let id = rl_unit(&name(job.reward), job.goal, job.seed);
-        units.once(&id, || {
+    let runs = parallel_map(&groups, experiment.workers, |group| match group {
+        [job] => Ok(vec![units.once(&id(job), || {
+            let goal = &experiment.goals[job.goal];
             let outcome = rl_run(
                 experiment,
-                &experiment.goals[job.goal],
-                reward,
+                goal,
+                learned(job.reward),
                 job.seed,
                 device,
                 &mut (),
             )?;
             Ok(outcome.curve())
-        })
+        })?]),
+        group => {
+            let ids: Vec<String> = group.iter().map(id).collect();
+            units.once_together(&ids, |missing| {
+                let (goal, reward) = (group[0].goal, group[0].reward);
+                let seeds: Vec<u64> = missing.iter().map(|&i| group[i].seed).collect();
+                let outcomes = rl_lockstep(
+                    experiment,
+                    &experiment.goals[goal],
+                    learned(reward),
+                    &seeds,
+                    device,
+                )?;
+                Ok(outcomes.iter().map(DqnOutcome::curve).collect())
+            })
+        }
     })?;
+    let runs: Vec<Vec<CurvePoint>> = runs.into_iter().flatten().collect();
     Ok((jobs, runs))
 }
 

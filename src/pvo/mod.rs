@@ -18,7 +18,7 @@ mod video_values;
 
 pub use dqn_plugins::{PvoShaping, PvoValueTarget, value_spread};
 pub use network_values::values_of;
-pub use rl_methods::{PvoRlMethod, PvoRlSetup, pvo_dqn_run};
+pub use rl_methods::{PvoRlMethod, PvoRlSetup, pvo_dqn_lockstep, pvo_dqn_run};
 pub use symmetry_augmentation::{SYMMETRIES, apply_symmetry};
 pub use targets::{check_gamma, value_targets};
 pub use value_file::{load_value_network, save_value_network};

@@ -4,9 +4,12 @@
 
 use super::{PvoShaping, PvoValueTarget, value_spread};
 use crate::Result;
-use crate::dqn::{DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, ScaledReward};
+use crate::dqn::{
+    BootstrapTarget, DqnConfig, DqnMonitor, DqnOutcome, DqnTrainer, EnvReward, LockstepDqn,
+    RewardSource, ScaledReward,
+};
 use burn::prelude::*;
-use perceptual_goals_envs::Env;
+use perceptual_goals_envs::{Env, ObservationSpace};
 use perceptual_goals_models::ValueNetwork;
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +49,79 @@ pub struct PvoRlSetup<'a> {
     pub goal_reward: f64,
 }
 
+/// What makes a DQN run the variant `setup` names: the reward it learns from and the value
+/// it bootstraps from.
+struct MethodPlugins {
+    reward: MethodReward,
+    target: Option<PvoValueTarget>,
+    /// DQN's own target, where the method keeps it.
+    own_target: &'static dyn BootstrapTarget,
+}
+
+enum MethodReward {
+    Env,
+    Scaled(ScaledReward),
+    Shaping(PvoShaping),
+}
+
+impl MethodPlugins {
+    fn of(setup: PvoRlSetup, dqn: &DqnConfig, space: ObservationSpace) -> Result<Self> {
+        let PvoRlSetup {
+            method,
+            value,
+            goal_reward,
+        } = setup;
+        if !(goal_reward.is_finite() && goal_reward > 0.0) {
+            return Err(crate::Error::Config(format!(
+                "PVO needs the goal's reward to be positive, got {goal_reward}"
+            )));
+        }
+        let needs_value = || {
+            value.ok_or_else(|| {
+                crate::Error::Config(format!("PVO {} needs a value network", method.name()))
+            })
+        };
+        let (reward, target) = match method {
+            PvoRlMethod::Sparse => (MethodReward::Env, None),
+            PvoRlMethod::Value => {
+                // In units of the values' spread, as the shaping is: at the raw scale
+                // neighbouring maze cells' targets differ by about 1%, and (with a gradient step
+                // every four env steps) one seed in three ended its run off the goal.
+                let value = needs_value()?;
+                let units = 1.0 / value_spread(value)?;
+                let target = PvoValueTarget::new(value, space)?.scaled(units * goal_reward);
+                (MethodReward::Scaled(ScaledReward(units)), Some(target))
+            }
+            PvoRlMethod::Shaping => {
+                let shaping =
+                    PvoShaping::new(needs_value()?, space, dqn.gamma)?.scaled(goal_reward);
+                (MethodReward::Shaping(shaping), None)
+            }
+        };
+        Ok(Self {
+            reward,
+            target,
+            own_target: dqn.bootstrap_target(),
+        })
+    }
+
+    /// A run's own reward source (shaping keeps no state between runs, but each run owns one).
+    fn reward(&self) -> Box<dyn RewardSource> {
+        match &self.reward {
+            MethodReward::Env => Box::new(EnvReward),
+            MethodReward::Scaled(scaled) => Box::new(ScaledReward(scaled.0)),
+            MethodReward::Shaping(shaping) => Box::new(shaping.clone()),
+        }
+    }
+
+    fn target(&self) -> &dyn BootstrapTarget {
+        match &self.target {
+            Some(value) => value,
+            None => self.own_target,
+        }
+    }
+}
+
 /// One DQN run of `setup`'s method in `env`, evaluated on fresh `make_eval_env()` episodes.
 pub fn pvo_dqn_run(
     env: &mut dyn Env,
@@ -56,53 +132,40 @@ pub fn pvo_dqn_run(
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
-    let PvoRlSetup {
-        method,
-        value,
-        goal_reward,
-    } = setup;
-    if !(goal_reward.is_finite() && goal_reward > 0.0) {
-        return Err(crate::Error::Config(format!(
-            "PVO needs the goal's reward to be positive, got {goal_reward}"
-        )));
-    }
-    let space = env.spec().observation;
-    let needs_value = || {
-        value.ok_or_else(|| {
-            crate::Error::Config(format!("PVO {} needs a value network", method.name()))
-        })
-    };
+    let plugins = MethodPlugins::of(setup, dqn, env.spec().observation)?;
     let mut trainer = DqnTrainer::new(dqn.clone(), env.spec(), seed, device)?;
-    match method {
-        PvoRlMethod::Sparse => trainer.run(
-            env,
-            make_eval_env,
-            &mut EnvReward,
-            dqn.bootstrap_target(),
-            monitor,
-        ),
-        PvoRlMethod::Value => {
-            // In units of the values' spread, as the shaping is: at the raw scale neighbouring
-            // maze cells' targets differ by about 1%, and (with a gradient step every four env
-            // steps) one seed in three ended its run off the goal.
-            let value = needs_value()?;
-            let units = 1.0 / value_spread(value)?;
-            let target = PvoValueTarget::new(value, space)?.scaled(units * goal_reward);
-            let mut rewards = ScaledReward(units);
-            trainer.run(env, make_eval_env, &mut rewards, &target, monitor)
-        }
-        PvoRlMethod::Shaping => {
-            let mut shaping =
-                PvoShaping::new(needs_value()?, space, dqn.gamma)?.scaled(goal_reward);
-            trainer.run(
-                env,
-                make_eval_env,
-                &mut shaping,
-                dqn.bootstrap_target(),
-                monitor,
-            )
-        }
-    }
+    trainer.run(
+        env,
+        make_eval_env,
+        plugins.reward().as_mut(),
+        plugins.target(),
+        monitor,
+    )
+}
+
+/// The DQN runs of `setup`'s method for each of `seeds` in lockstep ([`LockstepDqn`]): seed
+/// `s` plays `envs[s]` and is evaluated on `make_eval_env(s)`. Each seed's outcome is the one
+/// [`pvo_dqn_run`] gives it alone, but for float rounding.
+pub fn pvo_dqn_lockstep(
+    envs: &mut [Box<dyn Env>],
+    make_eval_env: &dyn Fn(usize) -> Box<dyn Env>,
+    dqn: &DqnConfig,
+    setup: PvoRlSetup,
+    seeds: &[u64],
+    device: &Device,
+) -> Result<Vec<DqnOutcome>> {
+    let spec = envs
+        .first()
+        .ok_or_else(|| crate::Error::Config("a lockstep run needs at least one seed".into()))?
+        .spec();
+    let plugins = MethodPlugins::of(setup, dqn, spec.observation)?;
+    let mut rewards: Vec<_> = seeds.iter().map(|_| plugins.reward()).collect();
+    LockstepDqn::new(dqn.clone(), spec, seeds, device)?.run(
+        envs,
+        make_eval_env,
+        &mut rewards,
+        plugins.target(),
+    )
 }
 
 #[cfg(test)]

@@ -406,40 +406,79 @@ pub fn run(experiment: &PlatformerExperiment, ctx: &mut RunContext) -> Result<Pl
         pvo,
     } = stage1(experiment, out, &units, device)?;
 
-    // Stage 2: every remapping, BCO and DQN run, side by side.
-    let trainings: Vec<Training> = (0..settings.len())
-        .flat_map(|level| {
-            (0..experiment.seeds as u64).flat_map(move |i| {
-                [true, false].map(|is_ilpo| Training::Imitation {
+    // Stage 2: every remapping, BCO and DQN run, side by side; a PVO method's seeds as one
+    // job where they train in lockstep.
+    let imitation = (0..settings.len()).flat_map(|level| {
+        (0..experiment.seeds as u64).flat_map(move |i| {
+            [true, false].map(|is_ilpo| {
+                vec![Training::Imitation {
                     level,
                     is_ilpo,
                     seed: experiment.first_seed() + i,
-                })
+                }]
             })
         })
-        .chain(
-            pvo_runs::runs(&experiment.pvo)
-                .into_iter()
-                .map(|(method, level)| Training::Pvo(method, level)),
-        )
-        .collect();
-    let curves = parallel_map(&trainings, experiment.workers, |&training| {
-        units.once(&training.unit(&settings), || match training {
-            Training::Imitation {
-                level,
-                is_ilpo,
-                seed,
-            } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
-            Training::Pvo(method, level) => pvo_runs::dqn_run(
-                &experiment.pvo,
-                &pvo,
-                method,
-                level,
-                experiment.first_seed() + level,
-                device,
-            ),
-        })
+    });
+    let pvo_runs = pvo_runs::runs(&experiment.pvo);
+    let pvo_jobs: Vec<Vec<Training>> = if experiment.pvo.trains_in_lockstep() {
+        experiment
+            .pvo
+            .methods
+            .iter()
+            .map(|&method| {
+                pvo_runs
+                    .iter()
+                    .filter(|(m, _)| *m == method)
+                    .map(|&(m, level)| Training::Pvo(m, level))
+                    .collect()
+            })
+            .collect()
+    } else {
+        pvo_runs
+            .iter()
+            .map(|&(method, level)| vec![Training::Pvo(method, level)])
+            .collect()
+    };
+    let jobs: Vec<Vec<Training>> = imitation.chain(pvo_jobs).collect();
+    let finished = parallel_map(&jobs, experiment.workers, |job| match job.as_slice() {
+        [training] => Ok(vec![units.once(
+            &training.unit(&settings),
+            || match *training {
+                Training::Imitation {
+                    level,
+                    is_ilpo,
+                    seed,
+                } => imitation_run(experiment, &settings[level], is_ilpo, seed, device),
+                Training::Pvo(method, level) => pvo_runs::dqn_run(
+                    &experiment.pvo,
+                    &pvo,
+                    method,
+                    level,
+                    experiment.first_seed() + level,
+                    device,
+                ),
+            },
+        )?]),
+        group => {
+            let ids: Vec<String> = group.iter().map(|t| t.unit(&settings)).collect();
+            units.once_together(&ids, |missing| {
+                let (method, levels): (Vec<PvoRlMethod>, Vec<u64>) = missing
+                    .iter()
+                    .map(|&i| match group[i] {
+                        Training::Pvo(method, level) => (method, level),
+                        Training::Imitation { .. } => unreachable!("only DQN runs are grouped"),
+                    })
+                    .unzip();
+                let seeds: Vec<u64> = levels
+                    .iter()
+                    .map(|level| experiment.first_seed() + level)
+                    .collect();
+                pvo_runs::dqn_lockstep(&experiment.pvo, &pvo, method[0], &levels, &seeds, device)
+            })
+        }
     })?;
+    let trainings: Vec<Training> = jobs.into_iter().flatten().collect();
+    let curves: Vec<Vec<CurvePoint>> = finished.into_iter().flatten().collect();
 
     let (mut ilpo, mut bco, mut rows) = (BTreeMap::new(), BTreeMap::new(), Vec::new());
     for (index, setting) in settings.iter().enumerate() {
@@ -970,6 +1009,7 @@ mod tests {
                     eval_every: 30,
                     ..PlatformerPvoExperiment::quick().dqn
                 },
+                lockstep: true,
             },
             workers: 2,
             seed: 0,

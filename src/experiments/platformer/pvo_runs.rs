@@ -16,8 +16,8 @@ use crate::experiments::{
 };
 use crate::figures::plot::{Curve, learning_curves};
 use crate::pvo::{
-    PvoConfig, PvoRlMethod, PvoRlSetup, load_value_network, pvo_dqn_run, save_value_network,
-    train_value_network_until, videos_values,
+    PvoConfig, PvoRlMethod, PvoRlSetup, load_value_network, pvo_dqn_lockstep, pvo_dqn_run,
+    save_value_network, train_value_network_until, videos_values,
 };
 use crate::rl::evaluation::CurvePoint;
 use crate::stats::rank_correlation::mean_rho;
@@ -40,6 +40,15 @@ pub struct PlatformerPvoExperiment {
     /// Runs per method, seed `i` on unseen easy level `i` (of the experiment's split).
     pub seeds: usize,
     pub dqn: DqnConfig,
+    /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]) where the
+    /// Q-network is the MLP; `false` runs them one by one, the computation they are checked
+    /// against.
+    #[serde(default = "lockstep_by_default")]
+    pub lockstep: bool,
+}
+
+fn lockstep_by_default() -> bool {
+    true
 }
 
 impl PlatformerPvoExperiment {
@@ -55,6 +64,7 @@ impl PlatformerPvoExperiment {
             methods: PvoRlMethod::ALL.to_vec(),
             seeds: 5,
             dqn: platformer_dqn(100_000, NetworkConfig::NatureCnn),
+            lockstep: true,
         }
     }
 
@@ -74,7 +84,13 @@ impl PlatformerPvoExperiment {
             methods: vec![PvoRlMethod::Sparse, PvoRlMethod::Shaping],
             seeds: 5,
             dqn: platformer_dqn(30_000, NetworkConfig::Mlp { hidden: vec![256] }),
+            lockstep: true,
         }
+    }
+
+    /// Whether a method's seeds train in lockstep: asked for, and on the MLP Q-network.
+    pub fn trains_in_lockstep(&self) -> bool {
+        self.lockstep && matches!(self.dqn.network, NetworkConfig::Mlp { .. })
     }
 }
 
@@ -237,6 +253,58 @@ pub fn dqn_run(
         started.elapsed().as_secs_f64()
     );
     Ok(curve)
+}
+
+/// The DQN runs of `method` on unseen `levels` in lockstep, the run on `levels[i]` with
+/// `seeds[i]`: their evaluation return curves, each the one [`dqn_run`] gives alone but for
+/// float rounding.
+pub fn dqn_lockstep(
+    experiment: &PlatformerPvoExperiment,
+    prepared: &PvoPreparation,
+    method: PvoRlMethod,
+    levels: &[u64],
+    seeds: &[u64],
+    device: &Device,
+) -> Result<Vec<Vec<CurvePoint>>> {
+    let started = std::time::Instant::now();
+    let unseen = &prepared.unseen;
+    let mut envs = levels
+        .iter()
+        .map(|&level| -> Result<Box<dyn Env>> {
+            Ok(Box::new(FixedReset::new(
+                Platformer::new(unseen.clone())?,
+                level,
+            )))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let make_eval = |s: usize| -> Box<dyn Env> {
+        let game = Platformer::new(unseen.clone()).expect("validated above");
+        Box::new(FixedReset::new(game, levels[s]))
+    };
+    let needs_value = method != PvoRlMethod::Sparse;
+    let outcomes = pvo_dqn_lockstep(
+        &mut envs,
+        &make_eval,
+        &experiment.dqn,
+        PvoRlSetup {
+            method,
+            value: needs_value.then_some(&prepared.value),
+            goal_reward: COIN_REWARD,
+        },
+        seeds,
+        device,
+    )?;
+    let curves: Vec<Vec<CurvePoint>> = outcomes.iter().map(|o| o.curve()).collect();
+    println!(
+        "  platformer PVO: {} on unseen levels {levels:?} in lockstep ends at returns {:?} ({:.0} s)",
+        method.name(),
+        curves
+            .iter()
+            .map(|c| c.last().map_or(0.0, |p| p.eval_return_mean))
+            .collect::<Vec<_>>(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(curves)
 }
 
 /// How well the values follow time along the expert's path on the unseen levels.

@@ -5,7 +5,7 @@
 use super::maze_setting::maze_config;
 use crate::Result;
 use crate::dqn::{DqnConfig, DqnMonitor, DqnOutcome, NetworkConfig, TargetUpdate};
-use crate::pvo::{PvoRlMethod, PvoRlSetup, pvo_dqn_run};
+use crate::pvo::{PvoRlMethod, PvoRlSetup, pvo_dqn_lockstep, pvo_dqn_run};
 use crate::rl::schedule::LinearSchedule;
 use burn::prelude::*;
 use perceptual_goals_envs::maze::{Maze, MazeConfig, MazeFamily, MazeSplit};
@@ -119,5 +119,44 @@ pub fn maze_rl_run(
         seed,
         device,
         monitor,
+    )
+}
+
+/// The DQN runs of `method` for each of `seeds` in lockstep, seed `s` on unseen maze
+/// `levels[s]`: each seed's outcome is [`maze_rl_run`]'s, but for float rounding.
+pub fn maze_rl_lockstep(
+    config: &MazeRlConfig,
+    method: PvoRlMethod,
+    value: Option<&ValueNetwork>,
+    levels: &[MazeLevel],
+    seeds: &[u64],
+    device: &Device,
+) -> Result<Vec<DqnOutcome>> {
+    let mut envs = levels
+        .iter()
+        .map(|level| -> Result<Box<dyn Env>> {
+            let training = Maze::new(config.training_maze(level.split))?;
+            Ok(Box::new(FixedReset::new(training, level.index)))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    for level in levels {
+        Maze::new(config.evaluation_maze(level.split))?;
+    }
+    let make_eval_env = |s: usize| -> Box<dyn Env> {
+        let level = levels[s];
+        let maze = Maze::new(config.evaluation_maze(level.split)).expect("checked above");
+        Box::new(FixedReset::new(maze, level.index))
+    };
+    pvo_dqn_lockstep(
+        &mut envs,
+        &make_eval_env,
+        &config.dqn,
+        PvoRlSetup {
+            method,
+            value,
+            goal_reward: perceptual_goals_envs::maze::GOAL_REWARD,
+        },
+        seeds,
+        device,
     )
 }

@@ -179,6 +179,7 @@ impl PvoExperiment {
                     dqn: maze_dqn(20_000),
                 },
                 seeds: 5,
+                lockstep: true,
             },
             value_seeds: 1,
             workers: 2,
@@ -225,6 +226,7 @@ impl PvoExperiment {
                     ..full.rl.maze.clone()
                 },
                 seeds: 5,
+                lockstep: true,
             },
             value_seeds: 5,
             ..full
@@ -782,6 +784,7 @@ mod tests {
                     ..quick.rl.maze.clone()
                 },
                 seeds: 1,
+                lockstep: true,
             },
             value_seeds: 2,
             split: EvalSplit::Validation,

@@ -2,7 +2,7 @@
 //! and PVO shaping, one unseen maze per seed, with values learned from the A* expert; then
 //! shaping again with values learned from the sub-optimal expert (robustness).
 
-use super::maze_rl::{MazeLevel, MazeRlConfig, maze_rl_run};
+use super::maze_rl::{MazeLevel, MazeRlConfig, maze_rl_lockstep, maze_rl_run};
 use crate::Result;
 use crate::experiments::FinalReturnSeeds;
 use crate::experiments::estimates;
@@ -27,6 +27,14 @@ pub struct PvoRlExperiment {
     pub maze: MazeRlConfig,
     /// Runs per method, seed `i` on unseen level `i` (of the experiment's split).
     pub seeds: usize,
+    /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]); `false` runs
+    /// them one by one, the computation they are checked against.
+    #[serde(default = "lockstep_by_default")]
+    pub lockstep: bool,
+}
+
+fn lockstep_by_default() -> bool {
+    true
 }
 
 /// One run's learning curve: greedy return (negative step cost) at each evaluation.
@@ -174,32 +182,56 @@ fn train_runs(
     if let Some(suboptimal) = values.suboptimal {
         methods.push(("shaping_suboptimal", PvoRlMethod::Shaping, Some(suboptimal)));
     }
-    let jobs: Vec<(usize, u64)> = (0..methods.len())
-        .flat_map(|method| (0..experiment.seeds as u64).map(move |level| (method, level)))
-        .collect();
+    let level = |index| MazeLevel {
+        split: plan.split,
+        index,
+    };
+    let indices: Vec<u64> = (0..experiment.seeds as u64).collect();
+    let seeds_of = |name: &str| -> Vec<String> {
+        indices
+            .iter()
+            .map(|&index| rl_unit(name, index, plan.first_seed + index))
+            .collect()
+    };
+    let jobs: Vec<(usize, u64)> = if experiment.lockstep {
+        (0..methods.len()).map(|method| (method, 0)).collect()
+    } else {
+        (0..methods.len())
+            .flat_map(|method| indices.iter().map(move |&index| (method, index)))
+            .collect()
+    };
     let finished = parallel_map(&jobs, plan.workers, |&(method, index)| {
         let (name, method, value) = methods[method];
+        if experiment.lockstep {
+            return units.once_together(&seeds_of(name), |missing| {
+                let levels: Vec<MazeLevel> = missing.iter().map(|&i| level(i as u64)).collect();
+                let seeds: Vec<u64> = missing
+                    .iter()
+                    .map(|&i| plan.first_seed + i as u64)
+                    .collect();
+                let outcomes =
+                    maze_rl_lockstep(&experiment.maze, method, value, &levels, &seeds, device)?;
+                Ok(outcomes.iter().map(|o| o.curve()).collect())
+            });
+        }
         let seed = plan.first_seed + index;
-        let level = MazeLevel {
-            split: plan.split,
-            index,
-        };
-        units.once(&rl_unit(name, index, seed), || {
+        let run = units.once(&rl_unit(name, index, seed), || {
             let outcome = maze_rl_run(
                 &experiment.maze,
                 method,
                 value,
-                level,
+                level(index),
                 seed,
                 device,
                 &mut (),
             )?;
             Ok(outcome.curve())
-        })
+        })?;
+        Ok(vec![run])
     })?;
     let mut runs: BTreeMap<&'static str, Vec<Run>> = BTreeMap::new();
-    for (&(method, _), run) in jobs.iter().zip(finished) {
-        runs.entry(methods[method].0).or_default().push(run);
+    for (&(method, _), seeds) in jobs.iter().zip(finished) {
+        runs.entry(methods[method].0).or_default().extend(seeds);
     }
     Ok(runs)
 }
