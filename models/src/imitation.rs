@@ -6,4 +6,4 @@ pub(crate) mod bco_networks;
 mod cross_entropy;
 mod image_generator;
 pub(crate) mod latent_policy;
-mod one_hot;
+pub(crate) mod one_hot;

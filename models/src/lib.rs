@@ -27,8 +27,14 @@ mod observations;
 mod pvo;
 mod q_networks;
 
+pub use ensemble::ensemble_action_remap::EnsembleActionRemapNetwork;
+pub use ensemble::ensemble_bc_policy::EnsembleBcPolicy;
+pub use ensemble::ensemble_bco_policy::EnsembleBcoPolicy;
+pub use ensemble::ensemble_inverse_dynamics::EnsembleInverseDynamics;
+pub use ensemble::ensemble_latent_policy::{EnsembleLatentPolicyNetwork, EnsembleLatentPrediction};
 pub use ensemble::ensemble_linear::EnsembleLinear;
 pub use ensemble::ensemble_mlp_q_network::EnsembleMlpQNetwork;
+pub use ensemble::ensemble_state_embedding::EnsembleStateEmbedding;
 pub use ensemble::member_gradient_clipping::clip_member_gradients;
 pub use glorot::{glorot_linear, glorot_part};
 pub use hog::{Hog, HogConfig};

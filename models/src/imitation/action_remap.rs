@@ -39,14 +39,14 @@ pub struct ActionRemapNetworkConfig {
 /// `activate_second_hidden`).
 #[derive(Module, Debug)]
 pub struct ActionRemapNetwork {
-    embedding: ObservationEncoder,
-    latent_encoder: Linear,
-    fc1: Linear,
-    fc2: Linear,
-    output: Linear,
-    activation: LeakyRelu,
-    num_latents: usize,
-    activate_second_hidden: bool,
+    pub(crate) embedding: ObservationEncoder,
+    pub(crate) latent_encoder: Linear,
+    pub(crate) fc1: Linear,
+    pub(crate) fc2: Linear,
+    pub(crate) output: Linear,
+    pub(crate) activation: LeakyRelu,
+    pub(crate) num_latents: usize,
+    pub(crate) activate_second_hidden: bool,
 }
 
 impl ActionRemapNetworkConfig {

@@ -21,9 +21,9 @@ pub struct BcPolicyConfig {
 /// followed by a linear action head.
 #[derive(Module, Debug)]
 pub struct BcPolicy {
-    embedding: StateEmbedding,
-    head: Linear,
-    activation: LeakyRelu,
+    pub(crate) embedding: StateEmbedding,
+    pub(crate) head: Linear,
+    pub(crate) activation: LeakyRelu,
 }
 
 impl BcPolicyConfig {

@@ -26,19 +26,19 @@ pub struct BcoNetworksConfig {
 /// `f(a|s, s') = softmax(FC_|A|(lrelu([E_p(s), E_p(s')])))`: one embedding for both states.
 #[derive(Module, Debug)]
 pub struct InverseDynamics {
-    embedding: ObservationEncoder,
-    output: Linear,
-    activation: LeakyRelu,
+    pub(crate) embedding: ObservationEncoder,
+    pub(crate) output: Linear,
+    pub(crate) activation: LeakyRelu,
 }
 
 /// `pi(a|s) = softmax(FC_|A|(FC_32(lrelu(FC_64(E_p(s))))))`.
 #[derive(Module, Debug)]
 pub struct BcoPolicy {
-    embedding: ObservationEncoder,
-    fc1: Linear,
-    fc2: Linear,
-    output: Linear,
-    activation: LeakyRelu,
+    pub(crate) embedding: ObservationEncoder,
+    pub(crate) fc1: Linear,
+    pub(crate) fc2: Linear,
+    pub(crate) output: Linear,
+    pub(crate) activation: LeakyRelu,
 }
 
 impl BcoNetworksConfig {

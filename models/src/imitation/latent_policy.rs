@@ -21,7 +21,7 @@ pub enum LatentDistance {
     Embedding,
 }
 
-mod gradients;
+pub(crate) mod gradients;
 
 /// Configuration of [`LatentPolicyNetwork`].
 #[derive(Config, Debug)]
@@ -53,12 +53,12 @@ pub struct LatentPolicyNetworkConfig {
 /// (state, latent) pair.
 #[derive(Module, Debug)]
 pub struct LatentGenerator {
-    latent_encoder: Linear,
-    fc1_latent: Linear,
-    fc1_state: Linear,
-    fc2: Linear,
-    output: Linear,
-    activation: LeakyRelu,
+    pub(crate) latent_encoder: Linear,
+    pub(crate) fc1_latent: Linear,
+    pub(crate) fc1_state: Linear,
+    pub(crate) fc2: Linear,
+    pub(crate) output: Linear,
+    pub(crate) activation: LeakyRelu,
 }
 
 /// The generator's activations on the way to its predictions, which the hand-written backward
@@ -114,7 +114,7 @@ impl LatentGenerator {
 /// The generator that fits the observations.
 #[derive(Module, Debug)]
 #[allow(clippy::large_enum_variant)] // built once per network; no boxing needed
-enum Generator {
+pub(crate) enum Generator {
     Vector(LatentGenerator),
     Image(ImageLatentGenerator),
 }
@@ -123,12 +123,12 @@ enum Generator {
 /// every tensor of states is flat, `[batch, C * H * W]`, and so are the predicted differences.
 #[derive(Module, Debug)]
 pub struct LatentPolicyNetwork {
-    embedding: ObservationEncoder,
-    generator: Generator,
-    prior: Linear,
-    activation: LeakyRelu,
-    num_latents: usize,
-    state_dim: usize,
+    pub(crate) embedding: ObservationEncoder,
+    pub(crate) generator: Generator,
+    pub(crate) prior: Linear,
+    pub(crate) activation: LeakyRelu,
+    pub(crate) num_latents: usize,
+    pub(crate) state_dim: usize,
 }
 
 /// What the network predicts for a batch of states.
@@ -140,7 +140,7 @@ pub struct LatentPrediction {
     pub prior_logits: Tensor<2>,
 }
 
-/// The two losses of eq. 42 (each `[1]`).
+/// The two losses of eq. 42 (each `[1]`; `[S]`, one per member, from an ensemble).
 #[derive(Debug, Clone)]
 pub struct LatentPolicyLosses {
     /// Eq. 38: batch mean of `min_z ||Delta - G(s, z)||^2`; trains the generator and `E_p`.

@@ -23,9 +23,9 @@ pub struct StateEmbeddingConfig {
 /// `E_p(s) = FC_256(lrelu(FC_128(s)))`. No activation on the output: callers apply their own.
 #[derive(Module, Debug)]
 pub struct StateEmbedding {
-    fc1: Linear,
-    fc2: Linear,
-    activation: LeakyRelu,
+    pub(crate) fc1: Linear,
+    pub(crate) fc2: Linear,
+    pub(crate) activation: LeakyRelu,
 }
 
 impl StateEmbeddingConfig {

@@ -12,7 +12,11 @@ use burn::prelude::*;
 use burn::tensor::activation::softmax;
 
 /// `grad * lrelu'(pre)` for a leaky ReLU of slope `slope` applied to `pre` (burn's: slope 1 at 0).
-fn through_leaky_relu(grad: Tensor<2>, pre: Tensor<2>, slope: f64) -> Tensor<2> {
+pub(crate) fn through_leaky_relu<const D: usize>(
+    grad: Tensor<D>,
+    pre: Tensor<D>,
+    slope: f64,
+) -> Tensor<D> {
     grad * pre
         .greater_equal_elem(0.0)
         .float()
