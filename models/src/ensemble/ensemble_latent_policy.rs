@@ -309,6 +309,11 @@ mod tests {
 
     #[test]
     fn a_member_stacked_from_another_seed_is_caught() {
-        assert_swapped_seeds_are_caught(&CARTPOLE);
+        for hand_written in [true, false] {
+            assert_swapped_seeds_are_caught(&StepOne {
+                hand_written,
+                ..CARTPOLE
+            });
+        }
     }
 }

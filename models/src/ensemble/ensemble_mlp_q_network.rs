@@ -205,7 +205,9 @@ mod tests {
 
     #[test]
     fn a_member_stacked_from_another_seed_is_caught() {
-        assert_swapped_seeds_are_caught(&TdUpdates(Clipping::None));
+        for clipping in [Clipping::None, Clipping::PerMember] {
+            assert_swapped_seeds_are_caught(&TdUpdates(clipping));
+        }
     }
 
     #[test]
