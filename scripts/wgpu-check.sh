@@ -5,7 +5,7 @@
 # forces it, checks that the Vulkan device is llvmpipe and no other, then runs the ignored tests,
 # which assert that wgpu's adapter is that device on Vulkan and print every network's largest
 # differences. Builds in its own target folder (CARGO_TARGET_DIR, default target-wgpu: the wgpu
-# stack adds ~30 min cold on two cores).
+# stack adds 30 min or more cold on two cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,11 +29,16 @@ if [ ! -f "$icd" ]; then
 fi
 # Only lavapipe's driver for the Vulkan loader (VK_DRIVER_FILES is the newer loaders' name).
 export VK_ICD_FILENAMES="$icd" VK_DRIVER_FILES="$icd"
-summary=$(vulkaninfo --summary 2>&1) || {
-  echo "$summary" >&2
-  echo "error: vulkaninfo found no Vulkan device" >&2
-  exit 1
-}
+# Right after the install the loader has once found no driver; it finds it a moment later.
+for attempt in 1 2 3; do
+  summary=$(vulkaninfo --summary 2>&1) && break
+  if [ "$attempt" -eq 3 ]; then
+    echo "$summary" >&2
+    echo "error: vulkaninfo found no Vulkan device" >&2
+    exit 1
+  fi
+  sleep 2
+done
 # Here-strings, not pipes: under pipefail an early `grep -q` would fail the pipe's echo.
 devices=$(grep -E '^\s*deviceName' <<<"$summary" || true)
 echo "Vulkan devices:"
