@@ -1,9 +1,9 @@
 //! Whole DQN runs of S seeds on CartPole: one after the other with today's trainer beside one
 //! lockstep run of the S seeds ([`LockstepDqn`]), environment steps, action selection,
-//! updates and evaluations included. What S seeds of a run cost against one.
+//! updates and evaluations included, on Flex. What S seeds of a run cost against one.
 
+use burn::prelude::Device;
 use criterion::{Criterion, criterion_group, criterion_main};
-use perceptual_goals::device::ndarray;
 use perceptual_goals::dqn::{
     DqnConfig, DqnTrainer, EnvReward, LockstepDqn, MaxTargetQ, NetworkConfig, RewardSource,
 };
@@ -30,7 +30,8 @@ fn config() -> DqnConfig {
 }
 
 fn runs(c: &mut Criterion) {
-    let device = ndarray();
+    // The device `pgs` trains on by default.
+    let device = Device::flex();
     let make_env = || make("cartpole").expect("a built-in environment");
     let spec = make_env().spec();
     let mut group = c.benchmark_group("dqn_cartpole_3000_steps_seeds");

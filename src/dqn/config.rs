@@ -4,6 +4,8 @@ use super::{BootstrapTarget, DoubleQ, MaxTargetQ};
 use crate::envs::ENV_NAMES;
 use crate::rl::schedule::LinearSchedule;
 use crate::{Error, Result};
+use burn::module::Module;
+use perceptual_goals_models::soft_update;
 use serde::{Deserialize, Serialize};
 
 /// How the target network follows the online one.
@@ -14,6 +16,17 @@ pub enum TargetUpdate {
     Hard { every: usize },
     /// Polyak-average after every gradient step: `target <- (1 - tau) target + tau online`.
     Polyak { tau: f64 },
+}
+
+impl TargetUpdate {
+    /// The target network after the online network's gradient step number `gradient_steps`.
+    pub fn follow<M: Module>(self, target: M, online: &M, gradient_steps: usize) -> M {
+        match self {
+            Self::Hard { every } if gradient_steps.is_multiple_of(every) => online.valid(),
+            Self::Hard { .. } => target,
+            Self::Polyak { tau } => soft_update(target, online, tau),
+        }
+    }
 }
 
 /// Which Q-network to build.

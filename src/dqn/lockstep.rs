@@ -11,7 +11,6 @@
 //!
 //! [`DqnTrainer`]: super::DqnTrainer
 
-use super::TargetUpdate;
 use super::trainer::{adam, build_network, td_targets};
 use super::{BootstrapTarget, DqnConfig, DqnOutcome, EvalPoint, NetworkConfig, RewardSource};
 use crate::rl::evaluation::evaluate_exploring;
@@ -26,7 +25,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, EnvSpec};
 use perceptual_goals_models::{
-    EnsembleQNetwork, ObservationBatch, QNetwork, clip_member_gradients, soft_update,
+    EnsembleQNetwork, ObservationBatch, QNetwork, clip_member_gradients,
 };
 use std::time::Instant;
 
@@ -372,16 +371,11 @@ impl LockstepDqn {
             .optimizer
             .step(self.config.learning_rate, self.online.clone(), grads);
         self.gradient_steps += 1;
-        match self.config.target_update {
-            TargetUpdate::Hard { every } => {
-                if self.gradient_steps.is_multiple_of(every) {
-                    self.target = self.online.valid();
-                }
-            }
-            TargetUpdate::Polyak { tau } => {
-                self.target = soft_update(self.target.clone(), &self.online, tau);
-            }
-        }
+        self.target = self.config.target_update.follow(
+            self.target.clone(),
+            &self.online,
+            self.gradient_steps,
+        );
         Ok(losses)
     }
 }

@@ -1,6 +1,6 @@
 //! The DQN interaction loop: act epsilon-greedily, store, sample, regress on TD targets.
 
-use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource, TargetUpdate};
+use super::{BootstrapTarget, DqnConfig, NetworkConfig, RewardSource};
 use crate::rl::evaluation::{CurvePoint, EvalStats, evaluate_exploring};
 use crate::rl::interaction::Interaction;
 use crate::rl::policy::{Greedy, Policy, epsilon_greedy_action};
@@ -15,7 +15,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use perceptual_goals_envs::{Env, EnvSpec, ObservationSpace};
 use perceptual_goals_models::{
-    CentredMlpQNetworkConfig, MlpQNetworkConfig, NatureCnnConfig, QNetwork, soft_update,
+    CentredMlpQNetworkConfig, MlpQNetworkConfig, NatureCnnConfig, QNetwork,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -388,16 +388,11 @@ impl DqnTrainer {
             .optimizer
             .step(self.config.learning_rate, self.online.clone(), grads);
         self.gradient_steps += 1;
-        match self.config.target_update {
-            TargetUpdate::Hard { every } => {
-                if self.gradient_steps.is_multiple_of(every) {
-                    self.target = self.online.valid();
-                }
-            }
-            TargetUpdate::Polyak { tau } => {
-                self.target = soft_update(self.target.clone(), &self.online, tau);
-            }
-        }
+        self.target = self.config.target_update.follow(
+            self.target.clone(),
+            &self.online,
+            self.gradient_steps,
+        );
         Ok(loss_value)
     }
 }

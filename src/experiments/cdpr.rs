@@ -111,9 +111,10 @@ pub struct CdprExperiment {
     /// the validation split.
     #[serde(default)]
     pub split: EvalSplit,
-    /// The seeds of a (goal, reward) train as one computation ([`LockstepDqn`]); `false` runs
-    /// them one by one, the computation they are checked against.
-    #[serde(default = "lockstep_by_default")]
+    /// The seeds of a (goal, reward) train as one computation ([`LockstepDqn`]) instead of one
+    /// by one. Off by default: on two CPU cores it costs more than one by one
+    /// (docs/benchmarks.md, "Lockstep DQN").
+    #[serde(default)]
     pub lockstep: bool,
 }
 
@@ -121,9 +122,6 @@ fn one_training() -> usize {
     1
 }
 
-fn lockstep_by_default() -> bool {
-    true
-}
 
 impl CdprExperiment {
     /// The dissertation's settings, five RL seeds of 100,000 steps. Mazes are drawn 3 pixels a
@@ -162,7 +160,7 @@ impl CdprExperiment {
             workers: 2,
             seed: 0,
             split: EvalSplit::default(),
-            lockstep: true,
+            lockstep: false,
         }
     }
 

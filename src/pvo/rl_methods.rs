@@ -61,7 +61,7 @@ struct MethodPlugins {
 enum MethodReward {
     Env,
     Scaled(ScaledReward),
-    Shaping(PvoShaping),
+    Shaping(Box<PvoShaping>),
 }
 
 impl MethodPlugins {
@@ -95,7 +95,7 @@ impl MethodPlugins {
             PvoRlMethod::Shaping => {
                 let shaping =
                     PvoShaping::new(needs_value()?, space, dqn.gamma)?.scaled(goal_reward);
-                (MethodReward::Shaping(shaping), None)
+                (MethodReward::Shaping(Box::new(shaping)), None)
             }
         };
         Ok(Self {
@@ -110,7 +110,7 @@ impl MethodPlugins {
         match &self.reward {
             MethodReward::Env => Box::new(EnvReward),
             MethodReward::Scaled(scaled) => Box::new(ScaledReward(scaled.0)),
-            MethodReward::Shaping(shaping) => Box::new(shaping.clone()),
+            MethodReward::Shaping(shaping) => shaping.clone(),
         }
     }
 

@@ -84,7 +84,7 @@ mod tests {
     use super::*;
     use crate::CentredMlpQNetworkConfig;
     use burn::module::ModuleVisitor;
-    use burn::optim::{AdamConfig, GradientsParams, Optimizer};
+    use burn::optim::{AdamConfig, GradientsParams};
     use burn::tensor::Distribution;
 
     const MEMBERS: usize = 3;

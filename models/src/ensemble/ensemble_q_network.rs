@@ -8,6 +8,8 @@ use burn::prelude::*;
 /// S Q-networks of one kind as one module: member `s` computes what the [`QNetwork`] it was
 /// stacked from computes. The Nature CNN has no ensemble (a convolution's cost is its
 /// arithmetic, which S seeds multiply whatever the batching).
+// A run holds three of these (online, target, acting): the variants' size difference is moot.
+#[allow(clippy::large_enum_variant)]
 #[derive(Module, Debug)]
 pub enum EnsembleQNetwork {
     Mlp(EnsembleMlpQNetwork),

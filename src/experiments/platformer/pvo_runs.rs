@@ -41,14 +41,10 @@ pub struct PlatformerPvoExperiment {
     pub seeds: usize,
     pub dqn: DqnConfig,
     /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]) where the
-    /// Q-network is the MLP; `false` runs them one by one, the computation they are checked
-    /// against.
-    #[serde(default = "lockstep_by_default")]
+    /// Q-network is the MLP, instead of one by one. Off by default: on two CPU cores it costs
+    /// more than one by one (docs/benchmarks.md, "Lockstep DQN").
+    #[serde(default)]
     pub lockstep: bool,
-}
-
-fn lockstep_by_default() -> bool {
-    true
 }
 
 impl PlatformerPvoExperiment {
@@ -64,7 +60,7 @@ impl PlatformerPvoExperiment {
             methods: PvoRlMethod::ALL.to_vec(),
             seeds: 5,
             dqn: platformer_dqn(100_000, NetworkConfig::NatureCnn),
-            lockstep: true,
+            lockstep: false,
         }
     }
 
@@ -84,7 +80,7 @@ impl PlatformerPvoExperiment {
             methods: vec![PvoRlMethod::Sparse, PvoRlMethod::Shaping],
             seeds: 5,
             dqn: platformer_dqn(30_000, NetworkConfig::Mlp { hidden: vec![256] }),
-            lockstep: true,
+            lockstep: false,
         }
     }
 
@@ -124,6 +120,31 @@ pub struct PvoPreparation {
     /// The unseen levels: seed `i` plays level `i`.
     unseen: PlatformerConfig,
     along_expert: Vec<Option<f64>>,
+}
+
+impl PvoPreparation {
+    /// Unseen level `level`, as a DQN run plays it.
+    fn level(&self, level: u64) -> Result<FixedReset<Platformer>> {
+        Ok(FixedReset::new(
+            Platformer::new(self.unseen.clone())?,
+            level,
+        ))
+    }
+
+    /// Unseen level `level` for an evaluation, once [`PvoPreparation::level`] has built it.
+    fn evaluation_level(&self, level: u64) -> Box<dyn Env> {
+        let game = Platformer::new(self.unseen.clone()).expect("built for the run");
+        Box::new(FixedReset::new(game, level))
+    }
+
+    /// What `method` needs: the value network, unless it is sparse DQN, and the coin's reward.
+    fn setup(&self, method: PvoRlMethod) -> PvoRlSetup<'_> {
+        PvoRlSetup {
+            method,
+            value: (method != PvoRlMethod::Sparse).then_some(&self.value),
+            goal_reward: COIN_REWARD,
+        }
+    }
 }
 
 /// Trains the value network (with `split`'s seed) on `game`'s kind of level (its pictures and
@@ -225,22 +246,12 @@ pub fn dqn_run(
     device: &Device,
 ) -> Result<Vec<CurvePoint>> {
     let started = std::time::Instant::now();
-    let unseen = &prepared.unseen;
-    let mut env = FixedReset::new(Platformer::new(unseen.clone())?, level);
-    let make_eval = || -> Box<dyn Env> {
-        let game = Platformer::new(unseen.clone()).expect("validated above");
-        Box::new(FixedReset::new(game, level))
-    };
-    let needs_value = method != PvoRlMethod::Sparse;
+    let mut env = prepared.level(level)?;
     let outcome = pvo_dqn_run(
         &mut env,
-        &make_eval,
+        &|| prepared.evaluation_level(level),
         &experiment.dqn,
-        PvoRlSetup {
-            method,
-            value: needs_value.then_some(&prepared.value),
-            goal_reward: COIN_REWARD,
-        },
+        prepared.setup(method),
         seed,
         device,
         &mut (),
@@ -267,30 +278,15 @@ pub fn dqn_lockstep(
     device: &Device,
 ) -> Result<Vec<Vec<CurvePoint>>> {
     let started = std::time::Instant::now();
-    let unseen = &prepared.unseen;
     let mut envs = levels
         .iter()
-        .map(|&level| -> Result<Box<dyn Env>> {
-            Ok(Box::new(FixedReset::new(
-                Platformer::new(unseen.clone())?,
-                level,
-            )))
-        })
+        .map(|&level| -> Result<Box<dyn Env>> { Ok(Box::new(prepared.level(level)?)) })
         .collect::<Result<Vec<_>>>()?;
-    let make_eval = |s: usize| -> Box<dyn Env> {
-        let game = Platformer::new(unseen.clone()).expect("validated above");
-        Box::new(FixedReset::new(game, levels[s]))
-    };
-    let needs_value = method != PvoRlMethod::Sparse;
     let outcomes = pvo_dqn_lockstep(
         &mut envs,
-        &make_eval,
+        &|s| prepared.evaluation_level(levels[s]),
         &experiment.dqn,
-        PvoRlSetup {
-            method,
-            value: needs_value.then_some(&prepared.value),
-            goal_reward: COIN_REWARD,
-        },
+        prepared.setup(method),
         seeds,
         device,
     )?;

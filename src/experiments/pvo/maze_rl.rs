@@ -89,6 +89,29 @@ pub fn maze_dqn(total_env_steps: usize) -> DqnConfig {
     }
 }
 
+/// Unseen maze `level` as a run learns on it, once its evaluation maze is known to build (so
+/// that a bad configuration is an error here, not a panic in [`evaluation_env`]).
+fn training_env(config: &MazeRlConfig, level: MazeLevel) -> Result<FixedReset<Maze>> {
+    Maze::new(config.evaluation_maze(level.split))?;
+    let training = Maze::new(config.training_maze(level.split))?;
+    Ok(FixedReset::new(training, level.index))
+}
+
+/// Unseen maze `level` as a run is evaluated on it.
+fn evaluation_env(config: &MazeRlConfig, level: MazeLevel) -> Box<dyn Env> {
+    let maze = Maze::new(config.evaluation_maze(level.split)).expect("checked by training_env");
+    Box::new(FixedReset::new(maze, level.index))
+}
+
+/// What a maze's goal pays, in the values' units.
+fn maze_setup(method: PvoRlMethod, value: Option<&ValueNetwork>) -> PvoRlSetup<'_> {
+    PvoRlSetup {
+        method,
+        value,
+        goal_reward: perceptual_goals_envs::maze::GOAL_REWARD,
+    }
+}
+
 /// One DQN run of `method` on unseen maze `level`; `value` is needed by PVO value and shaping.
 pub fn maze_rl_run(
     config: &MazeRlConfig,
@@ -99,23 +122,12 @@ pub fn maze_rl_run(
     device: &Device,
     monitor: &mut dyn DqnMonitor,
 ) -> Result<DqnOutcome> {
-    let training = Maze::new(config.training_maze(level.split))?;
-    let mut env = FixedReset::new(training, level.index);
-    // Built once here so that a bad configuration is an error, not a panic in the closure.
-    Maze::new(config.evaluation_maze(level.split))?;
-    let make_eval_env = || -> Box<dyn Env> {
-        let maze = Maze::new(config.evaluation_maze(level.split)).expect("checked above");
-        Box::new(FixedReset::new(maze, level.index))
-    };
+    let mut env = training_env(config, level)?;
     pvo_dqn_run(
         &mut env,
-        &make_eval_env,
+        &|| evaluation_env(config, level),
         &config.dqn,
-        PvoRlSetup {
-            method,
-            value,
-            goal_reward: perceptual_goals_envs::maze::GOAL_REWARD,
-        },
+        maze_setup(method, value),
         seed,
         device,
         monitor,
@@ -134,28 +146,13 @@ pub fn maze_rl_lockstep(
 ) -> Result<Vec<DqnOutcome>> {
     let mut envs = levels
         .iter()
-        .map(|level| -> Result<Box<dyn Env>> {
-            let training = Maze::new(config.training_maze(level.split))?;
-            Ok(Box::new(FixedReset::new(training, level.index)))
-        })
+        .map(|&level| -> Result<Box<dyn Env>> { Ok(Box::new(training_env(config, level)?)) })
         .collect::<Result<Vec<_>>>()?;
-    for level in levels {
-        Maze::new(config.evaluation_maze(level.split))?;
-    }
-    let make_eval_env = |s: usize| -> Box<dyn Env> {
-        let level = levels[s];
-        let maze = Maze::new(config.evaluation_maze(level.split)).expect("checked above");
-        Box::new(FixedReset::new(maze, level.index))
-    };
     pvo_dqn_lockstep(
         &mut envs,
-        &make_eval_env,
+        &|s| evaluation_env(config, levels[s]),
         &config.dqn,
-        PvoRlSetup {
-            method,
-            value,
-            goal_reward: perceptual_goals_envs::maze::GOAL_REWARD,
-        },
+        maze_setup(method, value),
         seeds,
         device,
     )

@@ -179,7 +179,7 @@ impl PvoExperiment {
                     dqn: maze_dqn(20_000),
                 },
                 seeds: 5,
-                lockstep: true,
+                lockstep: false,
             },
             value_seeds: 1,
             workers: 2,
@@ -226,7 +226,7 @@ impl PvoExperiment {
                     ..full.rl.maze.clone()
                 },
                 seeds: 5,
-                lockstep: true,
+                lockstep: false,
             },
             value_seeds: 5,
             ..full

@@ -27,14 +27,11 @@ pub struct PvoRlExperiment {
     pub maze: MazeRlConfig,
     /// Runs per method, seed `i` on unseen level `i` (of the experiment's split).
     pub seeds: usize,
-    /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]); `false` runs
-    /// them one by one, the computation they are checked against.
-    #[serde(default = "lockstep_by_default")]
+    /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]) instead of one
+    /// by one. Off by default: on two CPU cores it costs more than one by one
+    /// (docs/benchmarks.md, "Lockstep DQN").
+    #[serde(default)]
     pub lockstep: bool,
-}
-
-fn lockstep_by_default() -> bool {
-    true
 }
 
 /// One run's learning curve: greedy return (negative step cost) at each evaluation.
