@@ -11,7 +11,7 @@
 //!
 //! [`DqnTrainer`]: super::DqnTrainer
 
-use super::trainer::{adam, build_network, td_targets};
+use super::trainer::{adam, build_network, td_targets, update};
 use super::{BootstrapTarget, DqnConfig, DqnOutcome, EvalPoint, NetworkConfig, RewardSource};
 use crate::rl::evaluation::evaluate_exploring;
 use crate::rl::interaction::Interaction;
@@ -367,13 +367,12 @@ impl LockstepDqn {
         if let Some(norm) = self.config.max_grad_norm {
             clip_member_gradients(&self.online, &mut grads, norm as f32, self.seeds.len());
         }
-        self.online = self
-            .optimizer
-            .step(self.config.learning_rate, self.online.clone(), grads);
         self.gradient_steps += 1;
-        self.target = self.config.target_update.follow(
-            self.target.clone(),
-            &self.online,
+        (self.online, self.target) = update(
+            &mut self.optimizer,
+            &self.config,
+            (self.online.clone(), self.target.clone()),
+            grads,
             self.gradient_steps,
         );
         Ok(losses)

@@ -384,17 +384,30 @@ impl DqnTrainer {
             )));
         }
         let grads = GradientsParams::from_grads(loss.backward(), &self.online);
-        self.online = self
-            .optimizer
-            .step(self.config.learning_rate, self.online.clone(), grads);
         self.gradient_steps += 1;
-        self.target = self.config.target_update.follow(
-            self.target.clone(),
-            &self.online,
+        (self.online, self.target) = update(
+            &mut self.optimizer,
+            &self.config,
+            (self.online.clone(), self.target.clone()),
+            grads,
             self.gradient_steps,
         );
         Ok(loss_value)
     }
+}
+
+/// The online network after one optimizer step on `grads`, and the target network following
+/// it at gradient step number `gradient_steps`: what both trainers do after a backward pass.
+pub(super) fn update<M: Module>(
+    optimizer: &mut ModuleOptimizer,
+    config: &DqnConfig,
+    (online, target): (M, M),
+    grads: GradientsParams,
+    gradient_steps: usize,
+) -> (M, M) {
+    let online = optimizer.step(config.learning_rate, online, grads);
+    let target = config.target_update.follow(target, &online, gradient_steps);
+    (online, target)
 }
 
 /// burn's Adam (its default betas and epsilon) with the configured gradient clipping, each

@@ -122,7 +122,6 @@ fn one_training() -> usize {
     1
 }
 
-
 impl CdprExperiment {
     /// The dissertation's settings, five RL seeds of 100,000 steps. Mazes are drawn 3 pixels a
     /// cell (45x45 pictures: handshapes lose their fingers below about 32).
