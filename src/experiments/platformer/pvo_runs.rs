@@ -41,7 +41,7 @@ pub struct PlatformerPvoExperiment {
     pub seeds: usize,
     pub dqn: DqnConfig,
     /// A method's seeds train as one computation ([`crate::dqn::LockstepDqn`]) where the
-    /// Q-network is the MLP, instead of one by one. Off by default: on two CPU cores it costs
+    /// Q-network has an ensemble (not the Nature CNN), instead of one by one. Off by default: on two CPU cores it costs
     /// more than one by one (docs/benchmarks.md, "Lockstep DQN").
     #[serde(default)]
     pub lockstep: bool,
@@ -84,9 +84,10 @@ impl PlatformerPvoExperiment {
         }
     }
 
-    /// Whether a method's seeds train in lockstep: asked for, and on the MLP Q-network.
+    /// Whether a method's seeds train in lockstep: asked for, and on a Q-network with an
+    /// ensemble.
     pub fn trains_in_lockstep(&self) -> bool {
-        self.lockstep && matches!(self.dqn.network, NetworkConfig::Mlp { .. })
+        self.lockstep && crate::dqn::trains_in_lockstep(&self.dqn.network)
     }
 }
 
