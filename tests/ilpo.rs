@@ -2,11 +2,13 @@
 
 mod common;
 
+use burn::prelude::*;
 use common::{Balancer, temp_plan};
 use perceptual_goals::data::{Demonstrations, record_demonstrations};
 use perceptual_goals::device::ndarray;
 use perceptual_goals::envs::make;
 use perceptual_goals::imitation::bco::{BcoConfig, train_bco};
+use perceptual_goals::imitation::bco_lockstep::train_bco_lockstep;
 use perceptual_goals::imitation::ilpo::{
     IlpoConfig, latent_usage, remap_actions, train_latent_policy,
 };
@@ -133,6 +135,94 @@ fn bco_beats_random_within_its_budget() {
         .map(|p| p.eval_return_mean)
         .fold(0.0, f64::max);
     assert!(best > 60.0, "BCO curve: {:?}", outcome.curve);
+}
+
+/// A short BCO run's settings, for the lockstep checks.
+fn short_bco() -> BcoConfig {
+    BcoConfig {
+        env_steps: 150,
+        gradient_steps: 80,
+        learning_rate: 1e-3,
+        eval_episodes: 3,
+        ..BcoConfig::default()
+    }
+}
+
+#[test]
+fn bco_seeds_in_lockstep_are_the_runs_of_their_seeds() {
+    let device = ndarray();
+    let demos = demos();
+    let make_env = || make("cartpole").unwrap();
+    let config = short_bco();
+    let seeds = [0, 1, 7];
+    let mut envs: Vec<_> = seeds.iter().map(|_| make_env()).collect();
+    let together = train_bco_lockstep(
+        &demos,
+        &mut envs,
+        &make_env,
+        &config,
+        &seeds,
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .unwrap();
+    assert_eq!(together.len(), seeds.len());
+    let probe = Tensor::<2>::from_floats(
+        [[0.01, -0.2, 0.03, 0.4], [-0.05, 0.3, -0.02, -0.6]],
+        &device,
+    );
+    for (outcome, &seed) in together.iter().zip(&seeds) {
+        let mut env = make_env();
+        let alone = train_bco(
+            &demos,
+            env.as_mut(),
+            &make_env,
+            &config,
+            seed,
+            &device,
+            &mut StepProgress::silent(),
+        )
+        .unwrap();
+        assert_eq!(outcome.curve, alone.curve, "seed {seed}");
+        let difference = (outcome.agent.policy.forward(probe.clone())
+            - alone.agent.policy.forward(probe.clone()))
+        .abs()
+        .max()
+        .into_scalar::<f32>();
+        assert!(
+            difference < 1e-5,
+            "seed {seed}: logits differ by {difference}"
+        );
+    }
+    // The seeds' curves are their own: not all the same run.
+    assert_ne!(together[0].curve, together[1].curve);
+}
+
+#[test]
+fn lockstep_bco_refuses_what_it_cannot_run() {
+    let device = ndarray();
+    let demos = demos();
+    let make_env = || make("cartpole").unwrap();
+    let run = |envs: &mut Vec<_>, seeds: &[u64]| {
+        train_bco_lockstep(
+            &demos,
+            envs,
+            &make_env,
+            &short_bco(),
+            seeds,
+            &device,
+            &mut StepProgress::silent(),
+        )
+        .err()
+        .unwrap()
+        .to_string()
+    };
+    let err = run(&mut Vec::new(), &[]);
+    assert!(err.contains("at least one seed"), "{err}");
+    let err = run(&mut vec![make_env()], &[0, 1]);
+    assert!(err.contains("1 environments for 2 seeds"), "{err}");
+    let err = run(&mut vec![make_env(), make("acrobot").unwrap()], &[0, 1]);
+    assert!(err.contains("acrobot beside cartpole"), "{err}");
 }
 
 #[test]

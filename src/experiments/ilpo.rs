@@ -13,6 +13,7 @@ use crate::dqn::{DqnConfig, DqnTrainer, EnvReward, MaxTargetQ, build_network};
 use crate::figures::plot::{Curve, Reference, bars, learning_curves};
 use crate::imitation::bc::{BcConfig, train_bc};
 use crate::imitation::bco::{BcoConfig, train_bco};
+use crate::imitation::bco_lockstep::train_bco_lockstep;
 use crate::imitation::ilpo::{
     IlpoConfig, LatentUsage, latent_network, latent_usage, remap_actions, train_latent_policy,
 };
@@ -74,6 +75,10 @@ pub struct IlpoExperiment {
     /// [`super::split::TEST_SEED_OFFSET`].
     #[serde(default)]
     pub split: EvalSplit,
+    /// Each regime's BCO seeds train in lockstep, as one batched computation
+    /// ([`train_bco_lockstep`]); each seed's run is the one it has alone.
+    #[serde(default)]
+    pub lockstep: bool,
 }
 
 impl IlpoExperiment {
@@ -138,6 +143,7 @@ impl IlpoExperiment {
             shared_latent_policy: true,
             seed: 0,
             split: EvalSplit::default(),
+            lockstep: false,
         }
     }
 
@@ -563,19 +569,15 @@ struct LatentModelRecord {
 /// A run of the second stage of an environment's pool.
 enum Job {
     /// Step 2 of ILPO with the latent model `model` (an index into the first stage's results).
-    Ilpo {
-        run: IlpoRunKey,
-        model: usize,
-    },
-    Bco {
-        setting: usize,
-        seed: u64,
-    },
+    Ilpo { run: IlpoRunKey, model: usize },
+    /// BCO runs of one setting: one seed, or every seed of the setting in lockstep.
+    Bco { setting: usize, seeds: Vec<u64> },
 }
 
 enum JobResult {
     Ilpo(IlpoRun),
-    Bco(Vec<CurvePoint>),
+    /// A curve per seed of the job.
+    Bco(Vec<Vec<CurvePoint>>),
 }
 
 /// Every ILPO run of an environment's settings as `(setting, latents, seed)`: the main
@@ -700,16 +702,24 @@ fn run_pool(
                 .expect("every run's step-1 job was listed"),
         })
         .collect();
-    jobs.extend((0..settings.len()).flat_map(|setting| {
-        (0..experiment.seeds as u64).map(move |i| Job::Bco {
-            setting,
-            seed: experiment.first_seed() + i,
-        })
-    }));
+    for setting in 0..settings.len() {
+        let seeds = (0..experiment.seeds as u64).map(|i| experiment.first_seed() + i);
+        if experiment.lockstep {
+            jobs.push(Job::Bco {
+                setting,
+                seeds: seeds.collect(),
+            });
+        } else {
+            jobs.extend(seeds.map(|seed| Job::Bco {
+                setting,
+                seeds: vec![seed],
+            }));
+        }
+    }
     // BCO first: each BCO run is longer than one remapping.
     jobs.sort_by_key(|job| matches!(job, Job::Ilpo { .. }));
-    let results = parallel_map(&jobs, experiment.workers, |job| match *job {
-        Job::Ilpo { run, model } => {
+    let results = parallel_map(&jobs, experiment.workers, |job| match job {
+        &Job::Ilpo { run, model } => {
             let s = &settings[run.setting];
             let curve = units.once(&run.unit("ilpo", &s.env_name), || {
                 let config = ilpo_config(experiment, &s.env_name, run.latents);
@@ -721,24 +731,40 @@ fn run_pool(
                 step1_seconds_per_epoch: models[model].seconds_per_epoch,
             }))
         }
-        Job::Bco { setting, seed } => {
-            let s = &settings[setting];
-            let id = bco_unit(&s.env_name, setting, seed);
-            let curve = units.once(&id, || {
+        Job::Bco { setting, seeds } => {
+            let s = &settings[*setting];
+            let ids: Vec<String> = seeds
+                .iter()
+                .map(|&seed| bco_unit(&s.env_name, *setting, seed))
+                .collect();
+            let curves = units.once_together(&ids, |missing| {
                 let make_env = env_factory(&s.env_name);
-                let mut env = make_env();
-                let outcome = train_bco(
-                    &s.observed,
-                    env.as_mut(),
-                    &make_env,
-                    &experiment.bco,
-                    seed,
-                    device,
-                    &mut StepProgress::silent(),
-                )?;
-                Ok(outcome.curve)
+                let seeds: Vec<u64> = missing.iter().map(|&i| seeds[i]).collect();
+                let mut envs: Vec<Box<dyn Env>> = seeds.iter().map(|_| make_env()).collect();
+                let outcomes = if let [seed] = seeds[..] {
+                    vec![train_bco(
+                        &s.observed,
+                        envs[0].as_mut(),
+                        &make_env,
+                        &experiment.bco,
+                        seed,
+                        device,
+                        &mut StepProgress::silent(),
+                    )?]
+                } else {
+                    train_bco_lockstep(
+                        &s.observed,
+                        &mut envs,
+                        &make_env,
+                        &experiment.bco,
+                        &seeds,
+                        device,
+                        &mut StepProgress::silent(),
+                    )?
+                };
+                Ok(outcomes.into_iter().map(|outcome| outcome.curve).collect())
             })?;
-            Ok(JobResult::Bco(curve))
+            Ok(JobResult::Bco(curves))
         }
     })?;
     Ok((jobs, results))
@@ -1132,8 +1158,8 @@ pub fn run(
                             Some(z) => sweep.push((z, run)),
                         }
                     }
-                    (Job::Bco { setting, .. }, JobResult::Bco(curve)) if *setting == index => {
-                        bco.push(curve.clone())
+                    (Job::Bco { setting, .. }, JobResult::Bco(curves)) if *setting == index => {
+                        bco.extend(curves.iter().cloned())
                     }
                     _ => {}
                 }
@@ -1225,10 +1251,9 @@ mod tests {
         );
     }
 
-    #[test]
-    fn a_tiny_run_writes_every_summary_key_and_figure() {
-        let device = crate::device::ndarray();
-        let experiment = IlpoExperiment {
+    /// A run small enough for a test: CartPole's noisy regime, 2 seeds, |Z| 1 and 2.
+    fn tiny() -> IlpoExperiment {
+        IlpoExperiment {
             envs: vec!["cartpole".into()],
             regimes: vec![("noisy".into(), 0.25)],
             seeds: 2,
@@ -1260,7 +1285,40 @@ mod tests {
             shared_latent_policy: false,
             seed: 0,
             split: EvalSplit::Validation,
+            lockstep: false,
+        }
+    }
+
+    #[test]
+    fn bco_seeds_in_lockstep_give_the_figures_of_seeds_one_by_one() {
+        let device = crate::device::ndarray();
+        let bco_figures = |lockstep| {
+            let experiment = IlpoExperiment { lockstep, ..tiny() };
+            let root = tempfile::tempdir().unwrap();
+            let mut ctx = RunContext::new(root.path(), &device);
+            run(&experiment, &mut ctx, &mut |_| Ok(())).unwrap();
+            let curves =
+                std::fs::read_to_string(root.path().join("ilpo/cartpole/noisy/curves.csv"))
+                    .unwrap();
+            curves
+                .lines()
+                .filter(|line| line.starts_with("bco,"))
+                .map(str::to_owned)
+                .collect::<Vec<_>>()
         };
+        let one_by_one = bco_figures(false);
+        assert_eq!(
+            one_by_one.len(),
+            2 * 2,
+            "two seeds' evaluations at 50 and 100"
+        );
+        assert_eq!(bco_figures(true), one_by_one);
+    }
+
+    #[test]
+    fn a_tiny_run_writes_every_summary_key_and_figure() {
+        let device = crate::device::ndarray();
+        let experiment = tiny();
         let root = tempfile::tempdir().unwrap();
         let mut ctx = RunContext::new(root.path(), &device);
         let mut partial_calls = 0;

@@ -43,18 +43,33 @@ pub fn read_unit_run(path: &Path) -> Result<Option<UnitRun>> {
 }
 
 /// A short, stable digest of an experiment's settings (64-bit FNV-1a of their JSON, in hex):
-/// what a unit records to say which settings it ran with. `workers` is left out: how many
-/// trainings run at once changes no figure, and differs between machines.
+/// what a unit records to say which settings it ran with. Left out are the keys that say how
+/// trainings are scheduled, not what they compute: `workers` (how many run at once, which
+/// differs between machines) and every `lockstep` (seeds trained as one batched computation,
+/// which gives each seed the run it has alone: `tests/dqn.rs`, `tests/ilpo.rs`).
 pub fn settings_hash(settings: &serde_json::Value) -> String {
     let mut settings = settings.clone();
     if let Some(object) = settings.as_object_mut() {
         object.remove("workers");
     }
+    remove_lockstep(&mut settings);
     let text = settings.to_string();
     let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |hash, byte| {
         (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
     });
     format!("{hash:016x}")
+}
+
+/// Removes every `lockstep` key, at any depth.
+fn remove_lockstep(value: &mut serde_json::Value) {
+    match value {
+        serde_json::Value::Object(object) => {
+            object.remove("lockstep");
+            object.values_mut().for_each(remove_lockstep);
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(remove_lockstep),
+        _ => {}
+    }
 }
 
 #[cfg(test)]
@@ -63,7 +78,7 @@ mod tests {
     use serde_json::json;
 
     #[test]
-    fn the_settings_hash_ignores_workers_and_nothing_else() {
+    fn the_settings_hash_ignores_workers_and_lockstep_and_nothing_else() {
         let settings = json!({"seeds": 5, "workers": 2, "ilpo": {"epochs": 1000}});
         let hash = settings_hash(&settings);
         assert_eq!(hash.len(), 16);
@@ -71,9 +86,17 @@ mod tests {
             hash,
             settings_hash(&json!({"seeds": 5, "workers": 16, "ilpo": {"epochs": 1000}}))
         );
+        assert_eq!(
+            hash,
+            settings_hash(&json!({"seeds": 5, "ilpo": {"epochs": 1000, "lockstep": true}}))
+        );
         assert_ne!(
             hash,
             settings_hash(&json!({"seeds": 5, "workers": 2, "ilpo": {"epochs": 999}}))
+        );
+        assert_ne!(
+            hash,
+            settings_hash(&json!({"seeds": 5, "ilpo": {"epochs": 1000, "locksteps": true}}))
         );
     }
 

@@ -62,11 +62,49 @@ impl Default for BcoConfig {
     }
 }
 
+impl BcoConfig {
+    /// Refuses settings no run can follow.
+    pub(super) fn check(&self) -> Result<()> {
+        if self.steps_per_iteration == 0
+            || self.batch_size == 0
+            || self.eval_episodes == 0
+            || self.eval_every == Some(0)
+        {
+            return Err(Error::Config(
+                "BCO needs steps_per_iteration, batch_size, eval_episodes and eval_every >= 1"
+                    .into(),
+            ));
+        }
+        check_random_action_shares(
+            "BCO",
+            &[
+                ("exploration", self.exploration),
+                ("eval_exploration", self.eval_exploration),
+            ],
+        )
+    }
+
+    /// Whether the iteration that ends after `env_steps` is followed by an evaluation.
+    pub(super) fn evaluates_after(&self, env_steps: usize) -> bool {
+        env_steps >= self.env_steps || self.eval_every.is_none_or(|every| env_steps % every == 0)
+    }
+}
+
 /// Acts greedily on a BCO policy.
 pub struct BcoAgent {
     pub policy: BcoPolicy,
     space: ObservationSpace,
     device: Device,
+}
+
+impl BcoAgent {
+    pub(super) fn new(policy: BcoPolicy, space: ObservationSpace, device: &Device) -> Self {
+        Self {
+            policy,
+            space,
+            device: device.clone(),
+        }
+    }
 }
 
 impl Policy for BcoAgent {
@@ -86,7 +124,7 @@ pub struct BcoOutcome {
 }
 
 /// Flat `[n, dim]` observations of `space` on `device`.
-fn flat_batch(
+pub(super) fn flat_batch(
     observations: &[&Observation],
     space: ObservationSpace,
     device: &Device,
@@ -97,7 +135,10 @@ fn flat_batch(
 }
 
 /// BCO's networks for observations of `space` (A.4.1.3 for vectors, A.4.2.2 for pictures).
-fn networks_config(space: ObservationSpace, num_actions: usize) -> Result<BcoNetworksConfig> {
+pub(super) fn networks_config(
+    space: ObservationSpace,
+    num_actions: usize,
+) -> Result<BcoNetworksConfig> {
     match space {
         ObservationSpace::Vector { dim } => Ok(BcoNetworksConfig::new(dim, num_actions)),
         ObservationSpace::Image {
@@ -115,7 +156,7 @@ fn networks_config(space: ObservationSpace, num_actions: usize) -> Result<BcoNet
 }
 
 /// The inverse model's action for every demonstrated transition, in chunks that bound memory.
-fn label_expert(
+pub(super) fn label_expert(
     inverse: &InverseDynamics,
     pairs: &[(&Observation, &Observation)],
     space: ObservationSpace,
@@ -137,6 +178,77 @@ fn label_expert(
         .collect()
 }
 
+/// The steps of one iteration's interaction: random actions in iteration 0 (the
+/// pre-demonstration policy), then the policy's (with `exploration`'s share of random ones).
+pub(super) fn collect(
+    play: &mut Interaction,
+    buffer: &mut ReplayBuffer,
+    rng: &mut StdRng,
+    agent: &mut BcoAgent,
+    config: &BcoConfig,
+    env_steps: usize,
+    num_actions: usize,
+) -> Result<usize> {
+    let steps = config.steps_per_iteration.min(config.env_steps - env_steps);
+    for step in env_steps..env_steps + steps {
+        // (No draw at all when exploration is 0, so vector runs keep their random stream.)
+        let explore = config.exploration > 0.0 && rng.random_bool(config.exploration);
+        let action = if step < config.steps_per_iteration || explore {
+            rng.random_range(0..num_actions)
+        } else {
+            agent.act(&[play.observation()])[0]
+        };
+        play.step(action, buffer)?;
+    }
+    Ok(steps)
+}
+
+/// A batch of the expert's states with the actions the inverse model labelled them with.
+pub(super) fn labelled_batch(
+    expert: &[(&Observation, &Observation)],
+    labels: &[i64],
+    rng: &mut StdRng,
+    config: &BcoConfig,
+    space: ObservationSpace,
+    device: &Device,
+) -> (Tensor<2>, Tensor<1, Int>) {
+    let picks: Vec<usize> = (0..config.batch_size)
+        .map(|_| rng.random_range(0..expert.len()))
+        .collect();
+    let states: Vec<&Observation> = picks.iter().map(|&i| expert[i].0).collect();
+    let actions: Vec<i64> = picks.iter().map(|&i| labels[i]).collect();
+    (
+        flat_batch(&states, space, device),
+        Tensor::from_data(TensorData::new(actions, [config.batch_size]), device),
+    )
+}
+
+/// The greedy (or `eval_exploration`) evaluation after `env_steps`, reported to `progress`.
+pub(super) fn evaluation(
+    make_eval_env: &dyn Fn() -> Box<dyn Env>,
+    agent: &mut BcoAgent,
+    config: &BcoConfig,
+    seed: u64,
+    env_steps: usize,
+    progress: &mut StepProgress,
+) -> CurvePoint {
+    let point = CurvePoint::new(
+        env_steps,
+        &evaluate_exploring(
+            make_eval_env,
+            agent,
+            config.eval_episodes,
+            seed,
+            config.eval_exploration,
+        ),
+    );
+    progress.report(format!(
+        "env_steps {:>7}  eval {:8.2} ± {:6.2}",
+        point.env_steps, point.eval_return_mean, point.eval_return_std
+    ));
+    point
+}
+
 /// Runs BCO(alpha) in `env` against observation-only `demos`.
 pub fn train_bco(
     demos: &Demonstrations,
@@ -149,22 +261,7 @@ pub fn train_bco(
 ) -> Result<BcoOutcome> {
     let spec = env.spec();
     demos.check_space(spec.observation, &spec.name)?;
-    if config.steps_per_iteration == 0
-        || config.batch_size == 0
-        || config.eval_episodes == 0
-        || config.eval_every == Some(0)
-    {
-        return Err(Error::Config(
-            "BCO needs steps_per_iteration, batch_size, eval_episodes and eval_every >= 1".into(),
-        ));
-    }
-    check_random_action_shares(
-        "BCO",
-        &[
-            ("exploration", config.exploration),
-            ("eval_exploration", config.eval_exploration),
-        ],
-    )?;
+    config.check()?;
     let train_device = device.clone().autodiff();
     let inner = device.clone().inner();
     let networks = networks_config(spec.observation, spec.num_actions())?;
@@ -185,24 +282,16 @@ pub fn train_bco(
     let mut play = Interaction::start(env, seed, 0);
     let mut env_steps = 0;
     while env_steps < config.env_steps {
-        // Collect: random actions in iteration 0 (the pre-demonstration policy), then the policy.
-        let mut agent = BcoAgent {
-            policy: policy.valid(),
-            space: spec.observation,
-            device: inner.clone(),
-        };
-        let steps = config.steps_per_iteration.min(config.env_steps - env_steps);
-        for _ in 0..steps {
-            // (No draw at all when exploration is 0, so vector runs keep their random stream.)
-            let explore = config.exploration > 0.0 && rng.random_bool(config.exploration);
-            let action = if env_steps < config.steps_per_iteration || explore {
-                rng.random_range(0..spec.num_actions())
-            } else {
-                agent.act(&[play.observation()])[0]
-            };
-            play.step(action, &mut buffer)?;
-            env_steps += 1;
-        }
+        let mut agent = BcoAgent::new(policy.valid(), spec.observation, &inner);
+        env_steps += collect(
+            &mut play,
+            &mut buffer,
+            &mut rng,
+            &mut agent,
+            config,
+            env_steps,
+            spec.num_actions(),
+        )?;
         progress.set(env_steps as u64);
         // Inverse dynamics on all the agent's experience so far.
         for _ in 0..config.gradient_steps {
@@ -218,16 +307,9 @@ pub fn train_bco(
         let labels = label_expert(&inverse.valid(), &expert, spec.observation, &inner);
         let mut policy_loss = None;
         for _ in 0..config.gradient_steps {
-            let picks: Vec<usize> = (0..config.batch_size)
-                .map(|_| rng.random_range(0..expert.len()))
-                .collect();
-            let states: Vec<&Observation> = picks.iter().map(|&i| expert[i].0).collect();
-            let s = flat_batch(&states, spec.observation, &inner).autodiff();
-            let actions: Vec<i64> = picks.iter().map(|&i| labels[i]).collect();
-            let a =
-                Tensor::<1, Int>::from_data(TensorData::new(actions, [config.batch_size]), &inner)
-                    .autodiff();
-            let loss = policy.loss(s, a);
+            let (s, a) =
+                labelled_batch(&expert, &labels, &mut rng, config, spec.observation, &inner);
+            let loss = policy.loss(s.autodiff(), a.autodiff());
             policy_loss = Some(loss.clone());
             let grads = GradientsParams::from_grads(loss.backward(), &policy);
             policy = policy_optim.step(config.learning_rate, policy, grads);
@@ -236,41 +318,20 @@ pub fn train_bco(
         if let Some(loss) = policy_loss.take() {
             progress.set_loss(loss.into_scalar::<f32>() as f64);
         }
-        agent = BcoAgent {
-            policy: policy.valid(),
-            space: spec.observation,
-            device: inner.clone(),
-        };
-        let last = env_steps >= config.env_steps;
-        if !last
-            && config
-                .eval_every
-                .is_some_and(|every| env_steps % every != 0)
-        {
-            continue;
-        }
-        let point = CurvePoint::new(
-            env_steps,
-            &evaluate_exploring(
+        if config.evaluates_after(env_steps) {
+            let mut agent = BcoAgent::new(policy.valid(), spec.observation, &inner);
+            curve.push(evaluation(
                 make_eval_env,
                 &mut agent,
-                config.eval_episodes,
+                config,
                 seed,
-                config.eval_exploration,
-            ),
-        );
-        progress.report(format!(
-            "env_steps {:>7}  eval {:8.2} ± {:6.2}",
-            point.env_steps, point.eval_return_mean, point.eval_return_std
-        ));
-        curve.push(point);
+                env_steps,
+                progress,
+            ));
+        }
     }
     Ok(BcoOutcome {
-        agent: BcoAgent {
-            policy: policy.valid(),
-            space: spec.observation,
-            device: inner,
-        },
+        agent: BcoAgent::new(policy.valid(), spec.observation, &inner),
         curve,
     })
 }

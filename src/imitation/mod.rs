@@ -3,4 +3,5 @@
 
 pub mod bc;
 pub mod bco;
+pub mod bco_lockstep;
 pub mod ilpo;
