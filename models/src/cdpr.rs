@@ -2,4 +2,5 @@
 
 pub(crate) mod context_translator;
 pub(crate) mod embedding_tower;
+mod fast_elu;
 pub(crate) mod twin_towers;

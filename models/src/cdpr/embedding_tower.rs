@@ -2,6 +2,7 @@
 //! embedding, `Conv1 -> maxpool -> Conv2 -> maxpool -> FC1 -> FC2`, with batch normalisation then
 //! ELU after Conv1, Conv2 and FC1.
 
+use super::fast_elu::elu;
 use crate::MatmulConv;
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
@@ -144,18 +145,13 @@ impl EmbeddingTower {
     /// autodiff device the batch norms use the batch's statistics (training); after `valid()`,
     /// their running ones.
     pub fn forward(&self, images: Tensor<4>) -> Tensor<2> {
+        let activation = &self.activation;
         let x = self.conv1.matmul_forward(images);
-        let x = self
-            .pool
-            .forward(self.activation.forward(self.norm1.forward(x)));
+        let x = self.pool.forward(elu(activation, self.norm1.forward(x)));
         let x = self.conv2.matmul_forward(x);
-        let x = self
-            .pool
-            .forward(self.activation.forward(self.norm2.forward(x)));
+        let x = self.pool.forward(elu(activation, self.norm2.forward(x)));
         let x: Tensor<2> = x.flatten(1, 3);
-        let x = self
-            .activation
-            .forward(self.norm3.forward(self.fc1.forward(x)));
+        let x = elu(activation, self.norm3.forward(self.fc1.forward(x)));
         self.fc2.forward(x)
     }
 }
