@@ -10,7 +10,7 @@ use perceptual_goals::envs::make;
 use perceptual_goals::imitation::bco::{BcoConfig, train_bco};
 use perceptual_goals::imitation::bco_lockstep::train_bco_lockstep;
 use perceptual_goals::imitation::ilpo::{
-    IlpoConfig, latent_usage, remap_actions, train_latent_policy,
+    IlpoConfig, latent_usage, remap_actions, remap_actions_lockstep, train_latent_policy,
 };
 use perceptual_goals::train::learner::StepProgress;
 
@@ -135,6 +135,95 @@ fn bco_beats_random_within_its_budget() {
         .map(|p| p.eval_return_mean)
         .fold(0.0, f64::max);
     assert!(best > 60.0, "BCO curve: {:?}", outcome.curve);
+}
+
+#[test]
+fn remapping_seeds_in_lockstep_are_the_runs_of_their_seeds() {
+    let device = ndarray();
+    let demos = demos();
+    let step1 = IlpoConfig {
+        epochs: 2,
+        learning_rate: 1e-3,
+        ..IlpoConfig::default()
+    };
+    let train = |seed| {
+        let plan = temp_plan(step1.epochs);
+        train_latent_policy(&demos, 2, &step1, &plan.plan, seed, &device).unwrap()
+    };
+    // Seeds 0 and 2 share a latent network, as the full run's seeds do; seed 5 has its own.
+    let (shared, own) = (train(0), train(5));
+    let latents = [&shared, &shared, &own];
+    let seeds = [0, 2, 5];
+    let make_env = || make("cartpole").unwrap();
+    let probe = Tensor::<2>::from_floats(
+        [[0.01, -0.2, 0.03, 0.4], [-0.05, 0.3, -0.02, -0.6]],
+        &device,
+    );
+    for weighted in [false, true] {
+        let config = IlpoConfig {
+            remap_env_steps: 120,
+            eval_every: 40,
+            eval_episodes: 3,
+            remap_importance_weights: weighted,
+            reset_after_eval: weighted,
+            eval_fresh_starts: weighted,
+            ..step1.clone()
+        };
+        let mut envs: Vec<_> = seeds.iter().map(|_| make_env()).collect();
+        let together = remap_actions_lockstep(
+            &latents,
+            &mut envs,
+            &make_env,
+            &config,
+            &seeds,
+            &device,
+            &mut StepProgress::silent(),
+        )
+        .unwrap();
+        assert_eq!(together.len(), seeds.len());
+        for ((outcome, latent), &seed) in together.iter().zip(latents).zip(&seeds) {
+            let mut env = make_env();
+            let alone = remap_actions(
+                latent,
+                env.as_mut(),
+                &make_env,
+                &config,
+                seed,
+                &device,
+                &mut StepProgress::silent(),
+            )
+            .unwrap();
+            assert_eq!(
+                outcome.curve, alone.curve,
+                "seed {seed}, weighted {weighted}"
+            );
+            let codes = Tensor::<1, Int>::from_ints([0, 1], &device);
+            let difference = (outcome.policy.remap.forward(probe.clone(), codes.clone())
+                - alone.policy.remap.forward(probe.clone(), codes))
+            .abs()
+            .max()
+            .into_scalar::<f32>();
+            assert!(
+                difference < 1e-5,
+                "seed {seed}: logits differ by {difference}"
+            );
+        }
+    }
+    let mut envs = vec![make_env(), make("acrobot").unwrap()];
+    let config = IlpoConfig::default();
+    let err = remap_actions_lockstep(
+        &[&shared, &shared],
+        &mut envs,
+        &make_env,
+        &config,
+        &[0, 1],
+        &device,
+        &mut StepProgress::silent(),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(err.contains("acrobot beside cartpole"), "{err}");
 }
 
 /// A short BCO run's settings, for the lockstep checks.

@@ -15,7 +15,8 @@ use crate::imitation::bc::{BcConfig, train_bc};
 use crate::imitation::bco::{BcoConfig, train_bco};
 use crate::imitation::bco_lockstep::train_bco_lockstep;
 use crate::imitation::ilpo::{
-    IlpoConfig, LatentUsage, latent_network, latent_usage, remap_actions, train_latent_policy,
+    IlpoConfig, LatentUsage, latent_network, latent_usage, remap_actions, remap_actions_lockstep,
+    train_latent_policy,
 };
 use crate::io::csv_table::write_csv;
 use crate::rl::evaluation::{CurvePoint, evaluate};
@@ -75,8 +76,9 @@ pub struct IlpoExperiment {
     /// [`super::split::TEST_SEED_OFFSET`].
     #[serde(default)]
     pub split: EvalSplit,
-    /// Each regime's BCO seeds train in lockstep, as one batched computation
-    /// ([`train_bco_lockstep`]); each seed's run is the one it has alone.
+    /// The seeds of each setting's BCO runs, and of each setting's and |Z|'s remappings, train
+    /// in lockstep, as one batched computation ([`train_bco_lockstep`],
+    /// [`remap_actions_lockstep`]); each seed's run is the one it has alone.
     #[serde(default)]
     pub lockstep: bool,
 }
@@ -292,26 +294,37 @@ fn train_latent_model(
     })
 }
 
-/// Step 2 of one ILPO run on a trained latent policy network: its curve.
-fn remap_run(
-    model: &LatentModel,
+/// Step 2 of ILPO runs of one setting on their trained latent policy networks: each run's
+/// curve (several runs: in lockstep).
+fn remap_runs(
+    models: &[LatentModel],
+    runs: &[(IlpoRunKey, usize)],
     env_name: &str,
     config: &IlpoConfig,
-    seed: u64,
     device: &Device,
-) -> Result<Vec<CurvePoint>> {
+) -> Result<Vec<Vec<CurvePoint>>> {
     let make_env = env_factory(env_name);
-    let mut env = make_env();
-    let outcome = remap_actions(
-        &model.network,
-        env.as_mut(),
-        &make_env,
-        config,
-        seed,
-        device,
-        &mut StepProgress::silent(),
-    )?;
-    Ok(outcome.curve)
+    let mut envs: Vec<Box<dyn Env>> = runs.iter().map(|_| make_env()).collect();
+    let progress = &mut StepProgress::silent();
+    let outcomes = if let [(run, model)] = runs[..] {
+        vec![remap_actions(
+            &models[model].network,
+            envs[0].as_mut(),
+            &make_env,
+            config,
+            run.seed,
+            device,
+            progress,
+        )?]
+    } else {
+        let latents: Vec<&LatentPolicyNetwork> =
+            runs.iter().map(|&(_, m)| &models[m].network).collect();
+        let seeds: Vec<u64> = runs.iter().map(|(run, _)| run.seed).collect();
+        remap_actions_lockstep(
+            &latents, &mut envs, &make_env, config, &seeds, device, progress,
+        )?
+    };
+    Ok(outcomes.into_iter().map(|outcome| outcome.curve).collect())
 }
 
 /// Every run's curve as CSV rows `method,seed,env_steps,eval_return_mean,eval_return_std`.
@@ -568,14 +581,16 @@ struct LatentModelRecord {
 
 /// A run of the second stage of an environment's pool.
 enum Job {
-    /// Step 2 of ILPO with the latent model `model` (an index into the first stage's results).
-    Ilpo { run: IlpoRunKey, model: usize },
+    /// Step 2 of ILPO runs of one setting and |Z|, each with its latent model (an index into
+    /// the first stage's results): one run, or the setting's seeds in lockstep.
+    Ilpo { runs: Vec<(IlpoRunKey, usize)> },
     /// BCO runs of one setting: one seed, or every seed of the setting in lockstep.
     Bco { setting: usize, seeds: Vec<u64> },
 }
 
 enum JobResult {
-    Ilpo(IlpoRun),
+    /// A run per run of the job.
+    Ilpo(Vec<IlpoRun>),
     /// A curve per seed of the job.
     Bco(Vec<Vec<CurvePoint>>),
 }
@@ -692,16 +707,37 @@ fn run_pool(
         units.record_with_network(started, &record, &model.network)?;
         Ok(model)
     })?;
-    let mut jobs: Vec<Job> = runs
-        .iter()
-        .map(|run| Job::Ilpo {
-            run: *run,
-            model: latent_jobs
-                .iter()
-                .position(|j| *j == latent_job_of(experiment, *run))
-                .expect("every run's step-1 job was listed"),
-        })
-        .collect();
+    let with_model = |run: &IlpoRunKey| {
+        let model = latent_jobs
+            .iter()
+            .position(|j| *j == latent_job_of(experiment, *run))
+            .expect("every run's step-1 job was listed");
+        (*run, model)
+    };
+    let mut jobs: Vec<Job> = Vec::new();
+    if experiment.lockstep {
+        // One job per setting and |Z|: its seeds in lockstep.
+        for run in &runs {
+            let group = jobs.iter_mut().find_map(|job| match job {
+                Job::Ilpo { runs }
+                    if runs[0].0.setting == run.setting && runs[0].0.latents == run.latents =>
+                {
+                    Some(runs)
+                }
+                _ => None,
+            });
+            match group {
+                Some(group) => group.push(with_model(run)),
+                None => jobs.push(Job::Ilpo {
+                    runs: vec![with_model(run)],
+                }),
+            }
+        }
+    } else {
+        jobs.extend(runs.iter().map(|run| Job::Ilpo {
+            runs: vec![with_model(run)],
+        }));
+    }
     for setting in 0..settings.len() {
         let seeds = (0..experiment.seeds as u64).map(|i| experiment.first_seed() + i);
         if experiment.lockstep {
@@ -719,17 +755,28 @@ fn run_pool(
     // BCO first: each BCO run is longer than one remapping.
     jobs.sort_by_key(|job| matches!(job, Job::Ilpo { .. }));
     let results = parallel_map(&jobs, experiment.workers, |job| match job {
-        &Job::Ilpo { run, model } => {
-            let s = &settings[run.setting];
-            let curve = units.once(&run.unit("ilpo", &s.env_name), || {
-                let config = ilpo_config(experiment, &s.env_name, run.latents);
-                remap_run(&models[model], &s.env_name, &config, run.seed, device)
+        Job::Ilpo { runs } => {
+            let (first, _) = runs[0];
+            let s = &settings[first.setting];
+            let config = ilpo_config(experiment, &s.env_name, first.latents);
+            let ids: Vec<String> = runs
+                .iter()
+                .map(|(run, _)| run.unit("ilpo", &s.env_name))
+                .collect();
+            let curves = units.once_together(&ids, |missing| {
+                let group: Vec<(IlpoRunKey, usize)> = missing.iter().map(|&i| runs[i]).collect();
+                remap_runs(&models, &group, &s.env_name, &config, device)
             })?;
-            Ok(JobResult::Ilpo(IlpoRun {
-                curve,
-                usage: models[model].usage.clone(),
-                step1_seconds_per_epoch: models[model].seconds_per_epoch,
-            }))
+            Ok(JobResult::Ilpo(
+                runs.iter()
+                    .zip(curves)
+                    .map(|(&(_, model), curve)| IlpoRun {
+                        curve,
+                        usage: models[model].usage.clone(),
+                        step1_seconds_per_epoch: models[model].seconds_per_epoch,
+                    })
+                    .collect(),
+            ))
         }
         Job::Bco { setting, seeds } => {
             let s = &settings[*setting];
@@ -1152,10 +1199,14 @@ pub fn run(
             let (mut main, mut sweep, mut bco) = (Vec::new(), Vec::new(), Vec::new());
             for (job, result) in jobs.iter().zip(&results) {
                 match (job, result) {
-                    (Job::Ilpo { run: key, .. }, JobResult::Ilpo(run)) if key.setting == index => {
-                        match key.latents {
-                            None => main.push(run),
-                            Some(z) => sweep.push((z, run)),
+                    (Job::Ilpo { runs: keys }, JobResult::Ilpo(runs))
+                        if keys[0].0.setting == index =>
+                    {
+                        for ((key, _), run) in keys.iter().zip(runs) {
+                            match key.latents {
+                                None => main.push(run),
+                                Some(z) => sweep.push((z, run)),
+                            }
                         }
                     }
                     (Job::Bco { setting, .. }, JobResult::Bco(curves)) if *setting == index => {
@@ -1290,29 +1341,26 @@ mod tests {
     }
 
     #[test]
-    fn bco_seeds_in_lockstep_give_the_figures_of_seeds_one_by_one() {
+    fn seeds_in_lockstep_give_the_curves_of_seeds_one_by_one() {
         let device = crate::device::ndarray();
-        let bco_figures = |lockstep| {
+        let curves = |lockstep| {
             let experiment = IlpoExperiment { lockstep, ..tiny() };
             let root = tempfile::tempdir().unwrap();
             let mut ctx = RunContext::new(root.path(), &device);
             run(&experiment, &mut ctx, &mut |_| Ok(())).unwrap();
-            let curves =
-                std::fs::read_to_string(root.path().join("ilpo/cartpole/noisy/curves.csv"))
-                    .unwrap();
-            curves
-                .lines()
-                .filter(|line| line.starts_with("bco,"))
-                .map(str::to_owned)
-                .collect::<Vec<_>>()
+            let path = root.path().join("ilpo/cartpole/noisy/curves.csv");
+            let curves = std::fs::read_to_string(path).unwrap();
+            curves.lines().map(str::to_owned).collect::<Vec<_>>()
         };
-        let one_by_one = bco_figures(false);
+        let one_by_one = curves(false);
+        let rows = |method: &str| one_by_one.iter().filter(|l| l.starts_with(method)).count();
+        assert_eq!(rows("bco,"), 2 * 2, "two seeds' evaluations at 50 and 100");
         assert_eq!(
-            one_by_one.len(),
-            2 * 2,
-            "two seeds' evaluations at 50 and 100"
+            rows("ilpo,"),
+            2 * 3,
+            "two seeds' evaluations at 0, 50 and 100"
         );
-        assert_eq!(bco_figures(true), one_by_one);
+        assert_eq!(curves(true), one_by_one);
     }
 
     #[test]

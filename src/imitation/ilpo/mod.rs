@@ -8,12 +8,14 @@
 mod latent_training;
 mod latent_usage;
 mod remap_checkpoint;
+mod remap_lockstep;
 mod remapping;
 
 pub use latent_training::train_latent_policy;
 pub use latent_usage::{LatentUsage, latent_usage};
 pub use perceptual_goals_models::LatentDistance;
 pub use remap_checkpoint::RemapCheckpoint;
+pub use remap_lockstep::remap_actions_lockstep;
 pub use remapping::{RemapOutcome, RemapSession, remap_actions, remap_actions_in};
 
 use crate::rl::observations::stack;
