@@ -86,7 +86,10 @@ impl BcoConfig {
 
     /// Whether the iteration that ends after `env_steps` is followed by an evaluation.
     pub(super) fn evaluates_after(&self, env_steps: usize) -> bool {
-        env_steps >= self.env_steps || self.eval_every.is_none_or(|every| env_steps % every == 0)
+        env_steps >= self.env_steps
+            || self
+                .eval_every
+                .is_none_or(|every| env_steps.is_multiple_of(every))
     }
 }
 
