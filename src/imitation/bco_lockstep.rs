@@ -14,6 +14,8 @@ use super::bco::{
     BcoAgent, BcoConfig, BcoOutcome, collect, evaluation, label_expert, labelled_batch,
     networks_config,
 };
+use super::lockstep_envs::shared_vector_spec;
+use crate::Result;
 use crate::data::Demonstrations;
 use crate::rl::evaluation::CurvePoint;
 use crate::rl::interaction::Interaction;
@@ -21,10 +23,9 @@ use crate::rl::replay::ReplayBuffer;
 use crate::train::adam::tensorflow_adam;
 use crate::train::learner::StepProgress;
 use crate::train::seeding::initialise_seeded;
-use crate::{Error, Result};
 use burn::optim::GradientsParams;
 use burn::prelude::*;
-use perceptual_goals_envs::{Env, Observation, ObservationSpace};
+use perceptual_goals_envs::{Env, Observation};
 use perceptual_goals_models::{
     BcoPolicy, EnsembleBcoPolicy, EnsembleInverseDynamics, InverseDynamics,
 };
@@ -53,30 +54,7 @@ pub fn train_bco_lockstep(
     device: &Device,
     progress: &mut StepProgress,
 ) -> Result<Vec<BcoOutcome>> {
-    let Some(first) = envs.first() else {
-        return Err(Error::Config("lockstep BCO needs at least one seed".into()));
-    };
-    if envs.len() != seeds.len() {
-        return Err(Error::Config(format!(
-            "lockstep BCO got {} environments for {} seeds",
-            envs.len(),
-            seeds.len()
-        )));
-    }
-    let spec = first.spec();
-    if let Some(other) = envs.iter().find(|env| env.spec() != spec) {
-        return Err(Error::Config(format!(
-            "lockstep BCO runs one environment, but got {} beside {}",
-            other.spec().name,
-            spec.name
-        )));
-    }
-    if !matches!(spec.observation, ObservationSpace::Vector { .. }) {
-        return Err(Error::Config(format!(
-            "lockstep BCO needs vector observations, but {} observes {:?}",
-            spec.name, spec.observation
-        )));
-    }
+    let (spec, _) = shared_vector_spec(envs, seeds.len(), "lockstep BCO")?;
     demos.check_space(spec.observation, &spec.name)?;
     config.check()?;
     let (space, num_actions) = (spec.observation, spec.num_actions());

@@ -5,3 +5,4 @@ pub mod bc;
 pub mod bco;
 pub mod bco_lockstep;
 pub mod ilpo;
+mod lockstep_envs;

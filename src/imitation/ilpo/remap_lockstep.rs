@@ -14,6 +14,7 @@ use super::remapping::{
     remap_batch, report_point,
 };
 use super::{IlpoConfig, IlpoPolicy, remap_network_config};
+use crate::imitation::lockstep_envs::shared_vector_spec;
 use crate::rl::evaluation::CurvePoint;
 use crate::rl::interaction::Interaction;
 use crate::rl::observations::stack;
@@ -64,33 +65,14 @@ pub fn remap_actions_lockstep(
     device: &Device,
     progress: &mut StepProgress,
 ) -> Result<Vec<RemapOutcome>> {
-    let Some(first) = envs.first() else {
-        return Err(Error::Config(
-            "a lockstep remapping needs at least one seed".into(),
-        ));
-    };
-    if envs.len() != seeds.len() || latents.len() != seeds.len() {
+    let (spec, dim) = shared_vector_spec(envs, seeds.len(), "a lockstep remapping")?;
+    if latents.len() != seeds.len() {
         return Err(Error::Config(format!(
-            "a lockstep remapping got {} environments and {} latent networks for {} seeds",
-            envs.len(),
+            "a lockstep remapping got {} latent networks for {} seeds",
             latents.len(),
             seeds.len()
         )));
     }
-    let spec = first.spec();
-    if let Some(other) = envs.iter().find(|env| env.spec() != spec) {
-        return Err(Error::Config(format!(
-            "a lockstep remapping runs one environment, but got {} beside {}",
-            other.spec().name,
-            spec.name
-        )));
-    }
-    let ObservationSpace::Vector { dim } = spec.observation else {
-        return Err(Error::Config(format!(
-            "a lockstep remapping needs vector observations, but {} observes {:?}",
-            spec.name, spec.observation
-        )));
-    };
     for latent in latents {
         check_remapping(latent, &spec, config)?;
     }
